@@ -11,11 +11,14 @@ so): a loop of plain-Python float arithmetic (``--loop-n``, default 10^4 samples
 fastest thing a student could write without numpy; and a loop calling the sandbox
 function once per sample (``--call-n``, default 2*10^3), the cost of not batching.
 All times are the best of ``--repeat`` rounds with garbage collection paused; within a
-round the four contenders run one after the other, so that on a shared, noisy machine all
+round the five contenders run one after the other, so that on a shared, noisy machine all
 of them sample the same load (a ratio of bests taken minutes apart can be off by 2x). The
 scipy slerp row evaluates ``Slerp(times, rotations)`` over a chain of n + 1 keys at one
 time per interval, which interpolates exactly the same n pairs (key k to key k + 1);
 its construction is included, as the sandbox call does all its work per call too.
+A fifth column, the "write floor", is the time to allocate and fill an array the size of
+the result (n x 4 or n x 3 x 3 float64) and nothing else: no numpy code producing that
+result can be faster, so loop / floor bounds the ratio any vectorised version can reach.
 Figures are ratios on this machine, not promises: nothing here asserts a time.
 """
 
@@ -101,42 +104,47 @@ def measure(n: int, loop_n: int, call_n: int, repeat: int, rng: np.random.Genera
             "scipy": lambda: Slerp(np.arange(n + 1.0), chain)(at),
             "loop": lambda: [naive_slerp(a, b, u) for a, b, u in zip(q0_list, q1_list, t_list)],
             "calls": lambda: [quat_slerp(q0[i], q1[i], t[i]) for i in range(c)],
+            "floor": lambda: np.empty((n, 4)).fill(0.0),
         },
         "matrix_from_quat": {
             "sandbox": lambda: matrix_from_quat(q0),
             "scipy": lambda: Rotation.from_quat(to_scipy(q0)).as_matrix(),
             "loop": lambda: [naive_matrix(a) for a in q0_list],
             "calls": lambda: [matrix_from_quat(q0[i]) for i in range(c)],
+            "floor": lambda: np.empty((n, 3, 3)).fill(0.0),
         },
     }.items():
         best = interleaved_best(contenders, repeat)
         results[name] = (best["sandbox"], best["scipy"], scale * best["loop"],
-                         call_scale * best["calls"])
+                         call_scale * best["calls"], best["floor"])
     return results
 
 
 def table(results: dict, n: int, loop_n: int, call_n: int) -> str:
     lines = [
         f"| operation (n = {n:,}) | sandbox (s) | scipy (s) | plain-Python loop (s)* "
-        "| loop of sandbox calls (s)** | plain loop / sandbox | call loop / sandbox "
-        "| sandbox / scipy |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|",
+        "| loop of sandbox calls (s)** | write floor (s)*** | plain loop / sandbox "
+        "| call loop / sandbox | sandbox / scipy | plain loop / floor |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for name, (ours, scipy_time, loop, calls) in results.items():
+    for name, (ours, scipy_time, loop, calls, floor) in results.items():
         lines.append(f"| {name} | {ours:.4f} | {scipy_time:.4f} | {loop:.2f} | {calls:.1f} | "
-                     f"{loop / ours:.0f}x | {calls / ours:.0f}x | {ours / scipy_time:.2f} |")
+                     f"{floor:.4f} | {loop / ours:.0f}x | {calls / ours:.0f}x | "
+                     f"{ours / scipy_time:.2f} | {loop / floor:.0f}x |")
     lines += [
         "",
         f"\\* plain-Python float loop timed on the first {min(loop_n, n):,} samples, scaled "
         f"linearly to {n:,}.",
         f"\\** one sandbox call per sample, timed on the first {min(call_n, n):,} samples, "
         f"scaled linearly to {n:,}.",
+        "\\*** allocating and filling an array the size of the result, nothing else: the",
+        "fastest any numpy version can be, so plain loop / floor caps the reachable ratio.",
         "All columns: best of the repeats, garbage collection paused, same data, same process,",
-        "the four contenders interleaved within each round.",
+        "the five contenders interleaved within each round.",
         "",
         "Targets of issue 4 (within 2x of scipy; at least 50x faster than the plain loop):",
     ]
-    for name, (ours, scipy_time, loop, _) in results.items():
+    for name, (ours, scipy_time, loop, _, _) in results.items():
         lines.append(f"- {name}: {ours / scipy_time:.2f}x scipy's time "
                      f"({'met' if ours <= 2 * scipy_time else 'NOT met'}), "
                      f"{loop / ours:.0f}x faster than the loop "
@@ -160,8 +168,10 @@ def plot(path: str, loop_n: int, call_n: int, repeat: int, seed: int, n_max: int
             for size in sizes]
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     for ax, name in zip(axes, ("slerp", "matrix_from_quat")):
-        ours, scipy_times, loops, calls = (np.array([r[name][k] for r in rows]) for k in range(4))
+        ours, scipy_times, loops, calls, floors = (np.array([r[name][k] for r in rows])
+                                                   for k in range(5))
         ax.loglog(sizes, ours, "o-", label="sandbox (vectorised)")
+        ax.loglog(sizes, floors, "k:", label="write floor (allocate + fill the result)")
         ax.loglog(sizes, scipy_times, "s-", label="scipy.spatial.transform")
         for times, limit, marker, color, label in (
             (loops, loop_n, "^", "C2", "plain-Python loop"),
@@ -179,7 +189,7 @@ def plot(path: str, loop_n: int, call_n: int, repeat: int, seed: int, n_max: int
         ax.set_xlabel("n (samples)")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("time (s), best of repeats")
-    axes[0].legend()
+    axes[0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     print(f"\nwrote {path}")

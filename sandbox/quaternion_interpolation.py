@@ -41,6 +41,7 @@ _SMALL_ANGLE = 1e-4  # below this 4D arc angle (rad) the slerp derivative uses i
 _BLOCK = 8192  # rows per block in quat_slerp's fast path: its temporaries stay in cache
 _FEW = 256  # fewer quaternions than this take the checked path (less overhead per call)
 _HUGE_NORM2 = 1e150  # squared norms above this take the checked path (products would overflow)
+_UNIT_TOL = 2.0**-48  # squared norms this close to 1 are taken as unit by quat_slerp's fast path
 
 
 def _check_pair(q0: npt.ArrayLike, q1: npt.ArrayLike, shortest: bool):
@@ -140,11 +141,21 @@ def _as_float_array(x) -> np.ndarray | None:
 def _slerp_fast(q0, q1, t, shortest: bool) -> np.ndarray | None:
     """Slerp of valid input in blocks of :data:`_BLOCK` rows, or None to take the checked path.
 
-    Same formula as :func:`_slerp_weights`, with the normalisation folded into the weights
-    (w0 / |q0| and w1 / |q1|), so the inputs are neither copied nor normalised. Validation
-    costs no extra pass: a NaN or infinity in a quaternion makes its squared norm NaN or
-    infinite, so the min and max of the squared norms in each block catch it together with
-    zero quaternions (as ``Track._locate`` checks ``t`` by its min and max).
+    Same weights as :func:`_slerp_weights`, rearranged for speed; numpy is slow on short
+    last axes, so each block is transposed to shape (4, block) and every step is an
+    operation on a contiguous row of ``block`` numbers, written into buffers allocated once:
+
+    - the normalisation is folded into the weights (w0 / |q0| and w1 / |q1|), and skipped
+      when every squared norm in the block is within :data:`_UNIT_TOL` of 1, where it
+      would change no component by more than about 2e-15;
+    - the shortest-path flip is folded into w1 as the sign of q0 . q1;
+    - sin(uθ) and cos(uθ) come from one tangent, τ = tan(uθ/2): sin = 2τ/(1 + τ²) and
+      cos = 2/(1 + τ²) - 1 (numpy's tan is several times faster than its sin and cos,
+      and the half-angle forms are well conditioned for every angle).
+
+    Validation costs no extra pass: a NaN or infinity in a quaternion makes its squared
+    norm NaN or infinite, so the min and max of the squared norms in each block catch it
+    together with zero quaternions (as ``Track._locate`` checks ``t`` by its min and max).
     """
     a, b, u = _as_float_array(q0), _as_float_array(q1), _as_float_array(t)
     if a is None or b is None or u is None or a.shape[-1:] != (4,) or b.shape[-1:] != (4,):
@@ -162,49 +173,72 @@ def _slerp_fast(q0, q1, t, shortest: bool) -> np.ndarray | None:
     b = np.broadcast_to(b, lead + (4,)).reshape(-1, 4)
     u = np.broadcast_to(u, lead).reshape(-1)
     out = np.empty((count, 4))
+    rows = min(_BLOCK, count)
+    qa_buf, qb_buf, mix_buf = np.empty((4, rows)), np.empty((4, rows)), np.empty((4, rows))
+    work = np.empty((8, rows))
     smallest = ZERO_NORM**2
     for i in range(0, count, _BLOCK):
         j = min(i + _BLOCK, count)
-        qa, qb, h = a[i:j], b[i:j], u[i:j]
-        na = np.einsum("ij,ij->i", qa, qa)
-        nb = np.einsum("ij,ij->i", qb, qb)
-        if not (na.min() >= smallest and nb.min() >= smallest  # False for NaN too
-                and na.max() <= _HUGE_NORM2 and nb.max() <= _HUGE_NORM2):
+        m = j - i
+        qa, qb, mix, h = qa_buf[:, :m], qb_buf[:, :m], mix_buf[:, :m], u[i:j]
+        na, nb, dot, cos, sin, angle, g, w1 = work[:, :m]
+        np.copyto(qa, a[i:j].T)
+        np.copyto(qb, b[i:j].T)
+        np.einsum("ij,ij->j", qa, qa, out=na)
+        np.einsum("ij,ij->j", qb, qb, out=nb)
+        low, high = min(na.min(), nb.min()), max(na.max(), nb.max())
+        if not (low >= smallest and high <= _HUGE_NORM2):  # False for NaN too
             return None
-        cos = np.einsum("ij,ij->i", qa, qb)
-        np.sqrt(na, out=na)
-        np.sqrt(nb, out=nb)
-        cos /= na
-        cos /= nb
+        np.einsum("ij,ij->j", qa, qb, out=dot)
+        unit = 1.0 - _UNIT_TOL <= low and high <= 1.0 + _UNIT_TOL
+        if unit:
+            cos = dot  # dot is not needed after the sign below
+            if shortest:  # nb := the sign (+-1) applied to q1 (einsum's sums are never -0.0)
+                np.copysign(1.0, dot, out=nb)
+        else:
+            np.sqrt(na, out=na)  # |q0|
+            np.sqrt(nb, out=nb)  # |q1|
+            np.multiply(na, nb, out=cos)
+            np.divide(dot, cos, out=cos)
+            if shortest:  # nb := |q1| carrying the sign applied to q1
+                np.copysign(nb, dot, out=nb)
         if shortest:
-            sign = np.where(cos < 0, -1.0, 1.0)
             np.abs(cos, out=cos)
             np.minimum(cos, 1.0, out=cos)
         else:
             if cos.min() < -1 + 1e-12:
                 return None  # q1 = -q0: the checked path explains
             np.clip(cos, -1.0, 1.0, out=cos)
-        sin = 1.0 - cos
-        sin *= 1.0 + cos
+        np.subtract(1.0, cos, out=sin)
+        np.add(1.0, cos, out=g)
+        sin *= g
         np.sqrt(sin, out=sin)  # sin θ = sqrt((1 - cos θ)(1 + cos θ))
-        angle = np.arccos(cos)
-        angle *= h
-        w1 = np.sin(angle)
-        w0 = np.cos(angle, out=angle)
+        np.arccos(cos, out=angle)
+        np.multiply(h, 0.5, out=g)
+        angle *= g
+        np.tan(angle, out=angle)  # τ = tan(uθ/2)
+        np.multiply(angle, angle, out=g)
+        g += 1.0
+        np.divide(2.0, g, out=g)  # 2 / (1 + τ²)
+        np.multiply(angle, g, out=w1)  # sin(uθ)
+        g -= 1.0  # cos(uθ)
         if sin.min() > 0:
             w1 /= sin
         else:  # θ = 0 somewhere: the limit of sin(uθ)/sin θ is u
             zero = sin == 0
-            w1 = np.where(zero, h, w1 / np.where(zero, 1.0, sin))
-        cos *= w1
-        w0 -= cos  # cos(uθ) - cos θ sin(uθ)/sin θ = sin((1-u)θ)/sin θ
-        w0 /= na
-        w1 /= nb
-        if shortest:
-            w1 *= sign
-        block = out[i:j]
-        np.multiply(qa, w0[:, None], out=block)
-        block += np.multiply(qb, w1[:, None])
+            w1[...] = np.where(zero, h, w1 / np.where(zero, 1.0, sin))
+        np.multiply(cos, w1, out=cos)
+        g -= cos  # w0 = cos(uθ) - cos θ sin(uθ)/sin θ = sin((1-u)θ)/sin θ
+        if unit:
+            if shortest:
+                w1 *= nb
+        else:
+            g /= na
+            w1 /= nb
+        np.multiply(qa, g, out=mix)
+        qb *= w1
+        mix += qb
+        np.copyto(out[i:j], mix.T)
     return out.reshape(lead + (4,))
 
 

@@ -190,11 +190,13 @@ def matrix_from_quat(q: npt.ArrayLike) -> np.ndarray:
 def _matrix_from_quat_fast(q: npt.ArrayLike) -> np.ndarray | None:
     """:func:`matrix_from_quat` of valid input in blocks, or None to take the checked path.
 
-    The normalisation is folded into the factor k = 2 / |q|^2 (the formula above with
-    2 replaced by k), so q is neither copied nor normalised; each block of
-    :data:`_BLOCK` quaternions is written straight into the (..., 3, 3) result. A NaN or
-    infinity makes |q|^2 NaN or infinite, so the min and max of |q|^2 per block validate
-    the input at no extra pass.
+    numpy is slow on short last axes, so each block of :data:`_BLOCK` quaternions is
+    transposed to shape (4, block), the nine entries are computed as contiguous rows of a
+    (9, block) buffer allocated once, and one transposed copy writes them into the
+    (..., 3, 3) result. The normalisation is folded into the factor k = 2 / |q|^2 (the
+    formula above with 2 replaced by k), so q is neither copied whole nor normalised. A
+    NaN or infinity makes |q|^2 NaN or infinite, so the min and max of |q|^2 per block
+    validate the input at no extra pass.
     """
     try:
         arr = np.asarray(q, dtype=float)
@@ -203,29 +205,42 @@ def _matrix_from_quat_fast(q: npt.ArrayLike) -> np.ndarray | None:
     if arr.shape[-1:] != (4,) or arr.size < 4 * _FEW:
         return None  # bad input, or a few quaternions: the checked path has less overhead
     flat = arr.reshape(-1, 4)
-    out = np.empty((flat.shape[0], 3, 3))
+    count = flat.shape[0]
+    out = np.empty((count, 3, 3))
+    entries = out.reshape(count, 9)
+    rows = min(_BLOCK, count)
+    q_buf, r_buf, p_buf, k_buf = (np.empty((4, rows)), np.empty((9, rows)),
+                                  np.empty((8, rows)), np.empty(rows))
     smallest = ZERO_NORM**2
-    for i in range(0, flat.shape[0], _BLOCK):
-        j = min(i + _BLOCK, flat.shape[0])
-        block = flat[i:j]
-        k = np.einsum("ij,ij->i", block, block)
+    for i in range(0, count, _BLOCK):
+        j = min(i + _BLOCK, count)
+        m = j - i
+        qt, r, k = q_buf[:, :m], r_buf[:, :m], k_buf[:m]
+        np.copyto(qt, flat[i:j].T)
+        np.einsum("ij,ij->j", qt, qt, out=k)
         if not (k.min() >= smallest and k.max() <= 1e300):  # False for NaN too
             return None
         np.divide(2.0, k, out=k)
-        s, x, y, z = np.ascontiguousarray(block.T)
-        x2, y2, z2 = x * k, y * k, z * k
-        xx, yy, zz = x * x2, y * y2, z * z2
-        o = out[i:j]
-        np.subtract(1.0, yy, out=o[:, 0, 0])
-        o[:, 0, 0] -= zz
-        np.subtract(1.0, xx, out=o[:, 1, 1])
-        o[:, 1, 1] -= zz
-        np.subtract(1.0, xx, out=o[:, 2, 2])
-        o[:, 2, 2] -= yy
-        for a, b, row, col in ((x * y2, s * z2, 0, 1), (x * z2, s * y2, 2, 0),
-                               (y * z2, s * x2, 1, 2)):
-            np.subtract(a, b, out=o[:, row, col])  # e.g. R01 = k(xy - sz), R10 = k(xy + sz)
-            np.add(a, b, out=o[:, col, row])
+        s, x, y, z = qt
+        xk, yk, zk, xx, yy, zz, a, b = p_buf[:, :m]
+        np.multiply(x, k, out=xk)
+        np.multiply(y, k, out=yk)
+        np.multiply(z, k, out=zk)
+        np.multiply(x, xk, out=xx)
+        np.multiply(y, yk, out=yy)
+        np.multiply(z, zk, out=zz)
+        np.subtract(1.0, yy, out=r[0])
+        r[0] -= zz
+        np.subtract(1.0, xx, out=r[4])
+        r[4] -= zz
+        np.subtract(1.0, xx, out=r[8])
+        r[8] -= yy
+        for p, f, g, e, e_t in ((x, yk, zk, 1, 3), (x, zk, yk, 6, 2), (y, zk, xk, 5, 7)):
+            np.multiply(p, f, out=a)
+            np.multiply(s, g, out=b)
+            np.subtract(a, b, out=r[e])  # e.g. R01 = k(xy - sz) and R10 = k(xy + sz)
+            np.add(a, b, out=r[e_t])
+        np.copyto(entries[i:j], r.T)
     return out.reshape(arr.shape[:-1] + (3, 3))
 
 

@@ -354,3 +354,76 @@ def test_blocked_fast_path_matches_the_checked_path_on_large_batches():
     bad[15_000, 2] = np.nan
     with pytest.raises(ValueError, match=r"`q0` must be finite"):
         quat_slerp(bad, q1, t)
+
+
+def slerp_in_small_pieces(q0, q1, t, shortest=True):
+    """quat_slerp on broadcast, flattened input in pieces of 100: always the checked path."""
+    lead = np.broadcast_shapes(np.shape(q0)[:-1], np.shape(q1)[:-1], np.shape(t))
+    a = np.broadcast_to(q0, lead + (4,)).reshape(-1, 4)
+    b = np.broadcast_to(q1, lead + (4,)).reshape(-1, 4)
+    u = np.broadcast_to(t, lead).reshape(-1)
+    pieces = [quat_slerp(a[i:i + 100], b[i:i + 100], u[i:i + 100], shortest=shortest)
+              for i in range(0, a.shape[0], 100)]
+    return np.concatenate(pieces).reshape(lead + (4,))
+
+
+def awkward_pairs(n, rng, shortest, rescale):
+    """n unit pairs with the fast path's special rows; with ``rescale``, non-unit norms too.
+
+    Rows 0-9: q1 = q0 (θ = 0, the limit branch); rows 10-19: q1 = -q0 (flipped by
+    ``shortest``, replaced otherwise); row 20: q0 . q1 = -0.0 exactly (no flip: it is not
+    negative). ``rescale`` varies the norms from row n // 2 on, so that blocks of unit
+    input (which skip the normalisation) and of non-unit input both occur.
+    """
+    q0, q1 = random_quat(rng, n), random_quat(rng, n)
+    q1[:10] = q0[:10]
+    q1[10:20] = -q0[10:20] if shortest else random_quat(rng, 10)
+    q0[20], q1[20] = [1.0, 0.0, 0.0, 0.0], [-0.0, -1.0, -0.0, -0.0]
+    if rescale:
+        q0[n // 2:] *= rng.uniform(0.01, 100.0, (n - n // 2, 1))
+        q1[n // 2:] *= rng.uniform(0.01, 100.0, (n - n // 2, 1))
+    return q0, q1
+
+
+@pytest.mark.parametrize("rescale", [False, True])
+@pytest.mark.parametrize("shortest", [True, False])
+@pytest.mark.parametrize("offset", [0, -1, 1, 8195])  # around one and several blocks
+def test_fast_path_at_block_boundaries_matches_checked_path_and_oracle(offset, shortest,
+                                                                         rescale):
+    from sandbox.quaternion_interpolation import _BLOCK
+    n = _BLOCK + offset
+    rng = np.random.default_rng(n + shortest)
+    q0, q1 = awkward_pairs(n, rng, shortest, rescale)
+    t = rng.uniform(-0.5, 1.5, n)  # outside [0, 1] the arc continues
+    whole = quat_slerp(q0, q1, t, shortest=shortest)
+    assert whole.shape == (n, 4)
+    np.testing.assert_allclose(whole, slerp_in_small_pieces(q0, q1, t, shortest),
+                               rtol=1e-12, atol=1e-12)
+    for i in [*range(10), 10, 15, 20, n // 2 - 1, n // 2, n - 1]:  # the slow oracle
+        a, b = q0[i] / np.linalg.norm(q0[i]), q1[i] / np.linalg.norm(q1[i])
+        if shortest and np.dot(a, b) < 0:
+            b = -b
+        want = a * (1 - t[i]) + b * t[i] if np.allclose(a, b) else oracle_slerp_4d(a, b, t[i])
+        np.testing.assert_allclose(whole[i], want, atol=1e-12)
+    half = t[20] * np.pi / 2  # -0.0 is not negative: q1 is kept as given, not flipped
+    np.testing.assert_allclose(whole[20], [np.cos(half), -np.sin(half), 0, 0], atol=1e-12)
+
+
+def test_fast_path_keeps_every_broadcast_shape():
+    from sandbox.quaternion_interpolation import _FEW
+    rng = np.random.default_rng(7)
+    many = random_quat(rng, 2 * _FEW)
+    grid = random_quat(rng, (20, 1)) * 3.0
+    cases = [
+        (many[0], many, 0.3),                                   # one q0 against many q1
+        (many, many[::-1], rng.uniform(0, 1, (3, 1, 1))[..., 0]),  # t adds a leading axis
+        (grid, random_quat(rng, (1, 30)), rng.uniform(0, 1, (20, 30))),
+        (many.reshape(2, _FEW, 4), many[0], rng.uniform(0, 1, _FEW)),
+        (many, random_quat(rng, (2 * _FEW, 2)).reshape(-1, 8)[:, 4:], 0.5),  # non-contiguous
+    ]
+    for q0, q1, t in cases:
+        want = slerp_in_small_pieces(q0, q1, t)
+        got = quat_slerp(q0, q1, t)
+        assert got.shape == want.shape
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+    assert quat_slerp(many[0], many[1], 0.5).shape == (4,)  # n = 1: the checked path

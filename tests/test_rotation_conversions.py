@@ -351,3 +351,29 @@ def test_matrix_from_quat_large_batch_matches_small_batches():
     Q[15_000, 1] = np.inf
     with pytest.raises(ValueError, match=r"`q`"):
         matrix_from_quat(Q)
+
+
+@pytest.mark.parametrize("offset", [0, -1, 1, 8195])  # around one and several blocks
+def test_matrix_from_quat_at_block_boundaries_matches_scipy(offset):
+    from sandbox.rotation_conversions import _BLOCK
+    n = _BLOCK + offset
+    rng = np.random.default_rng(n)
+    Q = random_quat(rng, n)
+    Q[n // 2:] *= rng.uniform(0.01, 100.0, (n - n // 2, 1))  # unit and non-unit blocks
+    got = matrix_from_quat(Q)
+    assert got.shape == (n, 3, 3)
+    np.testing.assert_allclose(got, Rotation.from_quat(to_scipy(Q)).as_matrix(), atol=TOL)
+
+
+def test_matrix_from_quat_keeps_batch_shapes_on_the_fast_path():
+    from sandbox.rotation_conversions import _FEW
+    rng = np.random.default_rng(44)
+    grid = random_quat(rng, (3, _FEW, 2)) * 2.0
+    got = matrix_from_quat(grid)
+    assert got.shape == (3, _FEW, 2, 3, 3)
+    want = Rotation.from_quat(to_scipy(grid.reshape(-1, 4))).as_matrix().reshape(got.shape)
+    np.testing.assert_allclose(got, want, atol=TOL)
+    strided = random_quat(rng, (2 * _FEW, 2)).reshape(-1, 8)[::2, 4:]  # non-contiguous
+    np.testing.assert_allclose(matrix_from_quat(strided),
+                               Rotation.from_quat(to_scipy(strided)).as_matrix(), atol=TOL)
+    assert matrix_from_quat(strided[0]).shape == (3, 3)  # n = 1: the checked path
