@@ -9,6 +9,11 @@ numpy copy of the state arrays a step must read and write (position and velocity
 into preallocated arrays): no step can be faster than moving that memory once. Both float64
 (the default) and float32 are timed. The naive baseline is a per-particle Python loop doing
 the same physics, timed on 2,000 particles and scaled linearly.
+
+The cloud starts 5 to 15 m up, so in the timed steps nobody reaches the ground and the
+collider only tests (the common case: a block with no particle below the plane skips the
+fix-up). A second case puts the cloud on the ground (centre at y = 1), so that a share of
+the particles bounce in every timed step, and reports the bounces per step.
 """
 
 from __future__ import annotations
@@ -29,8 +34,8 @@ from sandbox.particles import (  # noqa: E402
 DT = 1 / 60
 
 
-def make_system(n, dtype=np.float64):
-    cloud = SphereEmitter(center=(0.0, 10.0, 0.0), radius=5.0, spread=1.0, burst=n, speed=3.0,
+def make_system(n, dtype=np.float64, height=10.0):
+    cloud = SphereEmitter(center=(0.0, height, 0.0), radius=5.0, spread=1.0, burst=n, speed=3.0,
                           speed_sd=1.0, lifetime=1e6)
     forces = [Gravity(), Wind((4.0, 0.0, 0.0), box_min=(0, -100, -100), box_max=(100, 100, 100),
                               k=1.0), Drag(0.2)]
@@ -89,6 +94,14 @@ def main(argv=None):
         rows.append((f"{n:,}", times[np.float64] * 1e3, times[np.float32] * 1e3, floor * 1e3,
                      times[np.float64] / floor, t_loop * n * 1e3, t_loop * n / times[np.float64]))
 
+    contact = {}
+    if 1_000_000 in args.counts:
+        for dtype in (np.float64, np.float32):
+            ps = make_system(1_000_000, dtype, height=1.0)
+            before = ps.collisions
+            contact[dtype] = best_time(lambda: ps.step(DT), repeat=5)
+            bounces = (ps.collisions - before) / 5
+
     steady = fountain(0, capacity=20_000, rate=5000.0)
     for _ in range(200):
         steady.step(DT)
@@ -100,6 +113,10 @@ def main(argv=None):
                           "speed-up vs loop"], rows))
     print(f"\nfountain in steady state (capacity 20,000, {steady.n_alive:,} alive, about "
           f"{5000 * DT:.0f} births and deaths per step): {t_steady * 1e3:.2f} ms per step")
+    if contact:
+        print(f"\n10^6 live particles resting on the ground (about {bounces:,.0f} bounces per "
+              f"step): {contact[np.float64] * 1e3:.1f} ms (float64), "
+              f"{contact[np.float32] * 1e3:.1f} ms (float32) per step")
     if 1_000_000 in args.counts:
         k = args.counts.index(1_000_000)
         print(f"\ntarget: 10^6 live particles under 16 ms per step; got "

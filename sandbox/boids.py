@@ -488,7 +488,7 @@ def find_neighbours(
     fov = float(check_in_range("fov", fov, 0.0, 360.0))
     check_choice("method", method, ("kdtree", "brute"))
     if n > 1:
-        extent = np.maximum(np.ptp(p, axis=0), radius)
+        extent = np.maximum(p.max(axis=0) - p.min(axis=0), radius)
         expected = 0.5 * n * n * min(1.0, (4 / 3 * np.pi * radius**3) / float(np.prod(extent)))
         if expected > MAX_PAIRS:
             raise ValueError(
@@ -496,7 +496,10 @@ def find_neighbours(
                 f"about {expected:,.0f} neighbour pairs expected, above the limit "
                 f"{MAX_PAIRS:,} (lower the radius or raise sandbox.boids.MAX_PAIRS)")
     if method == "kdtree":
-        pairs = cKDTree(p).query_pairs(radius, output_type="ndarray")
+        # the sliding-midpoint tree without node compaction builds in about half the time
+        # of the default median tree and answers as fast (benchmarks/bench_boids.py)
+        pairs = cKDTree(p, balanced_tree=False, compact_nodes=False).query_pairs(
+            radius, output_type="ndarray")
         a, b = pairs[:, 0], pairs[:, 1]
     else:
         a, b = _brute_pairs(p, radius)
@@ -509,10 +512,11 @@ def find_neighbours(
         unit = _unit_rows(_points("v", v, n))
         at_rest = _norm(unit) < 0.5                                # no heading: sees all round
         limit = np.cos(np.radians(fov / 2)) * half_distance - 1e-12
-        a_sees_b = np.take(at_rest, a) | (
-            np.einsum("mi,mi->m", np.take(unit, a, axis=0), half) >= limit)
-        b_sees_a = np.take(at_rest, b) | (
-            -np.einsum("mi,mi->m", np.take(unit, b, axis=0), half) >= limit)
+        a_sees_b = np.einsum("mi,mi->m", np.take(unit, a, axis=0), half) >= limit
+        b_sees_a = -np.einsum("mi,mi->m", np.take(unit, b, axis=0), half) >= limit
+        if at_rest.any():
+            a_sees_b |= np.take(at_rest, a)
+            b_sees_a |= np.take(at_rest, b)
         i = np.concatenate([np.compress(a_sees_b, a), np.compress(b_sees_a, b)])
         j = np.concatenate([np.compress(a_sees_b, b), np.compress(b_sees_a, a)])
         offset = np.concatenate([np.compress(a_sees_b, half, axis=0),

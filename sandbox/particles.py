@@ -22,11 +22,19 @@ run (a renderer can keep a view of it).
 Motion: with the acceleration a at the start of a step, p += v dt + a dt²/2 and
 v += a dt, which is exact for a constant force (the ballistic parabola).
 
-Tunnelling: collisions are detected at the end of each step (discrete). A particle that
-moves further in one step than an object is thick, v dt > 2R for a sphere of radius R,
-can jump over it without any end position inside; :func:`tunnelling_demo` shows it, and
+Tunnelling: collisions are detected at the end of each step (discrete), and a particle
+found inside a sphere of radius R is pushed out to the nearest surface point. A particle
+aimed at the centre that moves more than R in one step can be found past the centre and
+is then pushed out of the far side; one that moves more than the diameter 2R can jump the
+ball with no end position inside. So the safe step is R / v, not 2R / v
+(:meth:`ParticleSystem.max_safe_dt`); :func:`tunnelling_demo` shows both, and
 ``SphereCollider(continuous=True)`` tests the whole segment of each step instead.
-A plane collider bounds a half-space, which cannot be jumped over.
+A plane collider bounds a half-space, which has no far side: no step tunnels through it.
+
+Speed: a step runs through the slots in cache-sized blocks (forces, motion and collisions
+on one block before the next), with every force written as a = a0 - K v so that gravity,
+drag and wind cost one fused update; empty blocks are skipped and a block with no
+particle behind a plane skips the collision fix-up.
 
 Conventions: y up, seconds, SI-like units (m, m/s); forces are given per unit mass
 (accelerations); angles in radians; colours RGB in [0, 1].
@@ -325,25 +333,147 @@ class BoxEmitter(Emitter):
 
 # --------------------------------------------------------------------------- forces
 
-class _Work:
-    """Scratch buffers of a system, shared by forces and colliders (allocated once).
+_BLOCK_BYTES = 1 << 17
+"""Bytes of one component row of the block a step processes at a time (16,384 float64
+slots): small enough that a block's rows and scratch stay in a core's cache, large enough
+that numpy's per-call cost is small beside the work."""
 
+
+class _Block:
+    """Scratch for one block of m <= n slots, allocated once per system.
+
+    A step assembles the acceleration of a block as a = a0 - K v, every force the sandbox
+    offers being of this form, so that one fused update moves the block whatever the mix
+    of gravity, drag and wind. Parts shared by the whole block (gravity, drag, a wind box
+    that covers the block) are numbers: ``const`` (3,) and ``k_const``; parts that vary are
+    kept as terms ``(x, s)`` meaning x * s with x an (m,) row and s a number, in
+    ``terms[c]`` and ``k_terms``, and are summed only when more than one meets. Rows a
+    force needs to keep come from ``row()``, a pool that grows once and is then reused.
     Component-major, like the system's storage: ``vec`` is (3, n), ``scalar`` and ``mask`` (n,).
     """
 
     def __init__(self, n: int, dtype: np.dtype) -> None:
+        self.n, self.dtype = n, dtype
+        self.a0 = np.zeros((3, n), dtype)
+        self.k = np.zeros(n, dtype)
+        self.c1 = np.zeros(n, dtype)
+        self.c2 = np.zeros(n, dtype)
+        self.tmp = np.zeros(n, dtype)
+        self.alive = np.zeros(n, dtype)
         self.vec = np.zeros((3, n), dtype)
         self.vec2 = np.zeros((3, n), dtype)
         self.scalar = np.zeros(n, dtype)
-        self.scalar2 = np.zeros(n, dtype)
         self.mask = np.zeros(n, bool)
         self.mask2 = np.zeros(n, bool)
+        self.prev: np.ndarray | None = None
+        self._pool: list[np.ndarray] = []
+        self.start(n)
+
+    def start(self, m: int) -> None:
+        """Begin a block of m slots with a = 0."""
+        self.m = m
+        self.const = [0.0, 0.0, 0.0]
+        self.k_const = 0.0
+        self.terms: list[list[tuple[np.ndarray, float]]] = [[], [], []]
+        self.k_terms: list[tuple[np.ndarray, float]] = []
+        self._used = 0
+
+    def row(self) -> np.ndarray:
+        """A free (m,) row of the pool for this block."""
+        if self._used == len(self._pool):
+            self._pool.append(np.zeros(self.n, self.dtype))
+        self._used += 1
+        return self._pool[self._used - 1][:self.m]
+
+    def add_const(self, a: np.ndarray) -> None:
+        """a0 += a for every slot, a shape (3,)."""
+        for c in range(3):
+            self.const[c] += float(a[c])
+
+    def add_row(self, c: int, x: np.ndarray, s: float | np.ndarray = 1.0) -> None:
+        """a0[c] += x * s slot by slot (x an (m,) row that stays valid for the block)."""
+        if isinstance(s, np.ndarray):
+            x, s = np.multiply(x, s, out=self.row()), 1.0
+        self.terms[c].append((x, float(s)))
+
+    def add_damping_row(self, x: np.ndarray, s: float) -> None:
+        """K += x * s slot by slot."""
+        self.k_terms.append((x, float(s)))
+
+    def _sum(self, terms: list, out: np.ndarray) -> np.ndarray:
+        x, s = terms[0]
+        np.multiply(x, s, out=out)
+        for x, s in terms[1:]:
+            out += np.multiply(x, s, out=self.tmp[:self.m])
+        return out
+
+    def acceleration(self, V: np.ndarray) -> np.ndarray:
+        """a0 - K v as a new (3, m) array (for plots and tests, not for stepping)."""
+        K = self.k_const + sum(x * s for x, s in self.k_terms)
+        A = -K * V
+        for c in range(3):
+            A[c] += self.const[c] + sum(x * s for x, s in self.terms[c])
+        return A
+
+
+def _integrate(P: np.ndarray, V: np.ndarray, blk: _Block, dt: float,
+               alive: np.ndarray | None) -> None:
+    """Move one block (3, m) with a = a0 - K v held at its start-of-step value.
+
+    p += v dt + a dt²/2 and v += a dt, regrouped as p += v (dt - K dt²/2) + a0 dt²/2 and
+    v = v (1 - K dt) + a0 dt, so that gravity, drag and wind together cost a few passes
+    per component. ``alive`` (m,) masks a0 in a block with dead slots (None: all alive);
+    dead slots have v = 0, so they stay where they died.
+    """
+    h = 0.5 * dt * dt
+    m = blk.m
+    tmp = blk.tmp[:m]
+    kc = blk.k_const
+    c1: float | np.ndarray = 1.0 - kc * dt
+    c2: float | np.ndarray = dt - kc * h
+    if blk.k_terms:                        # c1 = 1 - K dt, c2 = dt - K dt²/2 slot by slot
+        x, s = blk.k_terms[0] if len(blk.k_terms) == 1 else (blk._sum(blk.k_terms, blk.k[:m]),
+                                                            1.0)
+        c1 = np.multiply(x, -s * dt, out=blk.c1[:m])
+        c1 += 1.0 - kc * dt
+        c2 = np.multiply(x, -s * h, out=blk.c2[:m])
+        c2 += dt - kc * h
+    alive_f = None
+    if alive is not None and (any(blk.terms) or any(blk.const)):
+        alive_f = blk.alive[:m]
+        np.copyto(alive_f, alive)
+    for c in range(3):
+        terms, const = blk.terms[c], blk.const[c]
+        if len(terms) > 1 or (terms and const) or (alive_f is not None and (terms or const)):
+            a0 = blk._sum(terms, blk.a0[c, :m]) if terms else blk.a0[c, :m]
+            if not terms:
+                a0.fill(const)
+            elif const:
+                a0 += const
+            if alive_f is not None:
+                a0 *= alive_f
+            terms, const = [(a0, 1.0)], 0.0
+        Pc, Vc = P[c], V[c]
+        Pc += np.multiply(Vc, c2, out=tmp)
+        if terms:
+            x, s = terms[0]
+            Pc += np.multiply(x, s * h, out=tmp)
+        elif const:
+            Pc += const * h
+        if not isinstance(c1, float) or c1 != 1.0:
+            Vc *= c1
+        if terms:
+            Vc += np.multiply(x, s * dt, out=tmp)
+        elif const:
+            Vc += const * dt
 
 
 class _Force:
-    """Base of the forces: ``acceleration(p, v)`` for plots and tests, ``_add`` for stepping.
+    """Base of the forces: ``acceleration(p, v)`` for plots and tests, ``_accumulate`` for
+    stepping.
 
-    ``_add(P, V, A, work)`` adds into A; P, V, A are component-major (3, n) arrays.
+    ``_accumulate(P, blk)`` adds the force's part of a = a0 - K v for the block of
+    component-major positions P (3, m) into ``blk`` (a :class:`_Block`).
     """
 
     def acceleration(self, p: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
@@ -352,12 +482,11 @@ class _Force:
         v = as_finite_array("v", v, ndim=2, last_axis=3)
         if v.shape != p.shape:
             raise ValueError(f"`v` must have the shape of `p` {p.shape}; got {v.shape}")
-        A = np.zeros((3, p.shape[0]))
-        self._add(np.ascontiguousarray(p.T), np.ascontiguousarray(v.T), A,
-                  _Work(p.shape[0], A.dtype))
-        return A.T.copy()
+        blk = _Block(p.shape[0], np.dtype(float))
+        self._accumulate(np.ascontiguousarray(p.T), blk)
+        return blk.acceleration(v.T).T.copy()
 
-    def _add(self, P: np.ndarray, V: np.ndarray, A: np.ndarray, work: _Work) -> None:
+    def _accumulate(self, P: np.ndarray, blk: _Block) -> None:
         raise NotImplementedError
 
 
@@ -370,10 +499,8 @@ class Gravity(_Force):
     def __post_init__(self) -> None:
         object.__setattr__(self, "g", _vec3("g", self.g))
 
-    def _add(self, P, V, A, work):
-        for c in range(3):
-            if self.g[c]:
-                A[c] += self.g[c]
+    def _accumulate(self, P, blk):
+        blk.add_const(self.g)
 
 
 @dataclass(frozen=True, eq=False)
@@ -385,9 +512,8 @@ class Drag(_Force):
     def __post_init__(self) -> None:
         object.__setattr__(self, "k", check_positive("k", self.k, strict=False))
 
-    def _add(self, P, V, A, work):
-        np.multiply(V, self.k, out=work.vec)
-        A -= work.vec
+    def _accumulate(self, P, blk):
+        blk.k_const += self.k
 
 
 @dataclass(frozen=True, eq=False)
@@ -420,25 +546,49 @@ class Wind(_Force):
         p = np.asarray(p, dtype=float)
         return np.all((p >= self.box_min) & (p <= self.box_max), axis=1)
 
-    def _inside(self, P, work) -> np.ndarray:
-        """The box test on rows of P, only for finite bounds, into work.mask."""
-        inside = work.mask
-        inside.fill(True)
-        for c in range(3):
-            for bound, test in ((self.box_min[c], np.greater_equal),
-                                (self.box_max[c], np.less_equal)):
-                if np.isfinite(bound):
-                    test(P[c], bound, out=work.mask2)
-                    inside &= work.mask2
-        return inside
+    def _tests(self, P) -> list | None:
+        """The bound tests a block still needs: [] if it lies inside, None if outside.
 
-    def _add(self, P, V, A, work):
-        inside = self._inside(P, work)
+        A block's extent along an axis (one min and one max) settles most bounds at once.
+        """
+        tests = []
         for c in range(3):
-            np.subtract(self.velocity[c], V[c], out=work.vec[c])
-        np.multiply(inside, self.k, out=work.scalar)       # k inside the box, 0 outside
-        np.multiply(work.vec, work.scalar, out=work.vec)
-        A += work.vec
+            lo, hi = float(self.box_min[c]), float(self.box_max[c])   # weak scalars: no upcast
+            if lo == -math.inf and hi == math.inf:
+                continue
+            row = P[c]
+            low, high = row.min(), row.max()
+            if high < lo or low > hi:
+                return None
+            if low < lo:
+                tests.append((np.greater_equal, row, lo))
+            if high > hi:
+                tests.append((np.less_equal, row, hi))
+        return tests
+
+    def _accumulate(self, P, blk):
+        if self.k == 0:
+            return
+        tests = self._tests(P)
+        if tests is None:
+            return
+        if not tests:
+            blk.add_const(self.k * self.velocity)
+            blk.k_const += self.k
+            return
+        m = blk.m
+        inside = blk.mask[:m]
+        for j, (test, row, bound) in enumerate(tests):
+            if j == 0:
+                test(row, bound, out=inside)
+            else:
+                inside &= test(row, bound, out=blk.mask2[:m])
+        share = blk.row()                                 # 1.0 inside, 0.0 outside
+        np.copyto(share, inside)
+        for c in range(3):
+            if self.velocity[c]:
+                blk.add_row(c, share, self.k * float(self.velocity[c]))
+        blk.add_damping_row(share, self.k)
 
 
 @dataclass(frozen=True, eq=False)
@@ -458,15 +608,17 @@ class Attractor(_Force):
                                                                    ndim=0)))
         object.__setattr__(self, "softening", check_positive("softening", self.softening))
 
-    def _add(self, P, V, A, work):
+    def _accumulate(self, P, blk):
+        m = blk.m
+        d, s = blk.vec[:, :m], blk.scalar[:m]
         for c in range(3):
-            np.subtract(self.position[c], P[c], out=work.vec[c])
-        np.einsum("cn,cn->n", work.vec, work.vec, out=work.scalar)
-        work.scalar += self.softening**2
-        np.power(work.scalar, -1.5, out=work.scalar)
-        work.scalar *= self.strength
-        np.multiply(work.vec, work.scalar, out=work.vec)
-        A += work.vec
+            np.subtract(float(self.position[c]), P[c], out=d[c])
+        np.einsum("cn,cn->n", d, d, out=s)
+        s += self.softening**2
+        np.power(s, -1.5, out=s)
+        s *= self.strength
+        for c in range(3):
+            blk.add_row(c, d[c], s)
 
 
 # --------------------------------------------------------------------------- colliders
@@ -489,7 +641,8 @@ class PlaneCollider:
 
     A particle found at signed distance d < 0 is mirrored to -e d and its normal velocity
     v_n < 0 becomes -e v_n; the tangential velocity of a bouncing particle is scaled by
-    (1 - friction).
+    (1 - friction). A half-space has no far side to come out of, so no step is too long
+    for it: ``thickness`` and ``max_step`` are infinite.
     """
 
     point: npt.ArrayLike = (0.0, 0.0, 0.0)
@@ -498,6 +651,7 @@ class PlaneCollider:
     friction: float = 0.0
 
     thickness = math.inf  # a half-space cannot be tunnelled through
+    max_step = math.inf
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "point", _vec3("point", self.point))
@@ -511,19 +665,30 @@ class PlaneCollider:
         """Distance of points p (n, 3) from the plane, negative behind it; shape (n,)."""
         return (np.asarray(p, dtype=float) - self.point) @ self.normal
 
-    def _collide(self, P, V, prev, alive, work) -> int:
+    def _collide(self, P, V, prev, alive, blk) -> int:
         n, e = self.normal, self.restitution
         offset = float(self.point @ n)
-        d = work.scalar
+        m = blk.m
         axis = np.flatnonzero(n)
-        if axis.size == 1:                                 # axis-aligned: read one row
-            np.multiply(P[axis[0]], n[axis[0]], out=d)
-        else:
-            np.dot(n.astype(P.dtype), P, out=d)
+        if axis.size == 1 and abs(n[axis[0]]) == 1.0:      # axis-aligned: read one row
+            a, s = int(axis[0]), float(n[axis[0]])
+            row, bound = P[a], P.dtype.type(s * offset)
+            # d = s row - offset < 0, in the storage precision; most blocks have no hit
+            if (row.min() >= bound) if s > 0 else (row.max() <= bound):
+                return 0
+            hit_mask = (np.less if s > 0 else np.greater)(row, bound, out=blk.mask[:m])
+            if alive is not None:
+                hit_mask &= alive
+            hit = np.flatnonzero(hit_mask)
+            if hit.size:
+                self._bounce_axis(P, V, hit, a, s, offset)
+            return hit.size
+        d = np.dot(n.astype(P.dtype), P, out=blk.scalar[:m])
         d -= offset
-        np.less(d, 0.0, out=work.mask)
-        work.mask &= alive
-        hit = np.flatnonzero(work.mask)
+        hit_mask = np.less(d, 0.0, out=blk.mask[:m])
+        if alive is not None:
+            hit_mask &= alive
+        hit = np.flatnonzero(hit_mask)
         if hit.size:
             normal = n[:, None]
             dh = d[hit]
@@ -533,6 +698,23 @@ class PlaneCollider:
             _bounce(V, hit, np.broadcast_to(normal, (3, hit.size)), e, self.friction)
         return hit.size
 
+    def _bounce_axis(self, P, V, hit, a, s, offset) -> None:
+        """The general fix-up for a normal s e_a (s = ±1), on the rows it changes only."""
+        e = self.restitution
+        y = P[a, hit]
+        y -= (1.0 + e) * (y * s - P.dtype.type(offset)) * s   # mirror to -e d
+        y -= np.minimum(y * s - offset, 0.0) * s              # rounding can leave -1e-16
+        P[a, hit] = y
+        vy = V[a, hit]
+        vn = vy * s
+        V[a, hit] = vy - (1.0 + e) * np.minimum(vn, 0.0) * s
+        if self.friction:                                     # damp the tangential rows
+            inward = vn < 0
+            for b in range(3):
+                if b != a:
+                    vb = V[b, hit]
+                    V[b, hit] = vb - self.friction * vb * inward
+
 
 @dataclass(frozen=True, eq=False)
 class SphereCollider:
@@ -540,6 +722,10 @@ class SphereCollider:
 
     Discrete (default): a particle found inside at depth δ = R - |p - c| is put back at
     R + e δ along its radius and its inward normal velocity reflected with restitution e.
+    The push goes to the *nearest* surface point, so a particle that went past the centre
+    in one step comes out of the far side: a step longer than the radius R (``max_step``)
+    can already let a particle fired at the centre through, and one longer than the
+    diameter 2R (``thickness``) can jump the ball with no end point inside.
     ``continuous=True`` tests the straight path of each step instead, so a particle that
     crossed the ball between two steps still bounces where it first touched (no
     tunnelling; it costs a few more array passes).
@@ -561,25 +747,40 @@ class SphereCollider:
 
     @property
     def thickness(self) -> float:
-        """How far a particle may move in one step without risk of jumping the ball."""
-        return math.inf if self.continuous else 2 * self.radius
+        """The ball's diameter 2R: a longer step can jump it without ending inside."""
+        return 2 * self.radius
+
+    @property
+    def max_step(self) -> float:
+        """Longest move per step that a particle aimed at the centre survives: R (infinite
+        for a continuous collider).
+
+        A particle caught inside is pushed to the nearest surface point, which is on the
+        side it came from only while it has not passed the centre. A particle entering at
+        an angle θ from the inward normal passes the midpoint of its chord after R cos θ,
+        so a grazing one can slip out of the far side at any step size, but only sideways.
+        """
+        return math.inf if self.continuous else self.radius
 
     def signed_distance(self, p: npt.ArrayLike) -> np.ndarray:
         """Distance of points p (n, 3) from the surface, negative inside; shape (n,)."""
         return np.linalg.norm(np.asarray(p, dtype=float) - self.center, axis=-1) - self.radius
 
-    def _collide(self, P, V, prev, alive, work) -> int:
+    def _collide(self, P, V, prev, alive, blk) -> int:
         c, R, e = self.center, self.radius, self.restitution
+        m = blk.m
+        rel, r2 = blk.vec[:, :m], blk.scalar[:m]
         for k in range(3):
-            np.subtract(P[k], c[k], out=work.vec[k])
-        np.einsum("cn,cn->n", work.vec, work.vec, out=work.scalar)
-        np.less(work.scalar, R * R, out=work.mask)
-        work.mask &= alive
+            np.subtract(P[k], float(c[k]), out=rel[k])
+        np.einsum("cn,cn->n", rel, rel, out=r2)
+        mask = np.less(r2, R * R, out=blk.mask[:m])
+        if alive is not None:
+            mask &= alive
         crossed = np.empty(0, np.intp)
         if self.continuous:                       # segments that entered from outside
-            crossed = self._crossed(P, V, prev, alive, work)
-            work.mask[crossed] = False
-        inside = np.flatnonzero(work.mask)
+            crossed = self._crossed(P, V, prev, alive, blk)
+            mask[crossed] = False
+        inside = np.flatnonzero(mask)
         if inside.size:
             rel = P[:, inside] - c[:, None]
             r = np.sqrt(np.einsum("ck,ck->k", rel, rel))
@@ -589,28 +790,33 @@ class SphereCollider:
             _bounce(V, inside, normal, e, self.friction)
         return inside.size + crossed.size
 
-    def _crossed(self, P, V, prev, alive, work) -> np.ndarray:
+    def _crossed(self, P, V, prev, alive, blk) -> np.ndarray:
         """Bounce the particles whose segment prev -> P entered the ball from outside."""
         c, R, e = self.center, self.radius, self.restitution
-        np.subtract(P, prev, out=work.vec2)                       # d = p - prev
+        m = blk.m
+        step, start = blk.vec2[:, :m], blk.vec[:, :m]
+        np.subtract(P, prev, out=step)                            # d = p - prev
         for k in range(3):
-            np.subtract(prev[k], c[k], out=work.vec[k])           # s = prev - c
-        a = np.einsum("cn,cn->n", work.vec2, work.vec2)
-        b = np.einsum("cn,cn->n", work.vec, work.vec2)            # half of the usual b
-        cc = np.einsum("cn,cn->n", work.vec, work.vec) - R * R
+            np.subtract(prev[k], float(c[k]), out=start[k])       # s = prev - c
+        a = np.einsum("cn,cn->n", step, step)
+        b = np.einsum("cn,cn->n", start, step)                    # half of the usual b
+        cc = np.einsum("cn,cn->n", start, start) - R * R
         disc = b * b - a * cc
-        idx = np.flatnonzero(alive & (cc > 0) & (disc >= 0) & (b < 0) & (a > 0))
+        candidates = (cc > 0) & (disc >= 0) & (b < 0) & (a > 0)
+        if alive is not None:
+            candidates &= alive
+        idx = np.flatnonzero(candidates)
         if idx.size == 0:
             return idx
         tau = (-b[idx] - np.sqrt(disc[idx])) / a[idx]
         hit = tau <= 1.0
         idx, tau = idx[hit], tau[hit]
         if idx.size:
-            step = work.vec2[:, idx]
-            q = prev[:, idx] + tau * step                         # first contact
+            seg = step[:, idx]
+            q = prev[:, idx] + tau * seg                          # first contact
             normal = (q - c[:, None]) / R
             _bounce(V, idx, normal, e, self.friction)
-            rest = (1.0 - tau) * step                             # remaining travel, reflected
+            rest = (1.0 - tau) * seg                              # remaining travel, reflected
             rn = np.einsum("ck,ck->k", rest, normal)
             P[:, idx] = q + rest - (1.0 + e) * np.minimum(rn, 0.0) * normal
         return idx
@@ -717,10 +923,17 @@ class ParticleSystem:
         self.lifetime = np.ones(capacity, self.dtype)
         self.alive = np.zeros(capacity, bool)
         self.source = np.zeros(capacity, np.int16 if len(self.all_emitters) < 2**15 else np.int64)
-        self._A = np.zeros((3, capacity), self.dtype)
-        self._prev = np.zeros((3, capacity), self.dtype) if any(
-            getattr(c, "continuous", False) for c in self.colliders) else None
-        self._work = _Work(capacity, self.dtype)
+        # a step works through the slots in blocks of _BLOCK_BYTES per row (each block's rows stay in
+        # cache while forces, motion and collisions run on them); it skips empty blocks and
+        # masks only blocks with dead slots, so it keeps a count of live slots per block
+        self._rows = _BLOCK_BYTES // self.dtype.itemsize
+        self._block = _Block(min(self._rows, capacity), self.dtype)
+        if any(getattr(c, "continuous", False) for c in self.colliders):
+            self._block.prev = np.zeros((3, self._block.a0.shape[1]), self.dtype)
+        self._block_live = np.zeros(-(-capacity // self._rows), np.int64)
+        self._custom = [f for f in self.forces if not isinstance(f, _Force)]
+        self._A = np.zeros((3, capacity), self.dtype) if self._custom else None
+        self._dead = np.zeros(min(self._rows, capacity), bool)
         self._free = np.arange(capacity - 1, -1, -1, dtype=np.intp)  # a stack of free slots
         self._n_free = capacity
         self._color = np.zeros((capacity, 3), np.float32)
@@ -764,6 +977,7 @@ class ParticleSystem:
         self.lifetime[slots] = life
         self.age[slots] = 0.0
         self.alive[slots] = True
+        self._block_live += np.bincount(slots // self._rows, minlength=self._block_live.size)
         self.source[slots] = self._index[id(em)]
         self.born += k
 
@@ -775,19 +989,34 @@ class ParticleSystem:
                 k += em.burst
             self._spawn(em, k)
 
+    def _blocks(self):
+        """(lo, hi, alive or None) of the blocks holding live slots; None when all are alive."""
+        out = []
+        for b, live in enumerate(self._block_live.tolist()):
+            if live:
+                lo = b * self._rows
+                hi = min(lo + self._rows, self.capacity)
+                out.append((lo, hi, None if live == hi - lo else self.alive[lo:hi]))
+        return out
+
     def _deaths(self) -> None:
-        work = self._work
-        np.greater_equal(self.age, self.lifetime, out=work.mask)
-        work.mask &= self.alive
-        dead = np.flatnonzero(work.mask)
-        if dead.size == 0:
+        found = []
+        for lo, hi, alive in self._blocks():
+            due = np.greater_equal(self.age[lo:hi], self.lifetime[lo:hi], out=self._dead[:hi - lo])
+            if alive is not None:
+                due &= alive
+            if due.any():
+                found.append(np.flatnonzero(due) + lo)
+        if not found:
             return
+        dead = np.concatenate(found)
         spawning = [(k, em.on_death) for k, em in enumerate(self.all_emitters)
                     if em.on_death is not None and em.on_death.burst > 0]
         parents = [(dead[self.source[dead] == k], child) for k, child in spawning]
         bursts = [(child, self.position[mine].astype(float), child.inherit
                    * self.velocity[mine].astype(float)) for mine, child in parents if mine.size]
         self.alive[dead] = False
+        self._block_live -= np.bincount(dead // self._rows, minlength=self._block_live.size)
         self.velocity[dead] = 0.0
         self._free[self._n_free:self._n_free + dead.size] = dead
         self._n_free += dead.size
@@ -802,40 +1031,47 @@ class ParticleSystem:
         dt = check_positive("dt", dt)
         self._births(dt)
         self._deaths()
-        A, work = self._A, self._work
-        A.fill(0.0)
-        for f in self.forces:
-            if isinstance(f, _Force):
-                f._add(self._P, self._V, A, work)
-            else:
+        A = self._A
+        if A is not None:                                 # your own forces see every slot
+            A.fill(0.0)
+            for f in self._custom:
                 A += np.asarray(f(self.position, self.velocity), dtype=self.dtype).T
-        A *= self.alive                                   # dead slots stay where they died
-        if self._prev is not None:
-            np.copyto(self._prev, self._P)
-        np.multiply(self._V, dt, out=work.vec)            # p += v dt + a dt^2 / 2
-        self._P += work.vec
-        np.multiply(A, 0.5 * dt * dt, out=work.vec)
-        self._P += work.vec
-        np.multiply(A, dt, out=work.vec)                  # v += a dt
-        self._V += work.vec
-        for c in self.colliders:
-            self.collisions += c._collide(self._P, self._V, self._prev, self.alive, work)
-        self.age += dt
+        blk, forces = self._block, [f for f in self.forces if isinstance(f, _Force)]
+        for lo, hi, alive in self._blocks():
+            P, V = self._P[:, lo:hi], self._V[:, lo:hi]
+            blk.start(hi - lo)
+            for f in forces:
+                f._accumulate(P, blk)
+            if A is not None:
+                for c in range(3):
+                    blk.add_row(c, A[c, lo:hi])
+            prev = None
+            if blk.prev is not None:
+                prev = blk.prev[:, :hi - lo]
+                np.copyto(prev, P)
+            _integrate(P, V, blk, dt, alive)
+            for c in self.colliders:
+                self.collisions += c._collide(P, V, prev, alive, blk)
+            self.age[lo:hi] += dt                         # a dead slot's age means nothing
         self.t += dt
         return self
 
     def max_safe_dt(self) -> float:
-        """Largest dt that cannot tunnel through a discrete sphere collider at current speeds.
+        """Largest dt with which no particle fired at a discrete collider's centre gets through.
 
-        The thinnest collider's thickness (2R) over the fastest live particle's speed;
-        infinity when nothing can be tunnelled through or nothing moves.
+        A discrete sphere collider pushes a particle it finds inside to the nearest surface
+        point, so a particle must not pass the centre in one step: the step bound is the
+        radius R (``max_step``), not the diameter 2R. Returns the smallest R over the
+        fastest live particle's speed; infinity when no collider can be tunnelled through
+        (planes, continuous spheres) or nothing moves. Particles that enter at a grazing
+        angle θ can still slip out sideways once a step exceeds R cos θ.
         """
-        thin = min((c.thickness for c in self.colliders), default=math.inf)
-        if not np.isfinite(thin) or self.n_alive == 0:
+        reach = min((c.max_step for c in self.colliders), default=math.inf)
+        if not np.isfinite(reach) or self.n_alive == 0:
             return math.inf
         v = self.velocity[self.alive]
         top = float(np.sqrt(np.max(np.einsum("ni,ni->n", v, v))))
-        return math.inf if top == 0 else thin / top
+        return math.inf if top == 0 else reach / top
 
     # ------------------------------------------------------------------ attributes over life
     def colors(self) -> np.ndarray:
@@ -1010,8 +1246,9 @@ def tunnelling_demo(dt: float, continuous: bool = False, speed: float = 40.0,
 
     n particles leave (-3, 0, 0) along +x at ``speed`` ± 15 % (sd; no gravity) towards a ball
     of ``radius`` at the origin with restitution 0.5, and fly for 0.3 s in steps of dt.
-    Every one should bounce back; with discrete collisions and ``speed * dt`` above the
-    ball's diameter 2R, many jump over it ("tunnelling"). ``continuous=True`` catches them.
+    Every one should bounce back. With discrete collisions, once ``speed * dt`` exceeds the
+    radius R some are caught past the centre and pushed out of the far side, and above the
+    diameter 2R some jump the ball outright ("tunnelling"). ``continuous=True`` catches them.
 
     Examples
     --------

@@ -54,7 +54,9 @@ def slow_step(p, v, dt, forces_fn, plane_e):
     return np.array(out_p), np.array(out_v)
 
 
-def test_vectorised_step_matches_a_per_particle_loop():
+@pytest.mark.parametrize("block_bytes", [P._BLOCK_BYTES, 8 * 37])
+def test_vectorised_step_matches_a_per_particle_loop(block_bytes, monkeypatch):
+    # 37-slot blocks: most blocks straddle the wind box, some lie wholly in or out of it
     wind = Wind((3.0, 0.0, -1.0), box_min=(-1, -10, -10), box_max=(1, 10, 10), k=2.0)
     pull = Attractor((0.5, 2.0, 0.0), strength=4.0, softening=0.3)
     forces = [Gravity(), Drag(0.4), wind, pull]
@@ -68,6 +70,7 @@ def test_vectorised_step_matches_a_per_particle_loop():
         s = 4.0 / (sum(x * x for x in d) + 0.09) ** 1.5
         return [a[c] + s * d[c] for c in range(3)]
 
+    monkeypatch.setattr(P, "_BLOCK_BYTES", block_bytes)
     ps = burst_system(300, forces, [PlaneCollider(restitution=0.4)], speed=6.0,
                       position=(0.0, 1.0, 0.0))
     ps.step(0.02)
@@ -76,6 +79,29 @@ def test_vectorised_step_matches_a_per_particle_loop():
         ps.step(0.02)
         np.testing.assert_allclose(ps.position, expect_p, atol=1e-12)
         np.testing.assert_allclose(ps.velocity, expect_v, atol=1e-12)
+
+
+def test_blocks_with_dead_and_live_slots_give_the_same_run(monkeypatch):
+    # a fountain's free list mixes dead and live slots in every block; small blocks (some
+    # empty, some full, most mixed) must give the run of one block, to rounding
+    runs = []
+    for block_bytes in (P._BLOCK_BYTES, 8 * 64):
+        monkeypatch.setattr(P, "_BLOCK_BYTES", block_bytes)
+        ps = P.fountain(5, capacity=3000, rate=1000.0)
+        ps.forces = ps.forces + (Wind((2.0, 0.0, 0.0), box_min=(0.0, 1.0, -9.0), k=1.5),)
+        ps = ParticleSystem(ps.emitters, ps.forces, ps.colliders, 3000, 5)
+        for _ in range(150):
+            ps.step(1 / 60)
+        runs.append(ps)
+    one, small = runs
+    assert one.died > 0 and small._block_live.size > 40
+    np.testing.assert_array_equal(one.alive, small.alive)
+    assert one.collisions == small.collisions
+    np.testing.assert_allclose(small.position[small.alive], one.position[one.alive], atol=1e-12)
+    np.testing.assert_allclose(small.velocity[small.alive], one.velocity[one.alive], atol=1e-12)
+    assert np.all(small.velocity[~small.alive] == 0)
+    np.testing.assert_array_equal(small._block_live,
+                                  np.add.reduceat(small.alive, np.arange(0, 3000, 64)))
 
 
 def test_attractor_is_minus_the_gradient_of_its_potential():
@@ -151,6 +177,22 @@ def test_no_live_particle_is_below_the_ground_after_a_step():
             assert ps.born > 0
 
 
+def test_axis_aligned_and_general_planes_bounce_alike():
+    # (0, 1, 1e-9) takes the general path (a dot product per slot), (0, 1, 0) the one-row
+    # path; the two grounds differ by 1e-9 rad, so the runs agree to about 1e-8
+    runs = []
+    for normal in ((0.0, 1.0, 0.0), (0.0, 1.0, 1e-9)):
+        ground = PlaneCollider((0, 0, 0), normal, restitution=0.6, friction=0.3)
+        ps = ParticleSystem(P.fountain(2, rate=1500.0).emitters, [Gravity(), Drag(0.1)],
+                            [ground], 4000, 2)
+        for _ in range(120):
+            ps.step(1 / 60)
+        runs.append(ps)
+    assert runs[0].collisions == runs[1].collisions > 300
+    np.testing.assert_allclose(runs[0].position, runs[1].position, atol=1e-7)
+    np.testing.assert_allclose(runs[0].velocity, runs[1].velocity, atol=1e-7)
+
+
 def test_sphere_collider_pushes_out_and_reflects():
     ball = SphereCollider((0, 0, 0), 1.0, restitution=0.5)
     ps = ParticleSystem([PointEmitter(position=(-2, 0, 0), burst=1, speed=0.0,
@@ -161,7 +203,8 @@ def test_sphere_collider_pushes_out_and_reflects():
 
 
 def test_tunnelling_is_demonstrated_and_continuous_collision_prevents_it():
-    assert P.tunnelling_demo(1 / 480) == 0.0          # speed * dt = 0.08 < 2R = 0.5
+    assert P.tunnelling_demo(1 / 480) == 0.0          # speed * dt = 0.08 < R = 0.25
+    assert P.tunnelling_demo(1 / 120) > 0.1           # 0.33: under 2R = 0.5 but over R
     assert P.tunnelling_demo(1 / 30) > 0.3            # speed * dt = 1.33 > 2R: jumps over
     assert P.tunnelling_demo(1 / 30, continuous=True) == 0.0
     assert P.tunnelling_demo(1 / 5, continuous=True) == 0.0
@@ -175,6 +218,49 @@ def test_continuous_collision_bounces_at_the_surface():
     np.testing.assert_allclose(ps.position[0], [-0.5 - 1.5, 0, 0], atol=1e-12)
     np.testing.assert_allclose(ps.velocity[0], [-10.0, 0, 0], atol=1e-12)
     assert ps.max_safe_dt() == math.inf
+
+
+def head_on_beam(step_over_radius, radius=0.5, speed=10.0, n=41, e=0.5):
+    """n particles on the x axis flying at a ball's centre; their starting offsets cover one
+    whole step, so some step ends at every depth. Returns the system after 1.5 s."""
+    dt = step_over_radius * radius / speed
+    starts = -3.0 - np.linspace(0.0, 1.0, n, endpoint=False) * speed * dt
+    beam = [PointEmitter(position=(x, 0.0, 0.0), burst=1, speed=0.0, velocity=(speed, 0, 0),
+                         lifetime=100.0) for x in starts]
+    ps = ParticleSystem(beam, [], [SphereCollider((0, 0, 0), radius, restitution=e)], n, 0)
+    ps.step(dt)
+    assert ps.max_safe_dt() == pytest.approx(radius / speed, rel=1e-12)  # R / v, not 2R / v
+    for _ in range(int(1.5 / dt)):
+        ps.step(dt)
+    return ps
+
+
+def test_a_step_longer_than_the_radius_lets_a_particle_through_the_centre():
+    # under R per step, every particle is caught on the near half and bounces back
+    ps = head_on_beam(0.95)
+    assert np.all(ps.position[:, 0] < -0.5) and np.all(ps.velocity[:, 0] == -5.0)
+    # just over R, the ones caught past the centre are pushed out of the far side and fly on,
+    # although 1.05 R is far below the ball's diameter 2R
+    ps = head_on_beam(1.05)
+    behind = ps.position[:, 0] > 0.5
+    assert 0 < behind.sum() < ps.capacity
+    assert np.all(ps.velocity[behind, 0] == 10.0)         # not slowed: never reflected
+    np.testing.assert_array_equal(ps.velocity[~behind, 0], -5.0)
+
+
+def test_max_safe_dt_follows_the_radius_and_planes_never_tunnel():
+    fast = PointEmitter(position=(0, 1, 0), burst=3, speed=0.0, velocity=(0, -100.0, 0),
+                        lifetime=9)
+    balls = [SphereCollider((5, 0, 0), 0.5), SphereCollider((9, 0, 0), 0.2)]
+    ps = ParticleSystem([fast], [], [PlaneCollider(restitution=0.5), *balls], 3, 0)
+    ps.step(1e-3)
+    assert ps.max_safe_dt() == pytest.approx(0.2 / 100.0)     # the smaller ball's radius
+    assert balls[0].thickness == 1.0 and balls[0].max_step == 0.5
+    # a half-space has no far side: a step of 10 units still bounces off the ground
+    ps = ParticleSystem([fast], [], [PlaneCollider(restitution=0.5)], 3, 0)
+    assert ps.max_safe_dt() == math.inf
+    ps.step(0.1)
+    assert np.all(ps.position[:, 1] >= 0) and np.all(ps.velocity[:, 1] == 50.0)
 
 
 # --------------------------------------------------------------------------- births and deaths
