@@ -1,74 +1,59 @@
-"""Flock views headless: cone vertices against an oracle, the shipped buffers against the
-core's clip, the frame player's stepping, and extreme sliders as messages."""
+"""Flock views headless: the skinned cones (geometry, skin weights, bone tracks) against the
+core's clip and a per-boid rotation oracle, the turn-back scene, and extreme sliders as
+messages."""
 
 import numpy as np
 import pytest
 
 from sandbox.boids import obstacle_course, turnback_scene
-from sandbox.quaternion import quat_from_axis_angle
+from sandbox.quaternion import quat_rotate
+from widgets.convert import threejs_quat_from_quat
 from widgets.flock_views import (
-    BODY_UP, FORWARD, FlockLab, FramePlayer, TurnbackComparison, cone_geometry, cone_vertices,
-    flock_metrics_figure, urges_figure,
+    BODY_UP, FORWARD, FlockLab, TurnbackComparison, cone_geometry, flock_metrics_figure,
+    flock_tracks, skinned_flock, urges_figure,
 )
 
 
-def test_cone_vertices_match_a_per_boid_rotation_oracle():
-    rng = np.random.default_rng(3)
-    p = rng.normal(size=(7, 3))
-    axes = rng.normal(size=(7, 3))
-    Q = quat_from_axis_angle(axes / np.linalg.norm(axes, axis=1, keepdims=True),
-                             rng.uniform(-3, 3, 7))
-    got = cone_vertices(p, Q, 0.5, 0.15)
-    assert got.shape == (35, 3) and got.dtype == np.float32
-    for i in range(7):  # slow oracle: rotate each local vertex with the quaternion product
-        s, v = Q[i, 0], Q[i, 1:]
-        for k, c in enumerate([[0.3, 0, 0], [-0.2, 0.0525, 0], [-0.2, 0, 0.15],
-                               [-0.2, -0.0525, 0], [-0.2, 0, -0.15]]):
-            c = np.array(c)
-            rotated = c + 2 * s * np.cross(v, c) + 2 * np.cross(v, np.cross(v, c))
-            np.testing.assert_allclose(got[5 * i + k], p[i] + rotated, atol=1e-5)
-    with pytest.raises(ValueError, match="same boids"):
-        cone_vertices(p, Q[:3])
+def _posed_vertices(geometry, position, quaternion):
+    """Slow oracle of rigid skinning: vertex j of boid i = p_i + q_i c_j q_i^-1."""
+    local = geometry.attributes["position"].array
+    bone = geometry.attributes["skinIndex"].array[:, 0].astype(int)
+    return np.array([position[b] + quat_rotate(quaternion[b], c) for c, b in zip(local, bone)])
 
 
-def test_cones_point_along_the_velocity_of_the_clip():
-    clip = obstacle_course(20, 1).run(6, 1 / 30, forward=FORWARD, body_up=BODY_UP)
-    verts = cone_vertices(clip.position[-1], clip.quaternion[-1]).reshape(20, 5, 3)
-    axis = verts[:, 0] - verts[:, 1:].mean(axis=1)
-    v = clip.velocity[-1]
-    cos = np.sum(axis * v, axis=1) / np.linalg.norm(axis, axis=1) / np.linalg.norm(v, axis=1)
-    assert cos.min() > 0.999
-
-
-def test_cone_geometry_indexes_five_vertices_per_boid():
-    g = cone_geometry(4, colors=np.tile([1.0, 0.0, 0.0], (4, 1)))
+def test_cone_geometry_binds_five_vertices_to_each_bone():
+    g = cone_geometry(4, 0.5, 0.15, colors=np.tile([1.0, 0.0, 0.0], (4, 1)))
     index = g.index.array
     assert index.shape == (72,) and index.max() == 19 and index.dtype == np.uint16
     assert g.attributes["color"].array.shape == (20, 3)
+    skin = g.attributes["skinIndex"].array
+    weight = g.attributes["skinWeight"].array
+    np.testing.assert_array_equal(skin[:, 0], np.repeat(np.arange(4), 5))
+    np.testing.assert_array_equal(weight, np.tile([1.0, 0.0, 0.0, 0.0], (20, 1)))
+    local = g.attributes["position"].array[:5]
+    np.testing.assert_allclose(local[0], [0.3, 0.0, 0.0])  # the tip, 0.6 length along +x
+    np.testing.assert_allclose(local[1:, 0], -0.2)          # the base, 0.4 length behind
+    with pytest.raises(ValueError, match="one row per boid"):
+        cone_geometry(4, colors=np.ones((3, 3)))
 
 
-def test_frame_player_steps_clamps_and_loops():
-    drawn = []
-    player = FramePlayer(5, 30.0, drawn.append)
-    assert drawn == [0] and player.scrubber.max == 4
-    player.scrubber.value = 3
-    assert drawn[-1] == 3 and player.frame == 3
-    player.show(99)
-    assert player.frame == 4
-    player.loop_box.value = False
-    player.play()  # at the end without loop: starts again from 0
-    assert player.playing and player.frame == 0
-    player._clock = (player._clock[0] - 10.0, 0)  # ten seconds late: the end, then stop
-    player._tick()
-    assert player.frame == 4 and not player.playing
-    player.loop_box.value = True
-    player.play()
-    player._clock = (player._clock[0] - 0.1, 2)
-    player._tick()
-    assert player.frame in (0, 1) and player.playing  # 2 + 3 frames wraps round to 0
-    player.pause()
-    with pytest.raises(ValueError, match="n_frames"):
-        player.set_frames(0)
+def test_bone_tracks_pose_the_cones_along_the_velocity():
+    clip = obstacle_course(20, 1).run(6, 1 / 30, forward=FORWARD, body_up=BODY_UP)
+    mesh, bones = skinned_flock("f", 20)
+    assert len(mesh.skeleton.bones) == 20 and mesh.material.skinning
+    tracks = flock_tracks(bones, clip)
+    for i in (0, 7, 19):
+        t, p = tracks[bones[i]]["position"]
+        np.testing.assert_array_equal(p, clip.position[:, i])
+        np.testing.assert_array_equal(tracks[bones[i]]["quaternion"][1], clip.quaternion[:, i])
+    posed = _posed_vertices(mesh.geometry, clip.position[-1], clip.quaternion[-1])
+    cones = posed.reshape(20, 5, 3)
+    axis = cones[:, 0] - cones[:, 1:].mean(axis=1)
+    v = clip.velocity[-1]
+    cos = np.sum(axis * v, axis=1) / np.linalg.norm(axis, axis=1) / np.linalg.norm(v, axis=1)
+    assert cos.min() > 0.999
+    with pytest.raises(ValueError, match="one bone per boid"):
+        flock_tracks(bones[:3], clip)
 
 
 @pytest.fixture(scope="module")
@@ -80,12 +65,15 @@ def test_lab_ships_the_cores_clip(lab):
     expected = obstacle_course(40, 2, "allocate", **lab.overrides()).run(
         30, 1 / 30, 2, forward=FORWARD, body_up=BODY_UP)
     np.testing.assert_array_equal(lab.clip.position, expected.position)  # same seed, same run
-    assert lab.frames.shape == (16, 200, 3)
-    for k in (0, 7, 15):
-        lab.player.show(k)
-        shipped = lab.cones.geometry.attributes["position"].array
-        want = cone_vertices(expected.position[k], expected.quaternion[k], *FlockLab.CONE)
-        np.testing.assert_array_equal(shipped, want)
+    by_name = {track.name: track for track in lab.player.tracks}
+    assert len(by_name) == 2 * 40 and len(lab.bones) == 40
+    for i in (0, 17, 39):
+        bone = lab.bones[i].name
+        np.testing.assert_allclose(by_name[f"{bone}.position"].values,
+                                   expected.position[:, i], atol=1e-5)
+        np.testing.assert_allclose(by_name[f"{bone}.quaternion"].values,
+                                   threejs_quat_from_quat(expected.quaternion[:, i]), atol=1e-6)
+        np.testing.assert_allclose(by_name[f"{bone}.position"].times, expected.t, atol=1e-6)
     assert lab.message.widget.value == "" and "40 boids" in lab.summary.value
     assert lab.progress.value == 30
 
@@ -97,6 +85,10 @@ def test_lab_recompute_follows_the_controls(lab):
     lab.recompute()
     assert lab.clip.position.shape == (16, 60, 3)
     assert lab.cones.geometry.attributes["position"].array.shape == (300, 3)
+    # a new flock size brings bones with new names (the browser caches bindings by name)
+    names = [b.name for b in lab.bones]
+    assert len(set(names)) == 60 and all(n in lab.viewer for n in names)
+    assert {t.name.rsplit(".", 1)[0] for t in lab.player.tracks} == set(names)
     expected = obstacle_course(60, 2, "average", **lab.overrides()).run(30, 1 / 30, 2)
     np.testing.assert_array_equal(lab.clip.position, expected.position)
 
@@ -113,12 +105,13 @@ def test_extreme_budget_shows_a_warning_and_keeps_playing(lab):
 
 def test_turnback_comparison_shows_the_cancellation():
     view = TurnbackComparison(steps=60, n_followers=6)
+    by_name = {track.name: track for track in view.player.tracks}
     for combine in ("average", "allocate"):
         expected = turnback_scene(combine, 6, 0).run(60, 1 / 30, forward=FORWARD, body_up=BODY_UP)
         np.testing.assert_array_equal(view.clips[combine].position, expected.position)
-    view.player.show(60)
-    shipped = view.meshes["allocate"].geometry.attributes["position"].array
-    np.testing.assert_array_equal(shipped, view.frames["allocate"][60])
+        shipped = by_name[f"turnback-{combine}-3.position"].values  # follower 3, side by side
+        want = expected.position[:, 3] + np.array(view.OFFSETS[combine])
+        np.testing.assert_allclose(shipped, want, atol=1e-5)
     # allocation: the followers turn west after the leader; averaging: they keep drifting east
     vx = {k: c.velocity[-1, 1:, 0].mean() for k, c in view.clips.items()}
     assert vx["allocate"] < 0 < vx["average"]

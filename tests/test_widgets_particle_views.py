@@ -1,12 +1,13 @@
-"""Particle views headless: shipped buffers equal the core's clip, the scene menu and the
+"""Particle views headless: the flipbook frames equal the core's clip, the scene menu and the
 emitter sliders rebuild through the core, and extreme settings become messages."""
 
 import numpy as np
 import pytest
 
 from sandbox.particles import fountain, tunnelling_demo
+from widgets.flipbook import PARKED
 from widgets.particle_views import (
-    FAR, SCENES, ParticleLab, TunnellingDemo, color_buffer, position_buffer, scale_emitters,
+    SCENES, ParticleLab, TunnellingDemo, color_buffer, frame_geometries, scale_emitters,
 )
 
 
@@ -15,32 +16,43 @@ def lab():
     return ParticleLab("fountain", capacity=3000, steps=20, seed=4)
 
 
-def test_shipped_buffers_are_the_cores_frames(lab):
+def test_flipbook_frames_are_the_cores_live_particles(lab):
     expected = scale_emitters(fountain(4, capacity=16), capacity=3000, rng=4).run(
         20, 1 / 30, fields=("position", "alive", "color"))
     np.testing.assert_array_equal(lab.clip.position, expected.position)  # same seed, same run
-    for k in (0, 9, 20):
-        lab.player.show(k)
-        shipped = lab.points.geometry.attributes["position"].array
+    assert len(lab.frames) == 21
+    assert not expected.alive[0].any()  # nothing born yet at t = 0: one parked point
+    np.testing.assert_array_equal(lab.frames[0].geometry.attributes["position"].array, [PARKED])
+    for k in (1, 9, 20):
         alive = expected.alive[k]
-        assert shipped.shape == (3000, 3) and shipped.dtype == np.float32
-        np.testing.assert_array_equal(shipped[alive], expected.position[k][alive])
-        assert (shipped[~alive] == FAR).all()
-        colours = lab.points.geometry.attributes["color"].array
+        shipped = lab.frames[k].geometry.attributes["position"].array
+        assert shipped.dtype == np.float32 and shipped.shape == (alive.sum(), 3)
+        np.testing.assert_array_equal(shipped, expected.position[k][alive])
+        colours = lab.frames[k].geometry.attributes["color"].array
         assert colours.dtype == np.uint8
-        np.testing.assert_allclose(colours[alive] / 255, expected.color[k][alive], atol=0.5 / 255)
+        np.testing.assert_allclose(colours / 255, expected.color[k][alive], atol=0.5 / 255)
+    names = {track.name for track in lab.player.tracks}
+    assert names == {f"{frame.name}.position" for frame in lab.frames}
+    assert lab.player.interpolation == "step"
+    assert lab.player.duration == pytest.approx(21 / 30)
     assert lab.clip.alive[-1].sum() > 100 and lab.message.widget.value == ""
 
 
-def test_buffers_oracle_on_a_tiny_clip():
+def test_frame_geometries_oracle_on_a_tiny_clip():
     clip = fountain(0, capacity=60, rate=100.0).run(3, 0.1, fields=("position", "alive", "color"))
     assert 0 < clip.alive[-1].sum() < 60
-    for k in range(4):
-        pos, col = position_buffer(clip, k), color_buffer(clip, k)
-        for i in range(60):  # slow and obvious
-            want = clip.position[k, i] if clip.alive[k, i] else np.full(3, FAR)
-            np.testing.assert_array_equal(pos[i], want.astype(np.float32))
-            assert np.all(np.abs(col[i] / 255 - clip.color[k, i]) <= 0.5 / 255 + 1e-9)
+    clip.alive[0] = False  # an empty frame holds one parked point
+    geometries = frame_geometries(clip)
+    np.testing.assert_array_equal(geometries[0].attributes["position"].array, [PARKED])
+    for k in range(1, 4):
+        pos = geometries[k].attributes["position"].array
+        col = geometries[k].attributes["color"].array
+        rows = [i for i in range(60) if clip.alive[k, i]]  # slow and obvious
+        assert pos.shape == (len(rows), 3)
+        for row, i in enumerate(rows):
+            np.testing.assert_array_equal(pos[row], clip.position[k, i].astype(np.float32))
+            assert np.all(np.abs(col[row] / 255 - clip.color[k, i]) <= 0.5 / 255 + 1e-9)
+    np.testing.assert_array_equal(color_buffer(np.array([[-1.0, 0.5, 2.0]])), [[0, 128, 255]])
 
 
 def test_sliders_scale_the_top_level_emitters_only():
@@ -64,6 +76,7 @@ def test_rate_slider_and_scene_menu_recompute(lab):
         lab.scene.value = name
         assert lab.message.widget.value == "", name
         assert lab.viewer.widget in lab.children and lab.clip.t.shape == (21,)
+        assert lab.player.controls in lab.children and len(lab.frames) == 21
     names = lab.viewer.names
     assert "collider0" in names and "wind0" in names  # Figure 17.29: the ball and the wind box
     assert lab.point_size.value == SCENES["Figure 17.29"]["size"]

@@ -149,3 +149,21 @@ def test_show_scene_builds_a_viewer_and_displays_as_the_renderer():
     assert viewer.names == ("ball",) and viewer.renderer.width == 320
     bundle = viewer._repr_mimebundle_()
     assert bundle["application/vnd.jupyter.widget-view+json"]["model_id"] == viewer.renderer.model_id
+
+
+def test_add_group_registers_members_and_sends_one_child():
+    viewer = Viewer3D()
+    before = len(viewer.scene.children)
+    members = [p3.Object3D(name=f"m{i}") for i in range(300)]
+    group = viewer.add_group("pool", members)
+    assert len(viewer.scene.children) == before + 1 and group.children == tuple(members)
+    assert viewer.get("m17") is members[17] and "pool" in viewer and members[299] in viewer
+    with pytest.raises(ValueError, match=r"unique.*'m3'"):
+        viewer.add_group("again", [p3.Object3D(name="m3")])
+    with pytest.raises(ValueError, match=r"unique.*'x'"):
+        viewer.add_group("twins", [p3.Object3D(name="x"), p3.Object3D(name="x")])
+    with pytest.raises(ValueError, match="Object3D"):
+        viewer.add_group("bad", [p3.Object3D(name="ok"), "not an object"])
+    assert "ok" not in viewer and "twins" not in viewer  # a refused group adds nothing
+    viewer.remove("pool")
+    assert len(viewer.scene.children) == before and "m17" not in viewer and "pool" not in viewer

@@ -5,13 +5,15 @@ The flock is computed by :mod:`sandbox.boids` into a :class:`~sandbox.boids.Floc
 into vertex buffers and steps through them.
 
 How the motion reaches the browser. A few hundred boids as one pythreejs mesh each would
-mean hundreds of widget models and hundreds of draw calls per frame. Instead every boid is
-a five-vertex pyramid (a "cone") baked into **one** indexed ``BufferGeometry``; for each
-frame the widget places the pyramids with the clip's positions and quaternions (drawing, not
-simulation), and a kernel timer (:class:`FramePlayer`) writes the next frame's vertex array
-into the geometry. One draw call per frame; 500 boids cost 30 kB per frame on the wire.
-three.js keyframe tracks cannot animate a buffer (pythreejs r97 has no instancing), which
-is why the player steps frames from the kernel rather than through an AnimationMixer.
+mean hundreds of draw calls per frame. Instead the flock is **one** skinned mesh: every boid
+is a five-vertex pyramid (a "cone") bound wholly to a bone of its own, and the clip's
+positions and heading quaternions become one position and one quaternion keyframe track per
+bone, shipped once and played by a :class:`widgets.playback.ClipPlayer`. The browser's
+AnimationMixer interpolates the bones at the display's rate and the GPU places the pyramids
+(skinning, as in chapter 07, with one bone per boid): no kernel round trip per frame, one
+draw call per frame. (Streaming vertex buffers from a kernel timer, the first version,
+reached 15-20 frames/s for 500 boids in headless Chromium; the skinned flock renders at the
+display's rate.)
 
 Conventions: y up, scene units, quaternions scalar-first ``[s, x, y, z]`` from the core;
 the cones' local forward axis is +x and their local up +y (pass ``forward=(1, 0, 0),
@@ -22,9 +24,7 @@ Taught in: chapters/14_flocking.ipynb
 
 from __future__ import annotations
 
-import asyncio
-import time as _time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import ipywidgets as ipw
@@ -34,17 +34,17 @@ import pythreejs as p3
 
 from sandbox._validation import as_finite_array, check_positive
 from sandbox.boids import FlockClip, SphereObstacle, obstacle_course, turnback_scene
-from sandbox.rotation_conversions import matrix_from_quat
 
 from .convert import float32_array
 from .messages import MessageLine
 from .static_figure import StaticFigure
 from .view_parts import FigureImage, caption
-from .viewer import Viewer3D, make_mesh
+from .playback import ClipPlayer
+from .viewer import Viewer3D, label_sprite, make_mesh
 
 __all__ = [
-    "FORWARD", "BODY_UP", "PRIORITY_PRESETS", "FlockLab", "FramePlayer", "TurnbackComparison",
-    "cone_geometry", "cone_vertices", "flock_metrics_figure", "urges_figure",
+    "FORWARD", "BODY_UP", "PRIORITY_PRESETS", "FlockLab", "TurnbackComparison", "cone_geometry",
+    "flock_metrics_figure", "flock_tracks", "skinned_flock", "urges_figure",
 ]
 
 #: The cones' local axes, to pass to Flock.run / quat_from_heading.
@@ -70,220 +70,68 @@ def _cone_local(length: float, radius: float) -> np.ndarray:
                      [back, 0.0, radius], [back, -0.35 * radius, 0.0], [back, 0.0, -radius]])
 
 
-def cone_vertices(p: npt.ArrayLike, Q: npt.ArrayLike, length: float = 0.5,
-                  radius: float = 0.15) -> np.ndarray:
-    """Vertices of one pyramid per boid, placed at ``p`` and turned by ``Q``.
+def cone_geometry(n: int, length: float = 0.5, radius: float = 0.15,
+                  colors: npt.ArrayLike | None = None) -> p3.BufferGeometry:
+    """An indexed geometry of n pyramids (5 vertices, 6 triangles each), each bound to a bone.
 
-    .. math:: \\mathbf x_{ik} = \\mathbf p_i + R(\\mathbf q_i)\\, \\mathbf c_k
-
-    with :math:`\\mathbf c_k` the five local vertices (tip ``0.6 length`` along +x, a
-    flattened base ``0.4 length`` behind the centre).
-
-    Parameters
-    ----------
-    p : array-like, shape (..., n, 3)
-        Boid positions.
-    Q : array-like, shape (..., n, 4)
-        Unit quaternions [s, x, y, z] turning local +x onto the heading.
-    length, radius : float, > 0
-        Cone size in scene units.
-
-    Returns
-    -------
-    ndarray of float32, shape (..., 5 n, 3)
-        Vertex k of boid i at row ``5 i + k`` (tip first).
-    """
-    p = as_finite_array("p", p, last_axis=3)
-    Q = as_finite_array("Q", Q, last_axis=4)
-    if p.shape[:-1] != Q.shape[:-1]:
-        raise ValueError(f"`p` and `Q` must describe the same boids; got shapes {p.shape} "
-                         f"and {Q.shape}")
-    local = _cone_local(check_positive("length", length), check_positive("radius", radius))
-    R = matrix_from_quat(Q.reshape(-1, 4)).reshape(Q.shape[:-1] + (3, 3))
-    verts = p[..., None, :] + np.einsum("...ij,kj->...ki", R, local)
-    return np.ascontiguousarray(verts.reshape(p.shape[:-2] + (-1, 3)), dtype=np.float32)
-
-
-def cone_geometry(n: int, colors: npt.ArrayLike | None = None) -> p3.BufferGeometry:
-    """An indexed geometry for n pyramids (5 vertices, 6 triangles each), vertices at 0.
-
+    Every pyramid sits in its bone's frame: tip ``0.6 length`` along local +x, a flattened
+    base ``0.4 length`` behind the centre. Vertex ``5 i + k`` is vertex k of boid i and
+    has ``skinIndex`` (i, 0, 0, 0) and ``skinWeight`` (1, 0, 0, 0): a bone at the boid's
+    position, turned by its heading quaternion, places it (rigid skinning).
     ``colors`` (n, 3) in [0, 1] gives each boid a colour (a vertex-colour attribute).
     """
     n = int(check_positive("n", n))
+    local = _cone_local(check_positive("length", length), check_positive("radius", radius))
     faces = (_CONE_FACES[None] + 5 * np.arange(n)[:, None, None]).reshape(-1)
     index = faces.astype(np.uint16 if 5 * n < 65536 else np.uint32)
-    attributes = {"position": p3.BufferAttribute(np.zeros((5 * n, 3), np.float32))}
+    skin_index = np.zeros((5 * n, 4), np.float32)
+    skin_index[:, 0] = np.repeat(np.arange(n), 5)
+    skin_weight = np.zeros((5 * n, 4), np.float32)
+    skin_weight[:, 0] = 1.0
+    attributes = {"position": p3.BufferAttribute(np.tile(local, (n, 1)).astype(np.float32)),
+                  "skinIndex": p3.BufferAttribute(skin_index),
+                  "skinWeight": p3.BufferAttribute(skin_weight)}
     if colors is not None:
         c = float32_array("colors", colors, ndim=2, last_axis=3)
+        if c.shape[0] != n:
+            raise ValueError(f"`colors` must have one row per boid ({n}); got {c.shape[0]}")
         attributes["color"] = p3.BufferAttribute(np.repeat(c, 5, axis=0))
     return p3.BufferGeometry(index=p3.BufferAttribute(index), attributes=attributes)
 
 
-def _cone_mesh(name: str, n: int, color: str = "#2f5fa0",
-               colors: npt.ArrayLike | None = None) -> p3.Mesh:
+def skinned_flock(name: str, n: int, length: float = 0.5, radius: float = 0.15,
+                  color: str = "#2f5fa0",
+                  colors: npt.ArrayLike | None = None) -> tuple[p3.SkinnedMesh, list[p3.Bone]]:
+    """A flock of n pyramids as one skinned mesh, and its n bones (``"<name>-<i>"``).
+
+    The bones start at the origin with no turn, which makes the bind pose the pyramids'
+    local frame; add the mesh with :meth:`Viewer3D.add` and the bones with
+    :meth:`Viewer3D.add_group`, then animate the bones (:func:`flock_tracks`).
+    """
+    bones = [p3.Bone(name=f"{name}-{i}") for i in range(int(check_positive("n", n)))]
     material = p3.MeshPhongMaterial(color="#ffffff" if colors is not None else color,
                                     flatShading=True, side="DoubleSide", shininess=20,
+                                    skinning=True,
                                     vertexColors="VertexColors" if colors is not None
                                     else "NoColors")
-    # the vertices move every frame: a bounding sphere computed once would cull the flock
-    return p3.Mesh(cone_geometry(n, colors), material, name=name, frustumCulled=False)
+    # the bones carry the pyramids anywhere: a bounding sphere of the bind pose would cull them
+    mesh = p3.SkinnedMesh(cone_geometry(n, length, radius, colors), material, name=name,
+                          frustumCulled=False)
+    mesh.skeleton = p3.Skeleton(bones=bones)
+    return mesh, bones
 
 
-class FramePlayer:
-    """Play precomputed frames from a kernel timer: Play, Pause, Loop and a frame slider.
-
-    Parameters
-    ----------
-    n_frames : int, >= 1
-    fps : float, > 0
-        Playback rate (frames per second of the clip; the timer skips frames when it falls
-        behind, so the clip keeps real time).
-    draw : callable(k)
-        Writes frame k into the scene (buffers); called by :meth:`show`.
-    loop : bool, optional
-    max_fps : float, optional
-        Most frames sent per second. The kernel cannot see how fast the browser consumes
-        them; sending faster than it can draw builds a queue (the picture lags, and in
-        JupyterLab slider moves made while the queue drains can fail to reach the kernel).
-        Frames are skipped to keep real time.
-
-    Attributes
-    ----------
-    widget : ipywidgets.HBox
-        The controls; buttons carry the CSS classes ``anima-play``, ``anima-pause``,
-        ``anima-loop`` and the slider ``anima-scrubber``.
-    frame : int
-        The frame shown.
-    frames_sent : int
-        How many frames the timer has drawn since the last :meth:`play` (for measuring).
-    """
-
-    def __init__(self, n_frames: int, fps: float, draw: Callable[[int], None],
-                 loop: bool = True, max_fps: float = 24.0) -> None:
-        self._draw = draw
-        self.fps = check_positive("fps", fps)
-        self.max_fps = check_positive("max_fps", max_fps)
-        self._due = 0.0
-        self.playing = False
-        self.frame = 0
-        self.frames_sent = 0
-        self._handle: asyncio.TimerHandle | None = None
-        self._clock = (0.0, 0)
-        self.play_button = ipw.Button(description="Play", icon="play",
-                                      layout=ipw.Layout(width="80px"))
-        self.play_button.add_class("anima-play")
-        self.pause_button = ipw.Button(description="Pause", icon="pause",
-                                       layout=ipw.Layout(width="80px"))
-        self.pause_button.add_class("anima-pause")
-        self.loop_box = ipw.Checkbox(value=bool(loop), description="loop", indent=False,
-                                     layout=ipw.Layout(width="70px"))
-        self.loop_box.add_class("anima-loop")
-        self.scrubber = ipw.IntSlider(value=0, min=0, max=max(int(n_frames) - 1, 0),
-                                      description="frame", readout=True,
-                                      layout=ipw.Layout(width="360px"))
-        self.scrubber.add_class("anima-scrubber")
-        self.play_button.on_click(lambda _b: self.play())
-        self.pause_button.on_click(lambda _b: self.pause())
-        self.scrubber.observe(self._on_scrub, names="value")
-        self._syncing = False
-        self.n_frames = 0
-        self.set_frames(n_frames)
-        self.widget = ipw.HBox([self.play_button, self.pause_button, self.loop_box,
-                                self.scrubber])
-
-    def set_frames(self, n_frames: int, fps: float | None = None) -> None:
-        """New clip length (and rate); shows frame 0."""
-        if isinstance(n_frames, bool) or not isinstance(n_frames, (int, np.integer)) \
-                or n_frames < 1:
-            raise ValueError(f"`n_frames` must be an integer >= 1; got {n_frames!r}")
-        self.n_frames = int(n_frames)
-        if fps is not None:
-            self.fps = check_positive("fps", fps)
-        self._syncing = True
-        self.scrubber.max = self.n_frames - 1
-        self._syncing = False
-        self.show(0)
-        self._clock = (_time.perf_counter(), 0)
-
-    def show(self, k: int, sync_slider: bool = True) -> None:
-        """Draw frame k (clamped to the clip) and move the slider there (if ``sync_slider``)."""
-        k = int(min(max(k, 0), self.n_frames - 1))
-        self.frame = k
-        self._draw(k)
-        if sync_slider:
-            self._syncing = True
-            self.scrubber.value = k
-            self._syncing = False
-
-    def play(self) -> None:
-        """Start the timer from the frame shown (from 0 if at the end and not looping)."""
-        if self.playing:
-            return
-        if self.frame >= self.n_frames - 1 and not self.loop_box.value:
-            self.show(0)
-        self.playing = True
-        self.frames_sent = 0
-        self._clock = (_time.perf_counter(), self.frame)
-        self._due = self._clock[0]
-        self._schedule(self._interval())
-
-    def pause(self) -> None:
-        self.playing = False
-        if self._handle is not None:
-            self._handle.cancel()
-            self._handle = None
-        if self.scrubber.value != self.frame:
-            self._syncing = True
-            self.scrubber.value = self.frame
-            self._syncing = False
-
-    def close(self) -> None:
-        self.pause()
-
-    def _on_scrub(self, change: dict) -> None:
-        if not self._syncing:
-            self.show(change["new"])
-            self._clock = (_time.perf_counter(), self.frame)
-
-    def _schedule(self, delay: float | None = None) -> None:
-        try:
-            loop = asyncio.get_running_loop()
-        except RuntimeError:
-            try:
-                loop = asyncio.get_event_loop()
-            except RuntimeError:  # plain Python: tests call _tick themselves
-                return
-        self._handle = loop.call_later(self._interval() if delay is None else delay, self._tick)
-
-    def _interval(self) -> float:
-        return 1.0 / min(self.fps, self.max_fps)
-
-    def _tick(self) -> None:
-        """Show the frame that real time has reached since play (skipping late ones).
-
-        The slider follows only every few frames while playing (about four times a second):
-        the messages are for the scene, not the readout.
-        """
-        self._handle = None
-        if not self.playing:
-            return
-        start, first = self._clock
-        k = first + max(1, int((_time.perf_counter() - start) * self.fps))
-        if k >= self.n_frames:
-            if not self.loop_box.value:
-                self.show(self.n_frames - 1)
-                self.pause()
-                return
-            k %= self.n_frames
-            self._clock = (_time.perf_counter(), k)
-            start, first = self._clock
-        self.frames_sent += 1
-        rate = min(self.fps, self.max_fps)
-        self.show(k, sync_slider=self.frames_sent % max(1, int(rate // 4)) == 0)
-        # aim at the next due time, not one interval after this tick's work
-        now = _time.perf_counter()
-        self._due = max(self._due + 1.0 / rate, now)
-        self._schedule(self._due - now)
+def flock_tracks(bones: Sequence[p3.Bone], clip: FlockClip,
+                 offset: npt.ArrayLike = (0.0, 0.0, 0.0)) -> dict:
+    """ClipPlayer tracks moving bone i along boid i of ``clip`` (shifted by ``offset``)."""
+    n = clip.position.shape[1]
+    if len(bones) != n:
+        raise ValueError(f"`bones` must have one bone per boid of the clip ({n}); "
+                         f"got {len(bones)}")
+    shift = as_finite_array("offset", offset, ndim=1, last_axis=3)
+    return {bone: {"position": (clip.t, clip.position[:, i] + shift),
+                   "quaternion": (clip.t, clip.quaternion[:, i])}
+            for i, bone in enumerate(bones)}
 
 
 def flock_metrics_figure(clips: dict[str, FlockClip], width: float = 7.6) -> StaticFigure:
@@ -368,9 +216,10 @@ class FlockLab(ipw.VBox):
     ----------
     clip : FlockClip
         What the scene plays.
-    frames : ndarray, shape (m, 5 n, 3)
-        The cone vertices of every frame (what is shipped).
-    viewer, player, message, figure
+    cones : pythreejs.SkinnedMesh
+        The flock, one bone per boid (:func:`skinned_flock`).
+    bones : list of pythreejs.Bone
+    viewer, player (a ClipPlayer), message, figure
     """
 
     #: Cone length and radius (scene units).
@@ -416,11 +265,12 @@ class FlockLab(ipw.VBox):
         self.summary.add_class("anima-summary")
         self.recompute_button.on_click(lambda _b: self.recompute())
 
-        self.frames = np.zeros((1, 5 * n, 3), np.float32)
-        self.cones: p3.Mesh | None = None
+        self.cones: p3.SkinnedMesh | None = None
+        self.bones: list[p3.Bone] = []
+        self._generation = 0
         self.clip: FlockClip | None = None
         self.figure: FigureImage | None = None
-        self.player = FramePlayer(1, 1 / (dt * record_every), self._draw)
+        self.player: ClipPlayer | None = None
         obstacles = obstacle_course(1, 0).params.obstacles
         for mesh in _obstacle_meshes(obstacles, "obstacle"):
             self.viewer.add(mesh)
@@ -428,7 +278,7 @@ class FlockLab(ipw.VBox):
             self.recompute()
         sliders = [*self.sliders.values(), self.budget, self.count]
         rows = [ipw.HBox(sliders[i:i + 2]) for i in range(0, len(sliders), 2)]
-        self.children = [self.viewer.widget, self.player.widget, *rows,
+        self.children = [self.viewer.widget, self.player.controls, *rows,
                          ipw.HBox([self.combine]), self.priority,
                          ipw.HBox([self.recompute_button, self.progress]), self.message.widget,
                          self.summary, self.figure.widget]
@@ -458,16 +308,26 @@ class FlockLab(ipw.VBox):
             self._show_clip(clip, flock.params.obstacles)
 
     def _show_clip(self, clip: FlockClip, obstacles: Sequence[Any]) -> None:
-        self.player.pause()
         n = clip.position.shape[1]
-        self.frames = cone_vertices(clip.position, clip.quaternion, *self.CONE)
-        self.clip = clip
-        if self.cones is None or self.cones.geometry.attributes["position"].array.shape[0] \
-                != 5 * n:
+        if self.player is not None:
+            self.player.pause()
+        if len(self.bones) != n:
+            # new bones need new names: the browser's mixer caches its bindings by track
+            # name, and would keep moving the removed bones of the same names
             if self.cones is not None:
                 self.viewer.remove(self.cones)
-            self.cones = self.viewer.add(_cone_mesh("flock", n))
-        self.player.set_frames(self.frames.shape[0])
+                self.viewer.remove(f"{self.cones.name}-bones")
+            self._generation += 1
+            name = f"flock{self._generation}"
+            self.cones, self.bones = skinned_flock(name, n, *self.CONE)
+            self.viewer.add(self.cones)
+            self.viewer.add_group(f"{name}-bones", self.bones)
+        tracks = flock_tracks(self.bones, clip)
+        if self.player is None:
+            self.player = ClipPlayer(self.viewer, tracks)
+        else:
+            self.player.set_tracks(tracks)
+        self.clip = clip
         deepest = 0.0
         for ob in obstacles:
             d, _ = ob.signed_distance(clip.position.reshape(-1, 3))
@@ -483,44 +343,48 @@ class FlockLab(ipw.VBox):
             self.figure.figure = fig
             self.figure.refresh()
 
-    def _draw(self, k: int) -> None:
-        if self.cones is not None:
-            self.cones.geometry.attributes["position"].array = self.frames[k]
 
 
 class TurnbackComparison(ipw.VBox):
     """Plain averaging beside allocation on :func:`sandbox.boids.turnback_scene`.
 
     The leader (red) turns back; its followers (blue) feel "follow the leader" and "keep
-    migrating east" equally. One player drives both scenes, so they stay in step.
+    migrating east" equally. Both runs share one scene, side by side (averaging on the left,
+    shifted by :attr:`OFFSETS`), and one ClipPlayer, so they stay in step.
 
     Attributes
     ----------
     clips : dict of {"average", "allocate"}: FlockClip
-    frames : dict of the same keys: ndarray (m, 5 n, 3)
-    meshes : dict of the same keys: pythreejs.Mesh
+    meshes : dict of the same keys: pythreejs.SkinnedMesh
+    viewer, player
     """
+
+    #: Where each run is drawn: its positions shifted along x (scene units).
+    OFFSETS = {"average": (-10.0, 0.0, 0.0), "allocate": (10.0, 0.0, 0.0)}
 
     def __init__(self, steps: int = 180, dt: float = 1 / 30, n_followers: int = 12,
                  seed: int = 0) -> None:
         super().__init__()
-        self.clips, self.frames, self.meshes, views = {}, {}, {}, []
+        self.clips, self.meshes, tracks = {}, {}, {}
         colors = np.tile([0.2, 0.4, 0.8], (n_followers + 1, 1))
         colors[0] = (0.85, 0.15, 0.1)
-        labels = {"average": "plain averaging: the followers hover, moving nowhere",
-                  "allocate": "allocation, leader first: they turn and follow"}
+        labels = {"average": "plain averaging", "allocate": "allocation, leader first"}
+        self.viewer = Viewer3D(720, 300, camera_position=(0.0, 14.0, 17.0),
+                               target=(0.0, 4.0, 0.0), grid_size=48, grid_divisions=24,
+                               axes_size=0)
         for combine in ("average", "allocate"):
             flock = turnback_scene(combine, n_followers, seed)
             clip = flock.run(steps, dt, 1, forward=FORWARD, body_up=BODY_UP)
             self.clips[combine] = clip
-            self.frames[combine] = cone_vertices(clip.position, clip.quaternion, 0.7, 0.22)
-            viewer = Viewer3D(350, 260, camera_position=(3.0, 11.0, 12.0), target=(3.0, 5.0, 0.0),
-                              grid_size=30, grid_divisions=15, axes_size=0)
-            self.meshes[combine] = viewer.add(_cone_mesh(f"turnback-{combine}",
-                                                         n_followers + 1, colors=colors))
-            views.append(ipw.VBox([viewer.widget, caption(labels[combine])],
-                                  layout=ipw.Layout(width="360px")))
-        self.player = FramePlayer(steps + 1, 1 / dt, self._draw)
+            mesh, bones = skinned_flock(f"turnback-{combine}", n_followers + 1, 0.7, 0.22,
+                                        colors=colors)
+            self.meshes[combine] = self.viewer.add(mesh)
+            self.viewer.add_group(f"turnback-{combine}-bones", bones)
+            tracks.update(flock_tracks(bones, clip, self.OFFSETS[combine]))
+            x = self.OFFSETS[combine][0]
+            self.viewer.add(label_sprite(f"label-{combine}", labels[combine], (x, 8.5, 0.0),
+                                         height=0.7))
+        self.player = ClipPlayer(self.viewer, tracks)
         speed = {k: np.linalg.norm(c.velocity[:, 1:], axis=-1).mean(axis=1)
                  for k, c in self.clips.items()}
         fig = StaticFigure(figsize=(7.2, 2.2), dpi=96)
@@ -532,9 +396,8 @@ class TurnbackComparison(ipw.VBox):
         ax.grid(alpha=0.3)
         fig.tight_layout()
         self.figure = FigureImage(fig, "anima-turnback-speed")
-        self.children = [ipw.HBox(views), self.player.widget, self.figure.widget]
+        self.children = [self.viewer.widget, self.player.controls,
+                         caption("Left, plain averaging: the followers hover, moving nowhere. "
+                                 "Right, allocation with the leader first: they turn and "
+                                 "follow."), self.figure.widget]
         self.add_class("anima-turnback")
-
-    def _draw(self, k: int) -> None:
-        for combine, mesh in self.meshes.items():
-            mesh.geometry.attributes["position"].array = self.frames[combine][k]

@@ -1,12 +1,11 @@
 """Views of particle systems: tens of thousands of points in 3D, emitter sliders, a scene menu.
 
 The core (:mod:`sandbox.particles`) runs a scene into a :class:`~sandbox.particles.ParticleClip`
-(float32 positions, live masks and colours per frame). This module ships one frame at a time
-into a pythreejs ``Points`` cloud with vertex colours, stepped by the kernel timer of
-:class:`widgets.flock_views.FramePlayer`: three.js keyframe tracks cannot animate a buffer, so
-the browser receives a position buffer (12 bytes per slot) and a colour buffer (3 bytes per
-slot, normalised uint8) per frame. Dead slots are parked far beyond the camera's far plane,
-so the buffers keep the system's fixed capacity and are never reallocated.
+(float32 positions, live masks and colours per frame). This module turns every frame into a
+pythreejs ``Points`` cloud of that frame's live particles (12 bytes of position and 3 of
+normalised uint8 colour each) and plays them as a flipbook (:mod:`widgets.flipbook`): all
+frames are shipped once, and a :class:`~widgets.playback.ClipPlayer` shows one at a time at
+the display's rate, with no kernel round trip per frame. Recompute ships a new set.
 
 Point size is one value per scene (``PointsMaterial.size``, linked to a slider in the browser
 with no kernel); the core's size-over-life keys are not drawn (r97's PointsMaterial has no
@@ -30,17 +29,15 @@ from sandbox.particles import (
 )
 
 from .convert import float32_array
-from .flock_views import FramePlayer
+from .flipbook import PARKED, Flipbook, flipbook_duration
 from .messages import MessageLine
+from .playback import ClipPlayer
 from .static_figure import StaticFigure
 from .view_parts import FigureImage, caption
 from .viewer import Viewer3D, make_mesh
 
-__all__ = ["FAR", "SCENES", "ParticleLab", "TunnellingDemo", "color_buffer", "position_buffer",
+__all__ = ["SCENES", "ParticleLab", "TunnellingDemo", "color_buffer", "frame_geometries",
            "scale_emitters"]
-
-#: Where dead slots are drawn: far outside every scene (the camera's far plane is 500).
-FAR = 1.0e4
 
 #: Scene menu: builder, camera position, camera target, point size, opacity.
 SCENES: dict[str, dict[str, Any]] = {
@@ -70,14 +67,33 @@ def scale_emitters(ps: ParticleSystem, rate: float = 1.0, speed: float = 1.0,
                           ps.capacity if capacity is None else capacity, rng)
 
 
-def position_buffer(clip: ParticleClip, k: int) -> np.ndarray:
-    """Frame k's positions (capacity, 3) float32, dead slots moved to ``FAR``."""
-    return np.where(clip.alive[k][:, None], clip.position[k], np.float32(FAR)).astype(np.float32)
+def color_buffer(colors: np.ndarray) -> np.ndarray:
+    """Colours (..., 3) in [0, 1] as uint8 (drawn normalised: 255 is 1.0)."""
+    return np.round(np.clip(colors, 0.0, 1.0) * 255).astype(np.uint8)
 
 
-def color_buffer(clip: ParticleClip, k: int) -> np.ndarray:
-    """Frame k's colours (capacity, 3) as uint8 (shown normalised to [0, 1])."""
-    return np.round(np.clip(clip.color[k], 0.0, 1.0) * 255).astype(np.uint8)
+def frame_geometries(clip: ParticleClip) -> list[p3.BufferGeometry]:
+    """One geometry per frame of ``clip``, holding that frame's live particles only.
+
+    Each has a float32 ``position`` (live, 3) and a normalised uint8 ``color`` (live, 3)
+    attribute. A frame with no live particle holds one black point at
+    :data:`widgets.flipbook.PARKED` (never in view).
+    """
+    if clip.position is None or clip.alive is None or clip.color is None:
+        raise ValueError("`clip` must record the fields ('position', 'alive', 'color')")
+    geometries = []
+    for k in range(clip.t.shape[0]):
+        live = clip.alive[k]
+        if live.any():
+            position = clip.position[k][live].astype(np.float32)
+            color = color_buffer(clip.color[k][live])
+        else:
+            position = np.array([PARKED], np.float32)
+            color = np.zeros((1, 3), np.uint8)
+        geometries.append(p3.BufferGeometry(attributes={
+            "position": p3.BufferAttribute(position),
+            "color": p3.BufferAttribute(color, normalized=True)}))
+    return geometries
 
 
 def _box_edges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -107,9 +123,9 @@ class ParticleLab(ipw.VBox):
     clip : ParticleClip
     system : ParticleSystem
         The system the clip was run from (its state at the clip's end).
-    points : pythreejs.Points
-        The cloud of the scene shown.
-    viewer, player, message
+    frames : list of pythreejs.Points
+        The scene's clip as a flipbook: one cloud of live particles per frame.
+    viewer, player (the scene's ClipPlayer), message
     """
 
     def __init__(self, scene: str = "fountain", capacity: int = 20_000, steps: int = 120,
@@ -148,13 +164,13 @@ class ParticleLab(ipw.VBox):
         self.summary = ipw.HTML()
         self.summary.add_class("anima-summary")
         self.message = MessageLine()
-        self._views: dict[str, tuple[Viewer3D, p3.Points, Any]] = {}
+        self._views: dict[str, tuple[Viewer3D, Flipbook, Any]] = {}
+        self._players: dict[str, ClipPlayer] = {}
         self.clip: ParticleClip | None = None
         self.system: ParticleSystem | None = None
-        self.points: p3.Points | None = None
+        self.frames: list[p3.Points] = []
         self.viewer: Viewer3D | None = None
-        # 300 kB a frame at 20,000 slots: about what headless Chromium drew per second here
-        self.player = FramePlayer(1, 1 / dt, self._draw, max_fps=20.0)
+        self.player: ClipPlayer | None = None
         self.recompute_button.on_click(lambda _b: self.recompute())
         self.scene.observe(lambda _c: self._on_scene(), names="value")
         with self.message.catching(exceptions=()):
@@ -165,36 +181,43 @@ class ParticleLab(ipw.VBox):
     def _layout(self) -> None:
         controls = [self.rate, self.speed, self.lifetime, self.capacity]
         rows = [ipw.HBox(controls[i:i + 2]) for i in range(0, len(controls), 2)]
-        self.children = [self.viewer.widget, self.player.widget, ipw.HBox([self.scene,
+        self.children = [self.viewer.widget, self.player.controls, ipw.HBox([self.scene,
                          self.point_size]), *rows,
                          ipw.HBox([self.recompute_button, self.progress]),
                          self.message.widget, self.summary]
 
-    def _view(self, name: str, capacity: int) -> tuple[Viewer3D, p3.Points, Any]:
-        """The scene's viewer and cloud (made once per scene; remade for a new capacity)."""
-        if name in self._views and \
-                self._views[name][1].geometry.attributes["position"].array.shape[0] == capacity:
+    def _view(self, name: str) -> tuple[Viewer3D, Flipbook, Any]:
+        """The scene's viewer, flipbook and point-size link (made once per scene)."""
+        if name in self._views:
             return self._views[name]
         spec = SCENES[name]
-        if name in self._views:
-            viewer = self._views[name][0]
-            viewer.remove(self._views[name][1])
-        else:
-            viewer = Viewer3D(720, 400, camera_position=spec["camera"], target=spec["target"],
-                              grid_size=24, grid_divisions=24, axes_size=0,
-                              background="#10131a" if name == "fireworks" else "#f7f7f7")
-            viewer.controls.enableKeys = False  # arrow keys move the sliders, not the camera
-            self._decorate(viewer, spec["build"](0, capacity=16))
-        geometry = p3.BufferGeometry(attributes={
-            "position": p3.BufferAttribute(np.full((capacity, 3), FAR, np.float32)),
-            "color": p3.BufferAttribute(np.zeros((capacity, 3), np.uint8), normalized=True)})
+        viewer = Viewer3D(720, 400, camera_position=spec["camera"], target=spec["target"],
+                          grid_size=24, grid_divisions=24, axes_size=0,
+                          background="#10131a" if name == "fireworks" else "#f7f7f7")
+        viewer.controls.enableKeys = False  # arrow keys move the sliders, not the camera
+        self._decorate(viewer, spec["build"](0, capacity=16))
         material = p3.PointsMaterial(size=self.point_size.value, vertexColors="VertexColors",
                                      sizeAttenuation=True, transparent=spec["opacity"] < 1,
                                      opacity=spec["opacity"], depthWrite=spec["opacity"] == 1)
-        points = viewer.add(p3.Points(geometry, material, name="particles", frustumCulled=False))
         link = ipw.jslink((self.point_size, "value"), (material, "size"))
-        self._views[name] = (viewer, points, link)
+        book = Flipbook(viewer, "particles",
+                        lambda label, geometry: p3.Points(geometry, material, name=label))
+        self._views[name] = (viewer, book, link)
         return self._views[name]
+
+    def _ship(self, name: str, clip: ParticleClip) -> None:
+        """Load the clip's frames into the scene's flipbook; the player shows frame 0."""
+        viewer, book, _ = self._view(name)
+        tracks = book.load(frame_geometries(clip), clip.t)
+        duration = flipbook_duration(clip.t)
+        if name in self._players:
+            self._players[name].set_tracks(tracks, duration)
+            self._players[name].seek(0.0)
+        else:
+            self._players[name] = ClipPlayer(viewer, tracks, duration, interpolation="step",
+                                             time_step=self.dt)
+        self.viewer, self.player = viewer, self._players[name]
+        self.frames = book.frames[:book.shown]
 
     @staticmethod
     def _decorate(viewer: Viewer3D, ps: ParticleSystem) -> None:
@@ -233,10 +256,10 @@ class ParticleLab(ipw.VBox):
 
             clip = ps.run(self.steps, self.dt, 1, progress=progress,
                           fields=("position", "alive", "color"))
-            self.player.pause()
+            if self.player is not None:
+                self.player.pause()
+            self._ship(self.scene.value, clip)
             self.clip, self.system = clip, ps
-            self.viewer, self.points, _ = self._view(self.scene.value, ps.capacity)
-            self.player.set_frames(clip.t.shape[0], 1 / self.dt)
             live = clip.alive.sum(axis=1)
             self.summary.value = (
                 f"<span style='font-size:13px'>{self.scene.value} (rate ×{self.rate.value:g}, "
@@ -246,14 +269,6 @@ class ParticleLab(ipw.VBox):
                 f"{ps.collisions:,} bounces, {ps.dropped:,} births dropped</span>")
             if self.children:
                 self._layout()
-
-    def _draw(self, k: int) -> None:
-        if self.points is None or self.clip is None:
-            return
-        attributes = self.points.geometry.attributes
-        with self.points.geometry.hold_sync():
-            attributes["position"].array = position_buffer(self.clip, k)
-            attributes["color"].array = color_buffer(self.clip, k)
 
 
 class TunnellingDemo(ipw.VBox):

@@ -404,7 +404,8 @@ class ClipPlayer:
 
     def __repr__(self) -> str:
         names = [track.name for track in self.tracks]
-        return f"ClipPlayer(duration={self.duration:g}, tracks={names}, loop={self.loop})"
+        shown = names if len(names) <= 6 else f"[{len(names)} tracks: {names[0]!r}, ...]"
+        return f"ClipPlayer(duration={self.duration:g}, tracks={shown}, loop={self.loop})"
 
     # -- browser state ---------------------------------------------------------------------
     def _views_exist(self) -> bool:

@@ -9,6 +9,7 @@ addressed by their ``name``, which is also how keyframe tracks find them
 from __future__ import annotations
 
 import re
+from collections import Counter
 from collections.abc import Iterable, Sequence
 
 import numpy as np
@@ -176,6 +177,7 @@ class Viewer3D:
         )
         self.renderer._view_count = 0  # count browser views (see widgets.playback)
         self._objects: dict[str, p3.Object3D] = {}
+        self._groups: dict[str, list[str]] = {}  # group name -> member names (add_group)
 
     # -- objects ---------------------------------------------------------------------------
     @property
@@ -223,6 +225,36 @@ class Viewer3D:
         self.scene.add(obj)
         return obj
 
+    def add_group(self, name: str, members: Sequence[p3.Object3D]) -> p3.Group:
+        """Add many objects at once, as the children of one group, and return the group.
+
+        Each member stays addressable by its own name (keyframe tracks, :meth:`get`), as
+        if added with :meth:`add`, but the scene receives one child: adding hundreds of
+        objects one by one would resend the scene's child list hundreds of times.
+        :meth:`remove` of the group removes its members too.
+
+        Raises
+        ------
+        ValueError
+            If a name is unusable or taken, or a member is not a pythreejs object.
+        """
+        members = list(members)
+        labels = [check_object_name(name)]
+        for obj in members:
+            if not isinstance(obj, p3.Object3D):
+                raise ValueError(f"`members` must be pythreejs Object3D; got {type(obj).__name__}")
+            labels.append(check_object_name(obj.name))
+        repeated = {x for x, count in Counter(labels).items() if count > 1}
+        taken = sorted(repeated | {x for x in labels if x in self._objects})
+        if taken:
+            raise ValueError(f"object names must be unique in the viewer; {taken[:5]} are taken")
+        group = p3.Group(name=name, children=tuple(members))
+        self._objects[name] = group
+        self._objects.update((obj.name, obj) for obj in members)
+        self._groups[name] = [obj.name for obj in members]
+        self.scene.add(group)
+        return group
+
     def remove(self, obj_or_name: p3.Object3D | str) -> p3.Object3D:
         """Remove an object (given itself or by name) from the scene and return it."""
         obj = self.get(obj_or_name) if isinstance(obj_or_name, str) else obj_or_name
@@ -230,6 +262,8 @@ class Viewer3D:
         if label is None:
             raise ValueError(f"`obj_or_name` is not in this viewer; got {obj_or_name!r}")
         del self._objects[label]
+        for member in self._groups.pop(label, ()):
+            del self._objects[member]
         self.scene.remove(obj)
         return obj
 

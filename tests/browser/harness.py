@@ -501,3 +501,71 @@ def save_image(image: np.ndarray, path: Path | str) -> Path:
     Image.fromarray(image).save(path)
     print(f"screenshot: {path}")
     return path
+
+
+#: Injected before a page loads (``page.add_init_script(FRAME_PROBE)``): counts render passes
+#: (animation-frame callbacks that issue WebGL draw calls) and *fresh* passes, those that
+#: draw something new: a pass that uploads a buffer or texture of at least
+#: ``window.__frames.minBytes`` bytes (a skinned flock's bone texture, a streamed vertex
+#: array) or draws points from another vertex buffer than the pass before (a flipbook
+#: frame). Read it with :func:`measure_frame_rate`.
+FRAME_PROBE = """
+(() => {
+  const f = window.__frames = {passes: [], fresh: [], pass: 0, drawnPass: -1, freshPass: -1,
+                               dirty: false, lastPoints: null, minBytes: 1e12};
+  const raf = window.requestAnimationFrame.bind(window);
+  window.requestAnimationFrame = cb => raf(t => { f.pass += 1; cb(t); });
+  for (const proto of [WebGLRenderingContext.prototype, WebGL2RenderingContext.prototype]) {
+    const bind = proto.bindBuffer;
+    proto.bindBuffer = function (target, buffer) {
+      if (target === this.ARRAY_BUFFER) this.__arrayBuffer = buffer;
+      return bind.call(this, target, buffer);
+    };
+    for (const name of ['bufferData', 'bufferSubData', 'texImage2D', 'texSubImage2D']) {
+      const original = proto[name];
+      proto[name] = function (...args) {
+        if (args.some(a => ArrayBuffer.isView(a) && a.byteLength >= f.minBytes)) f.dirty = true;
+        return original.apply(this, args);
+      };
+    }
+    for (const name of ['drawElements', 'drawArrays']) {
+      const original = proto[name];
+      proto[name] = function (...args) {
+        const now = performance.now();
+        if (name === 'drawArrays' && args[0] === this.POINTS && this.__arrayBuffer !== f.lastPoints) {
+          f.lastPoints = this.__arrayBuffer;
+          f.dirty = true;
+        }
+        if (f.drawnPass !== f.pass) { f.drawnPass = f.pass; f.passes.push(now); }
+        if (f.dirty && f.freshPass !== f.pass) { f.freshPass = f.pass; f.fresh.push(now); }
+        f.dirty = false;
+        return original.apply(this, args);
+      };
+    }
+  }
+})();
+"""
+
+_FRAME_RATES = """
+([minBytes, ms]) => new Promise(resolve => {
+  const f = window.__frames;
+  f.minBytes = minBytes;
+  const t0 = performance.now();
+  setTimeout(() => {
+    const t1 = performance.now(), inside = ts => ts.filter(t => t >= t0 && t <= t1).length;
+    resolve([1000 * inside(f.passes) / (t1 - t0), 1000 * inside(f.fresh) / (t1 - t0)]);
+  }, ms);
+})
+"""
+
+
+def measure_frame_rate(page: Any, scope: str, min_bytes: int, seconds: float = 3.0,
+                       warmup_ms: int = 600) -> tuple[float, float]:
+    """Press the Play button inside ``scope``, wait ``warmup_ms``, count for ``seconds``,
+    press Pause. Returns (render passes per second, fresh frames per second); needs
+    :data:`FRAME_PROBE` injected before the page loaded."""
+    page.locator(f"{scope} .anima-play").first.click()
+    page.wait_for_timeout(warmup_ms)
+    passes, fresh = page.evaluate(_FRAME_RATES, [int(min_bytes), int(seconds * 1000)])
+    page.locator(f"{scope} .anima-pause").first.click()
+    return passes, fresh

@@ -1,9 +1,7 @@
-"""Chapter 14 in a real browser: it runs clean, the flock and the turn-back scenes draw, Play
-moves the boids, a slider plus Recompute changes the flock, and the frame rate is printed.
+"""Chapter 14 in a real browser: it runs clean, the flock and the turn-back scene draw, Play
+moves the boids, and a slider plus Recompute changes the flock.
 
-The frame rate is measured with a script injected before the page loads: it timestamps every
-upload of a buffer at least as large as the flock's vertex array (one upload per new frame
-shipped by the kernel timer) and every WebGL draw call. No assert on speed (printed only).
+Frame rates are measured by ``benchmarks/bench_browser_fps.py``, not here.
 Screenshots go to pytest's tmp dir (paths printed with -s); look at them after a change.
 """
 
@@ -16,68 +14,19 @@ LAB = f"{VISIBLE_PANEL} .anima-flock-lab"
 TURNBACK = f"{VISIBLE_PANEL} .anima-turnback"
 MOVED = 150
 
-PROBE = """
-(() => {
-  window.__fps = {uploads: [], draws: [], minBytes: 1e12};
-  for (const proto of [WebGLRenderingContext.prototype, WebGL2RenderingContext.prototype]) {
-    for (const name of ['bufferData', 'bufferSubData']) {
-      const original = proto[name];
-      proto[name] = function (...args) {
-        const data = args[name === 'bufferData' ? 1 : 2];
-        if (data && data.byteLength >= window.__fps.minBytes) {
-          window.__fps.uploads.push(performance.now());
-        }
-        return original.apply(this, args);
-      };
-    }
-    for (const name of ['drawElements', 'drawArrays']) {
-      const original = proto[name];
-      proto[name] = function (...args) {
-        window.__fps.draws.push(performance.now());
-        return original.apply(this, args);
-      };
-    }
-  }
-})();
-"""
-
-RATES = """
-([minBytes, ms]) => new Promise(resolve => {
-  window.__fps.minBytes = minBytes;
-  const t0 = performance.now();
-  setTimeout(() => {
-    const f = window.__fps, t1 = performance.now();
-    const ups = f.uploads.filter(t => t >= t0 && t <= t1).length;
-    const inside = f.draws.filter(t => t >= t0 && t <= t1);
-    const frames = new Set(inside.map(t => Math.floor(t / 4))).size;  // passes 4 ms apart
-    resolve([1000 * ups / (t1 - t0), 1000 * frames / (t1 - t0)]);
-  }, ms);
-})
-"""
-
-
-def measure_fps(page, scope, min_bytes, label, seconds=3.0):
-    """Play for ``seconds``; print new frames uploaded per second and render passes per second."""
-    page.locator(f"{scope} .anima-play").first.click()
-    page.wait_for_timeout(400)
-    uploads, renders = page.evaluate(RATES, [min_bytes, int(seconds * 1000)])
-    page.locator(f"{scope} .anima-pause").first.click()
-    print(f"FPS {label}: {uploads:.1f} new frames/s uploaded, {renders:.1f} render passes/s")
-    return uploads
-
-
 def test_flocking_chapter(page, tmp_path):
-    page.add_init_script(PROBE)
     harness.open_notebook(page, "14_flocking")
     harness.run_all_cells(page, marker="chapter 14 ready", timeout=120)
     harness.assert_no_error_outputs(page)
     figures = page.locator(f"{VISIBLE_PANEL} .jp-OutputArea-output img")
     assert figures.count() >= 1, "the urges figure is missing"
 
-    # the turn-back comparison: two scenes, one player
+    # the turn-back comparison: both runs in one scene, one player
     pair = page.locator(f"{TURNBACK} .jupyter-threejs canvas")
-    assert pair.count() == 2
+    assert pair.count() == 1
     left = pair.nth(0)
+    left.scroll_into_view_if_needed()
+    page.wait_for_timeout(800)
     before = harness.image_of(left)
     harness.screenshot(page.locator(TURNBACK).first, tmp_path / "14_turnback_start.png")
     assert harness.count_drawn_pixels(before) > 300, "the turn-back scene is empty"
@@ -103,7 +52,6 @@ def test_flocking_chapter(page, tmp_path):
     harness.screenshot(scene, tmp_path / "14_flock_playing.png", settle_ms=0)
     page.locator(f"{LAB} .anima-pause").first.click()
     assert harness.changed_pixels(a, b) > MOVED, "Play did not move the flock"
-    fps300 = measure_fps(page, LAB, 300 * 5 * 12, "300 boids")
 
     # 20 presses of 10 boids: 500 boids, then Recompute changes the flock
     handle = page.locator(f"{LAB} .anima-count .noUi-handle").first
@@ -126,9 +74,7 @@ def test_flocking_chapter(page, tmp_path):
         "500 boids should cover more of the picture than 300"
     message = page.locator(f"{LAB} .anima-message").first
     assert message.text_content().strip() == "", f"unexpected message: {message.text_content()}"
-    fps500 = measure_fps(page, LAB, 500 * 5 * 12, "500 boids")
     harness.screenshot(page.locator(LAB).first, tmp_path / "14_lab.png")
-    assert fps300 > 0 and fps500 > 0, "no frames reached the GPU while playing"
 
     harness.assert_no_error_outputs(page)
     harness.assert_clean_console(page)

@@ -1,9 +1,7 @@
 """Chapter 15 in a real browser: it runs clean, the particles draw, Play moves them, a slider
-plus Recompute changes the scene, the fireworks burst, and the frame rate is printed.
+plus Recompute changes the scene, and the fireworks burst.
 
-The frame rate is measured with a script injected before the page loads: it timestamps every
-upload of a buffer at least as large as the particles' position array (one per new frame
-shipped by the kernel timer) and every WebGL draw call. No assert on speed (printed only).
+Frame rates are measured by ``benchmarks/bench_browser_fps.py``, not here.
 Screenshots go to pytest's tmp dir (paths printed with -s); look at them after a change.
 """
 
@@ -13,7 +11,6 @@ import re
 
 import harness
 from harness import VISIBLE_PANEL
-from test_chapter_14 import PROBE, measure_fps
 
 LAB = f"{VISIBLE_PANEL} .anima-particle-lab"
 TUNNEL = f"{VISIBLE_PANEL} .anima-tunnel"
@@ -30,7 +27,6 @@ def _recompute(page):
 
 
 def test_particles_chapter(page, tmp_path):
-    page.add_init_script(PROBE)
     harness.open_notebook(page, "15_particles")
     harness.run_all_cells(page, marker="chapter 15 ready", timeout=120)
     harness.assert_no_error_outputs(page)
@@ -47,7 +43,6 @@ def test_particles_chapter(page, tmp_path):
     page.locator(f"{LAB} .anima-pause").first.click()
     assert harness.count_drawn_pixels(b) > 1500, "the fountain is empty"
     assert harness.changed_pixels(a, b) > MOVED, "Play did not move the particles"
-    fps_fountain = measure_fps(page, LAB, 20_000 * 12, "fountain, 20,000 slots")
 
     # emission rate x 3.6 (26 presses of 0.1): a denser fountain after Recompute
     handle = page.locator(f"{LAB} .anima-rate .noUi-handle").first
@@ -72,7 +67,6 @@ def test_particles_chapter(page, tmp_path):
     harness.screenshot(scene, tmp_path / "15_fountain_dense.png", settle_ms=0)
     assert harness.count_drawn_pixels(dense) > harness.count_drawn_pixels(b), \
         "a higher emission rate should draw more particles"
-    fps_dense = measure_fps(page, LAB, 20_000 * 12, "dense fountain, 20,000 slots")
 
     # the fireworks burst: the scene menu recomputes; play to the bursts
     page.locator(f"{LAB} .anima-scene select").first.select_option("fireworks")
@@ -101,7 +95,6 @@ def test_particles_chapter(page, tmp_path):
     figure.scroll_into_view_if_needed()
     harness.screenshot(page.locator(TUNNEL).first, tmp_path / "15_tunnelling.png")
     assert min(figure.evaluate("img => [img.naturalWidth, img.naturalHeight]")) > 100
-    assert fps_fountain > 0 and fps_dense > 0, "no frames reached the GPU while playing"
 
     harness.assert_no_error_outputs(page)
     harness.assert_clean_console(page)
