@@ -23,7 +23,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table  # noqa: E402
 
-from sandbox import boids  # noqa: E402
+from sandbox import neighbour_search  # noqa: E402
 from sandbox.boids import (  # noqa: E402
     Flock, FlockParams, MigrationGoal, PlaneObstacle, find_neighbours,
 )
@@ -48,12 +48,12 @@ def numpy_pairs(p, radius):
 
 def numpy_neighbours(p, radius, v, fov, max_neighbours=None):
     """find_neighbours with its pair search swapped for :func:`numpy_pairs`."""
-    saved = boids._brute_pairs
-    boids._brute_pairs = numpy_pairs
+    saved = neighbour_search._brute_pairs       # find_neighbours looks it up there
+    neighbour_search._brute_pairs = numpy_pairs
     try:
         return find_neighbours(p, radius, v, fov, max_neighbours, method="brute")
     finally:
-        boids._brute_pairs = saved
+        neighbour_search._brute_pairs = saved
 
 
 class CdistFlock(Flock):

@@ -503,3 +503,26 @@ def test_weights_cannot_be_changed_behind_validation():
     assert params.weights["cohesion"] == 2.0 and params.weights["wander"] == 0.0
     with pytest.raises(TypeError):
         params.weights["cohesion"] = -1.0
+
+
+def test_the_split_modules_are_re_exported_by_boids(monkeypatch):
+    # sandbox.boids is the one import for the chapter and the widgets: every public name
+    # resolves there to the very object of the module that now defines it
+    from sandbox import (acceleration_allocation, flock_environment, flock_heading, flock_urges,
+                         neighbour_search)
+    parts = (acceleration_allocation, flock_environment, flock_heading, flock_urges,
+             neighbour_search)
+    for part in parts:
+        for name in part.__all__:
+            assert name in B.__all__ and getattr(B, name) is getattr(part, name), name
+    assert all(hasattr(B, name) for name in B.__all__)
+    # the pair-search guard and the brute baseline are looked up where find_neighbours lives
+    p = np.random.default_rng(0).uniform(0, 4, (200, 3))
+    monkeypatch.setattr(neighbour_search, "MAX_PAIRS", 10)
+    with pytest.raises(ValueError, match="sandbox.neighbour_search.MAX_PAIRS"):
+        find_neighbours(p, radius=2.0)
+    monkeypatch.undo()
+    seen = []
+    monkeypatch.setattr(neighbour_search, "_brute_pairs",
+                        lambda q, r: (seen.append(r), B._brute_pairs(q, r))[1])
+    assert find_neighbours(p, 1.0, method="brute").count().sum() > 0 and seen == [1.0]

@@ -484,3 +484,12 @@ def test_bad_steps_and_clips_are_refused_clearly():
         ParticleSystem([PointEmitter()], capacity=1_000_000, rng=0).run(2000, 0.01)
     with pytest.raises(ValueError, match="exceeds the limit"):
         ParticleSystem([PointEmitter()], capacity=P.MAX_CAPACITY + 1, rng=0)
+
+
+def test_the_split_modules_are_re_exported_by_particles():
+    # sandbox.particles is the one import for the chapter and the widgets
+    from sandbox import particle_colliders, particle_emitters, particle_forces
+    for part in (particle_colliders, particle_emitters, particle_forces):
+        for name in part.__all__:
+            assert name in P.__all__ and getattr(P, name) is getattr(part, name), name
+    assert all(hasattr(P, name) for name in P.__all__)

@@ -1,0 +1,153 @@
+"""Negotiating urges into one acceleration: priority allocation or plain averaging (§17.7).
+
+Every urge asks for an acceleration; the requests of one boid have to be turned into the
+single acceleration it can actually achieve. *Acceleration allocation* (Reynolds 1987)
+hands a fixed budget to the requests in priority order: each is granted in full while the
+budget lasts, the one that exhausts it gets a share, the rest nothing
+(:func:`allocation_fractions`, :func:`allocate_acceleration`). *Plain averaging*
+(:func:`average_urges`) takes the weighted mean instead, so opposing requests cancel and a
+boid torn between two urges can end up going nowhere. :func:`clamp_norm` and
+:func:`clamp_speed` bound the results row by row.
+
+Conventions: requests of shape (u, n, 3), the most important urge first; accelerations and
+velocities (n, 3); budgets and weights non-negative.
+
+References
+----------
+Reynolds, C. W. (1987). Flocks, herds and schools: a distributed behavioral model.
+SIGGRAPH '87, Computer Graphics 21(4), 25-34.
+
+Taught in: chapters/14_flocking.ipynb
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from ._validation import as_finite_array
+from ._vectors import _EPS, _norm
+
+__all__ = ["allocate_acceleration", "allocation_fractions", "average_urges", "clamp_norm",
+           "clamp_speed"]
+
+
+def clamp_norm(x: npt.ArrayLike, max_norm: float | npt.ArrayLike) -> np.ndarray:
+    """Scale down rows of x longer than ``max_norm``; shorter rows pass unchanged."""
+    x = as_finite_array("x", x, last_axis=3)
+    norm = _norm(x)
+    scale = np.minimum(1.0, np.divide(max_norm, norm, out=np.ones_like(norm),
+                                      where=norm > _EPS))
+    return x * scale[..., None]
+
+
+def clamp_speed(v: npt.ArrayLike, min_speed: float, max_speed: float) -> np.ndarray:
+    """Rescale velocities into [min_speed, max_speed]; a zero velocity has no direction and stays 0.
+
+    Examples
+    --------
+    >>> clamp_speed([[3.0, 0, 0], [0, 0.1, 0], [0, 0, 0]], 1.0, 2.0).tolist()
+    [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]]
+    """
+    v = as_finite_array("v", v, last_axis=3)
+    speed = _norm(v)
+    target = np.clip(speed, min_speed, max_speed)
+    scale = np.divide(target, speed, out=np.zeros_like(speed), where=speed > _EPS)
+    return v * scale[..., None]
+
+
+def allocation_fractions(magnitudes: npt.ArrayLike, budget: float | npt.ArrayLike) -> np.ndarray:
+    """Share of its request that each urge gets when a budget is handed out in priority order.
+
+    Urge k (row k, most important first) is granted
+    ``clip((budget - sum of magnitudes before k) / magnitude_k, 0, 1)``: full requests while
+    the budget lasts, a part for the one that exhausts it, nothing after.
+
+    Parameters
+    ----------
+    magnitudes : array-like, shape (u, ...)
+        |request| of each urge, >= 0.
+    budget : float or array-like broadcastable to magnitudes.shape[1:]
+
+    Returns
+    -------
+    ndarray, shape (u, ...)
+        Fractions in [0, 1]; non-increasing down the priority order wherever requests are
+        non-zero (a zero request gets fraction 1 while budget remains, 0 after).
+
+    Examples
+    --------
+    >>> allocation_fractions([3.0, 4.0, 5.0], 5.0).tolist()
+    [1.0, 0.5, 0.0]
+    """
+    m = as_finite_array("magnitudes", magnitudes)
+    if np.any(m < 0):
+        raise ValueError(f"`magnitudes` must be non-negative; got {m.min():g}")
+    budget = as_finite_array("budget", budget)
+    if np.any(budget < 0):
+        raise ValueError(f"`budget` must be non-negative; got {budget.min():g}")
+    before = np.cumsum(m, axis=0) - m
+    remaining = np.maximum(budget - before, 0.0)
+    return np.where(m > 0, np.minimum(1.0, np.divide(remaining, m, out=np.ones_like(m),
+                                                     where=m > 0)),
+                    (remaining > 0).astype(float))
+
+
+def allocate_acceleration(requests: npt.ArrayLike, budget: float | npt.ArrayLike) -> np.ndarray:
+    """Prioritised acceleration allocation (Reynolds 1987): a fixed budget, urges in order.
+
+    .. math::
+
+        \\mathbf a = \\sum_k f_k \\mathbf a_k, \\qquad
+        f_k = \\mathrm{clip}\\Big(\\frac{B - \\sum_{l<k} |\\mathbf a_l|}{|\\mathbf a_k|}, 0, 1\\Big)
+
+    so that :math:`|\\mathbf a| \\le \\sum_k f_k |\\mathbf a_k| = \\min(B, \\sum_k
+    |\\mathbf a_k|) \\le B`: the budget is never exceeded, and an urge is served only after
+    every more important one got all it asked for.
+
+    Parameters
+    ----------
+    requests : array-like, shape (u, n, 3)
+        Acceleration requests, most important urge first.
+    budget : float or array-like, shape (n,)
+        B, the acceleration available to each boid.
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> allocate_acceleration([[[3.0, 0, 0]], [[-4.0, 0, 0]]], 5.0).tolist()
+    [[1.0, 0.0, 0.0]]
+    """
+    r = as_finite_array("requests", requests, ndim=3, last_axis=3)
+    f = allocation_fractions(_norm(r), budget)
+    return np.einsum("un,uni->ni", f, r)
+
+
+def average_urges(requests: npt.ArrayLike, weights: npt.ArrayLike) -> np.ndarray:
+    """Plain weighted averaging of acceleration requests: Σ w_k a_k / Σ w_k.
+
+    Opposing requests cancel: two equal and opposite urges give zero, however urgent.
+
+    Parameters
+    ----------
+    requests : array-like, shape (u, n, 3)
+    weights : array-like, shape (u,), >= 0 with a positive sum
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> average_urges([[[3.0, 0, 0]], [[-3.0, 0, 0]]], [1.0, 1.0]).tolist()
+    [[0.0, 0.0, 0.0]]
+    """
+    r = as_finite_array("requests", requests, ndim=3, last_axis=3)
+    w = as_finite_array("weights", weights, ndim=1)
+    if w.shape[0] != r.shape[0] or np.any(w < 0) or not w.sum() > 0:
+        raise ValueError(f"`weights` must be {r.shape[0]} non-negative numbers with a positive "
+                         f"sum; got {w.tolist()}")
+    return np.einsum("u,uni->ni", w, r) / w.sum()

@@ -1,0 +1,104 @@
+"""Heading and bank: an orientation for a boid's model from its velocity (§17.7).
+
+A boid is a point with a velocity; to draw it as a bird or a cone it needs an orientation.
+:func:`quat_from_heading` turns the model's nose onto the direction of flight and rolls its
+top into the turn by the bank angle of a coordinated turn, computed from the sideways part
+of the acceleration and g. A boid at rest has no heading and gets the identity.
+
+Conventions: right-handed, y up; velocities and accelerations of shape (n, 3); the model's
+own ``forward`` and ``body_up`` axes are given in its frame (orthogonal); quaternions
+scalar-first ``[s, x, y, z]``, active rotations body to world (converted to three.js order
+only in ``widgets/``).
+
+References
+----------
+Reynolds, C. W. (1987). Flocks, herds and schools: a distributed behavioral model.
+SIGGRAPH '87, Computer Graphics 21(4), 25-34 (banking into turns).
+
+Taught in: chapters/14_flocking.ipynb
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from ._validation import check_positive
+from ._vectors import _norm, _points, _unit_rows, _vec3
+from .rotation_conversions import quat_from_matrix
+
+__all__ = ["quat_from_heading"]
+
+
+def quat_from_heading(
+    v: npt.ArrayLike,
+    acceleration: npt.ArrayLike | None = None,
+    bank: float = 1.0,
+    gravity: float = 9.81,
+    up: npt.ArrayLike = (0.0, 1.0, 0.0),
+    forward: npt.ArrayLike = (0.0, 0.0, 1.0),
+    body_up: npt.ArrayLike = (0.0, 1.0, 0.0),
+) -> np.ndarray:
+    """Orientation quaternions that point a model along its velocity and bank it into turns.
+
+    The model's ``forward`` axis is turned onto v̂ and its ``body_up`` axis onto the world
+    ``up`` tilted by the bank angle φ about v̂, as in a coordinated turn:
+
+    .. math::
+
+        \\tan\\varphi = \\frac{\\text{bank}\\; \\mathbf a \\cdot \\hat{\\mathbf r}}{g}, \\qquad
+        \\hat{\\mathbf r} = \\frac{\\hat{\\mathbf v} \\times \\mathbf{up}}{|\\hat{\\mathbf v}
+        \\times \\mathbf{up}|}
+
+    so a boid accelerating to its right rolls its up axis towards the right (into the turn).
+
+    Parameters
+    ----------
+    v : array-like, shape (n, 3)
+        Velocities. A zero velocity has no heading: that boid gets the identity.
+    acceleration : array-like, shape (n, 3), optional
+        Accelerations for banking; None gives no bank.
+    bank : float
+        Gain on the bank angle (0 switches banking off).
+    gravity : float, > 0
+        g in the bank formula.
+    up : array-like, shape (3,)
+        World up. Velocities parallel to it use the world x axis as a stand-in.
+    forward, body_up : array-like, shape (3,)
+        The model's nose and top axes in its own frame (orthogonal). A three.js cone points
+        along +y: use forward=(0, 1, 0), body_up=(0, 0, 1).
+
+    Returns
+    -------
+    ndarray, shape (n, 4)
+        Unit quaternions [s, x, y, z] (active rotation, body to world).
+
+    Examples
+    --------
+    >>> q = quat_from_heading([[1.0, 0.0, 0.0]])  # nose +z turned onto +x: +90 deg about y
+    >>> np.round(q, 6).tolist()
+    [[0.707107, 0.0, 0.707107, 0.0]]
+    """
+    v = _points("v", v)
+    up = _unit_rows(_vec3("up", up))
+    fb, ub = _unit_rows(_vec3("forward", forward)), _unit_rows(_vec3("body_up", body_up))
+    if abs(float(fb @ ub)) > 1e-9 or not fb.any() or not ub.any():
+        raise ValueError(f"`forward` and `body_up` must be orthogonal non-zero vectors; got "
+                         f"{fb.tolist()} and {ub.tolist()}")
+    f = _unit_rows(v)
+    moving = f.any(axis=1)
+    right = np.cross(f, up)
+    parallel = _norm(right) < 1e-9
+    right[parallel] = np.cross(f[parallel], (1.0, 0.0, 0.0))
+    right = _unit_rows(right)
+    top = np.cross(right, f)
+    if acceleration is not None and bank != 0:
+        a = _points("acceleration", acceleration, v.shape[0])
+        phi = np.arctan2(bank * np.einsum("ni,ni->n", a, right), check_positive("gravity", gravity))
+        c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
+        top, right = c * top + s * right, c * right - s * top
+    world = np.stack([f, top, np.cross(f, top)], axis=-1)          # columns: images of axes
+    body = np.stack([fb, ub, np.cross(fb, ub)], axis=-1)
+    R = world @ body.T
+    R[~moving] = np.eye(3)
+    return quat_from_matrix(R)
