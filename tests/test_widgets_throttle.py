@@ -7,7 +7,9 @@ session (Playwright's) cannot change what the thread sees.
 import asyncio
 import threading
 
-from widgets.throttle import Throttle
+import pytest
+
+from widgets.throttle import Debounce, Throttle
 
 
 def in_fresh_thread(fn):
@@ -52,3 +54,38 @@ def test_a_burst_becomes_first_and_last_call():
         return calls
 
     assert in_fresh_thread(scenario) == [0, 19]
+
+
+def test_debounce_runs_once_after_the_burst_with_the_last_arguments():
+    def scenario():
+        calls = []
+
+        async def burst():
+            later = Debounce(calls.append, wait=0.05)
+            for i in range(20):
+                later(i)
+            assert later.pending and calls == []
+            await asyncio.sleep(0.15)
+            later("flushed")
+            later.flush()  # runs now, and only once
+            await asyncio.sleep(0.1)
+            later("dropped")
+            later.cancel()
+            await asyncio.sleep(0.1)
+
+        asyncio.run(burst())
+        return calls
+
+    assert in_fresh_thread(scenario) == [19, "flushed"]
+
+
+def test_debounce_without_a_loop_calls_or_skips():
+    def scenario():
+        calls = []
+        Debounce(calls.append, without_loop="call")(1)
+        Debounce(calls.append, without_loop="skip")(2)
+        return calls
+
+    assert in_fresh_thread(scenario) == [1]
+    with pytest.raises(ValueError, match="without_loop"):
+        Debounce(print, without_loop="later")

@@ -8,11 +8,12 @@ touches pyplot's global figures or the notebook's backend.
 
 from __future__ import annotations
 
-import asyncio
 from collections.abc import Callable, Sequence
 
 from matplotlib.artist import Artist
 from matplotlib.figure import Figure
+
+from .throttle import Debounce
 
 
 def make_canvas(fig: Figure):
@@ -51,7 +52,9 @@ class BlitCanvas:
         self.settle = float(settle)
         self.canvas = make_canvas(fig)
         self._background = None
-        self._settle_handle: asyncio.TimerHandle | None = None
+        # no event loop (plain Python): nothing is displayed, so no whole frame either
+        self._whole_frame_later = Debounce(self._send_whole_frame, self.settle,
+                                           without_loop="skip")
         self.canvas.mpl_connect("draw_event", self._on_full_draw)
 
     @property
@@ -88,20 +91,10 @@ class BlitCanvas:
             self.canvas._force_full = True
         self.canvas.blit(self.figure.bbox)
         if diff:
-            self._schedule_whole_frame()
-
-    def _schedule_whole_frame(self) -> None:
-        try:
-            loop = asyncio.get_running_loop()
-        except RuntimeError:  # no event loop (plain Python): nothing is displayed anyway
-            return
-        if self._settle_handle is not None:
-            self._settle_handle.cancel()
-        self._settle_handle = loop.call_later(self.settle, self._send_whole_frame)
+            self._whole_frame_later()
 
     def _send_whole_frame(self) -> None:
         """Resend the current picture as one whole frame (no redraw needed)."""
-        self._settle_handle = None
         self.canvas._force_full = True
         self.canvas._png_is_old = True
         self.canvas.manager.refresh_all()

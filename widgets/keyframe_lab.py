@@ -1,8 +1,11 @@
 """The keyframing lab: a key editor beside a 3D preview of an object following the keys.
 
-Editing a key (mouse or TCB slider) rebuilds the track in the core, resamples it, and
-sends the new path and clip to the browser in one batch; playback itself runs in the
-browser (:class:`widgets.playback.ClipPlayer`).
+Editing a key (mouse or TCB slider) rebuilds the track in the core and sends the new path,
+the key marks and, while paused, the ball's position at once: a few small messages, so the
+3D view follows a slider drag as fast as the figure. The playback clip (many widget models
+to replace) is rebuilt once the edits settle (:data:`CLIP_SETTLE` seconds after the last
+one) or when Play is pressed; playback itself runs in the browser
+(:class:`widgets.playback.ClipPlayer`).
 """
 
 from __future__ import annotations
@@ -16,11 +19,14 @@ from sandbox.keyframes import Track
 from .convert import float32_array
 from .key_editor import KeyEditor
 from .playback import ClipPlayer
+from .throttle import Debounce
 from .viewer import Viewer3D, make_mesh, points_geometry
 
 __all__ = ["KeyframeLab", "keyframe_lab"]
 
 PATH_SAMPLES = 241  # fixed, so an edit rewrites the path's buffer in place
+#: Quiet time after the last edit before the playback clip is rebuilt (s).
+CLIP_SETTLE = 0.25
 
 
 class KeyframeLab(ipw.VBox):
@@ -66,7 +72,9 @@ class KeyframeLab(ipw.VBox):
         self.viewer.add(self.key_points)
         self.player = ClipPlayer(self.viewer, {self.ball: {"position": (t - t[0], p)}},
                                  autoplay=autoplay)
+        self._rebuild_clip = Debounce(self._ship_clip, CLIP_SETTLE)
         self.editor.observe(self._on_track, "track")
+        self.player.play_button.on_click(lambda _button: self._rebuild_clip.flush())
         # side by side when the notebook is wide enough, stacked otherwise
         self.children = [ipw.HBox([self.editor, self.player.widget],
                                   layout=ipw.Layout(flex_flow="row wrap", align_items="flex-start"))]
@@ -77,7 +85,7 @@ class KeyframeLab(ipw.VBox):
         return track(np.linspace(track.start, track.end, PATH_SAMPLES))
 
     def _on_track(self, change) -> None:
-        """Send the edited path first (what the eye checks), then the new clip."""
+        """Send the edited path and key marks first (what the eye checks), then the clip."""
         track: Track = change["new"]
         with self.editor.message.catching():
             path = self.path.geometry.attributes["position"]
@@ -88,6 +96,17 @@ class KeyframeLab(ipw.VBox):
                 marks.array = keys
             else:  # a key was added or deleted: a buffer of another size
                 self.key_points.geometry = points_geometry(keys)
+            if not self.player.playing:  # the paused ball, where the new clip will put it
+                t = min(track.start + float(self.player.time_slider.value), track.end)
+                where = tuple(float(x) for x in track(t))
+                if tuple(self.ball.position) == where:
+                    self.ball.send_state("position")  # the browser's copy may have moved
+                else:
+                    self.ball.position = where
+            self._rebuild_clip(track)
+
+    def _ship_clip(self, track: Track) -> None:
+        with self.editor.message.catching():
             t, p = track.sample(self.fps)
             self.player.set_tracks({self.ball: {"position": (t - t[0], p)}})
 

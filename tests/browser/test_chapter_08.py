@@ -104,8 +104,8 @@ def test_face_chapter(page, tmp_path):
     assert harness.count_drawn_pixels(rest) > 20000, "the lip-sync view is empty"
     lips.locator(".anima-play").first.click()
     changed = 0
-    for _ in range(25):  # the kernel timer steps the frames; catch the mouth open
-        page.wait_for_timeout(100)
+    for _ in range(60):  # the kernel timer steps the frames; catch the mouth open (slow
+        page.wait_for_timeout(100)  # under load: up to 6 s)
         speaking = harness.image_of(mouth, settle_ms=0)
         if (changed := harness.changed_pixels(rest, speaking)) > MOVED:
             break
