@@ -16,11 +16,57 @@ from matplotlib.figure import Figure
 from .throttle import Debounce
 
 
+#: zlib level of the PNG frames sent to the browser. matplotlib's default (6) spent about
+#: 12 ms of a 19 ms slider update compressing one difference frame here; level 1 takes about
+#: 4 ms for a frame some 15% larger, which the local websocket carries in well under 1 ms.
+PNG_COMPRESS_LEVEL = 1
+
+
+def _fast_png_canvas_class():
+    """ipympl's Canvas with :meth:`get_diff_image` encoding at :data:`PNG_COMPRESS_LEVEL`."""
+    from io import BytesIO
+
+    import numpy as np
+    from ipympl.backend_nbagg import Canvas
+    from PIL import Image
+
+    class FastPngCanvas(Canvas):
+        # The same frames as matplotlib's FigureCanvasWebAggCore.get_diff_image (whole or
+        # difference against the last frame sent), only compressed at a faster level.
+        def get_diff_image(self):
+            if not self._png_is_old:
+                return None
+            pixels = np.asarray(self.get_renderer().buffer_rgba())
+            buff = pixels.view(np.uint32).squeeze(2)
+            if (self._force_full or buff.shape != self._last_buff.shape
+                    or (pixels[:, :, 3] != 255).any()):
+                self.set_image_mode("full")
+                output = buff
+            else:
+                self.set_image_mode("diff")
+                output = np.where(buff != self._last_buff, buff, 0)
+            self._last_buff = buff.copy()
+            self._force_full = False
+            self._png_is_old = False
+            data = output.view(dtype=np.uint8).reshape((*output.shape, 4))
+            with BytesIO() as png:
+                Image.fromarray(data).save(png, format="png", compress_level=PNG_COMPRESS_LEVEL)
+                return png.getvalue()
+
+    return FastPngCanvas
+
+
+_CANVAS_CLASS = None
+
+
 def make_canvas(fig: Figure):
     """An ipympl canvas widget for ``fig`` without header, footer, toolbar or resize handle."""
-    from ipympl.backend_nbagg import Canvas, FigureManager
+    global _CANVAS_CLASS
+    from ipympl.backend_nbagg import FigureManager
 
-    canvas = Canvas(fig)
+    if _CANVAS_CLASS is None:
+        _CANVAS_CLASS = _fast_png_canvas_class()
+    canvas = _CANVAS_CLASS(fig)
     FigureManager(canvas, 0)
     canvas.header_visible = False
     canvas.footer_visible = False
