@@ -10,8 +10,9 @@ better), builds the chapter's widget and, beside it, :mod:`browser_streaming`'s 
 version of the same clip, then plays each for ``--seconds``. A script injected into the page
 counts render passes and *fresh frames*: passes that draw something new (see
 ``tests/browser/harness.py``, ``FRAME_PROBE``). The skinned flock interpolates its bones at
-every pass, so its fresh frames are its render passes; the flipbook can show at most the
-clip's 30 frames per second; the stream shows what reaches the browser. Figures are for this
+every pass, so its fresh frames are its render passes; the particle flipbook can show at most
+its clip's 60 frames per second; the stream (sending frames at the clip's rate) shows what
+reaches the browser. Figures are for this
 machine and its load (printed); nothing here asserts a rate. Needs Chromium and the test
 extras (``scripts/setup-env.sh --test``); takes about a minute per configuration.
 """
@@ -56,11 +57,11 @@ def particle_cells(capacity: int) -> list[str]:
         "from IPython.display import display\n"
         "from widgets.particle_views import ParticleLab\n"
         "from browser_streaming import stream_particles\n"
-        f"lab = ParticleLab('fountain', capacity={capacity}, steps=120)\n"
+        f"lab = ParticleLab('fountain', capacity={capacity})\n"
         f"lab.rate.value = {rate}\n"
         "lab.recompute()\n"
         "display(lab)\n"
-        f"stream = stream_particles(lab.clip, {FOUNTAIN_VIEW!r})\n"
+        f"stream = stream_particles(lab.clip, {FOUNTAIN_VIEW!r}, fps=1 / lab.dt)\n"
         "display(stream)",
         "live = lab.clip.alive.sum(axis=1)\n"
         "print(f'bench ready: {live.max()} live at most, {live.mean():.0f} on average')",

@@ -75,7 +75,8 @@ def stream_flock(clip, viewer_kwargs: dict, cone=(0.6, 0.18)) -> Streamer:
     return Streamer(viewer, write, len(clip.t))
 
 
-def stream_particles(clip, viewer_kwargs: dict, size: float = 0.07) -> Streamer:
+def stream_particles(clip, viewer_kwargs: dict, size: float = 0.07,
+                     fps: float = 30.0) -> Streamer:
     """Stream positions (capacity, 3) float32 and uint8 colours per frame into one cloud."""
     viewer = Viewer3D(**viewer_kwargs)
     parked = np.float32(1e4)
@@ -91,4 +92,4 @@ def stream_particles(clip, viewer_kwargs: dict, size: float = 0.07) -> Streamer:
         with points.geometry.hold_sync():
             points.geometry.attributes["position"].array = positions[k]
             points.geometry.attributes["color"].array = colors[k]
-    return Streamer(viewer, write, len(clip.t))
+    return Streamer(viewer, write, len(clip.t), fps)

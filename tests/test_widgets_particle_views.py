@@ -13,7 +13,7 @@ from widgets.particle_views import (
 
 @pytest.fixture(scope="module")
 def lab():
-    return ParticleLab("fountain", capacity=3000, steps=20, seed=4)
+    return ParticleLab("fountain", capacity=3000, steps=20, dt=1 / 30, seed=4)
 
 
 def test_flipbook_frames_are_the_cores_live_particles(lab):

@@ -112,10 +112,12 @@ class ParticleLab(ipw.VBox):
     scene : str, optional
         A key of :data:`SCENES`.
     capacity : int, optional
-        Slots of the system (the size of the buffers shipped each frame).
+        Slots of the system (at most this many live particles per frame).
     steps : int, optional
-        Steps of ``dt`` simulated, each one a frame.
+        Steps of ``dt`` simulated, each one a frame (default: 4 s).
     dt : float, optional
+        Step and frame time (default 1/60 s: the flipbook holds 60 frames a second, so the
+        browser shows as many as it can draw, up to its display rate).
     seed : int, optional
 
     Attributes
@@ -128,8 +130,8 @@ class ParticleLab(ipw.VBox):
     viewer, player (the scene's ClipPlayer), message
     """
 
-    def __init__(self, scene: str = "fountain", capacity: int = 20_000, steps: int = 120,
-                 dt: float = 1 / 30, seed: int = 0) -> None:
+    def __init__(self, scene: str = "fountain", capacity: int = 20_000, steps: int = 240,
+                 dt: float = 1 / 60, seed: int = 0) -> None:
         super().__init__()
         if scene not in SCENES:
             raise ValueError(f"`scene` must be one of {list(SCENES)}; got {scene!r}")

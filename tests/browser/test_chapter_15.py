@@ -74,12 +74,18 @@ def test_particles_chapter(page, tmp_path):
     page.wait_for_function("el => el.textContent.startsWith('fireworks')",
                            arg=summary.element_handle(), timeout=30000)
     scene = page.locator(f"{LAB} .jupyter-threejs canvas").first
+    scene.scroll_into_view_if_needed()
+    launch = harness.image_of(scene, settle_ms=800)
     page.locator(f"{LAB} .anima-play").first.click()
-    page.wait_for_timeout(2500)
+    sparks = 0
+    for _ in range(40):  # the shells burst after about 1.6 s of the clip
+        page.wait_for_timeout(200)
+        burst = harness.image_of(scene, settle_ms=0)
+        if (sparks := harness.changed_pixels(launch, burst)) > 1500:
+            break
     page.locator(f"{LAB} .anima-pause").first.click()
-    burst = harness.image_of(scene)
     harness.screenshot(scene, tmp_path / "15_fireworks.png")
-    assert harness.count_drawn_pixels(burst) > 1500, "no fireworks to be seen"
+    assert sparks > 1500, f"no fireworks to be seen ({sparks} px changed)"
 
     page.locator(f"{LAB} .anima-scene select").first.select_option("Figure 17.29")
     page.wait_for_function("el => el.textContent.startsWith('Figure 17.29')",
