@@ -33,9 +33,11 @@ import harness  # noqa: E402
 from common import markdown_table  # noqa: E402
 
 FLOCK_VIEW = dict(width=720, height=380, camera_position=(-3.0, 12.0, 27.0),
-                  target=(-3.0, 2.5, 0.0), grid_size=40, grid_divisions=20, axes_size=0)
+                  target=(-3.0, 2.5, 0.0), grid_size=40, grid_divisions=20, axes_size=0,
+                  antialias=False)
 FOUNTAIN_VIEW = dict(width=720, height=400, camera_position=(4.5, 3.0, 6.0),
-                     target=(0.0, 1.8, 0.0), grid_size=24, grid_divisions=24, axes_size=0)
+                     target=(0.0, 1.8, 0.0), grid_size=24, grid_divisions=24, axes_size=0,
+                     antialias=False)
 
 
 def flock_cells(n: int) -> list[str]:
@@ -69,8 +71,14 @@ def particle_cells(capacity: int) -> list[str]:
 
 
 def measure(browser, server, root: Path, name: str, cells: list[str], scope: str,
-            min_bytes: int, seconds: float) -> tuple[str, list[float]]:
-    """Open a scratch notebook, run it, play the widget in ``scope`` and the stream."""
+            min_bytes: int, seconds: float, clip_seconds: float) -> tuple[str, list[float]]:
+    """Open a scratch notebook, run it, play the widget in ``scope``, then the stream.
+
+    Each is counted twice: from just after Play (the first pass through the clip, when
+    every frame is drawn, and so uploaded, for the first time) and once the clip has looped
+    (steady state). Returns the readout and, for the widget then the stream,
+    [passes, fresh] of the first window followed by [passes, fresh] of the later one.
+    """
     harness.write_notebook(root / f"{name}.ipynb", cells)
     page = harness.new_page(browser, server)
     try:
@@ -83,9 +91,10 @@ def measure(browser, server, root: Path, name: str, cells: list[str], scope: str
         for where in (scope, ".anima-stream"):
             block = page.locator(f"{harness.VISIBLE_PANEL} {where}").first
             block.scroll_into_view_if_needed()
-            page.wait_for_timeout(1500)  # the first draw of every buffer is an upload
-            rates += harness.measure_frame_rate(page, f"{harness.VISIBLE_PANEL} {where}",
-                                                min_bytes, seconds)
+            page.wait_for_timeout(1500)
+            rates += harness.measure_frame_rate(
+                page, f"{harness.VISIBLE_PANEL} {where}", min_bytes, seconds, warmup_ms=300,
+                later_ms=int(1000 * (clip_seconds + 0.5)))
         return readout.split(":", 1)[1].strip(), rates
     finally:
         harness.shutdown_kernels(server)
@@ -114,32 +123,39 @@ def main(argv=None) -> None:
             browser = harness.launch_browser(playwright)
             for n in args.boids:
                 label, rates = measure(browser, server, root, f"fps_flock_{n}", flock_cells(n),
-                                       ".anima-flock-lab", 48 * n, args.seconds)
+                                       ".anima-flock-lab", 48 * n, args.seconds, 8.0)
                 results["flock"].append((n, label, rates))
-                print(f"flock {label}: {rates[1]:.1f} fresh / {rates[0]:.1f} passes per s; "
-                      f"stream {rates[3]:.1f} / {rates[2]:.1f}", flush=True)
+                _report("flock", label, rates)
             for c in args.particles:
                 label, rates = measure(browser, server, root, f"fps_particles_{c}",
                                        particle_cells(c), ".anima-particle-lab", 10 * c,
-                                       args.seconds)
+                                       args.seconds, 4.0)
                 results["particles"].append((c, label, rates))
-                print(f"particles {label}: {rates[1]:.1f} fresh / {rates[0]:.1f} passes per s; "
-                      f"stream {rates[3]:.1f} / {rates[2]:.1f}", flush=True)
+                _report("particles", label, rates)
             browser.close()
     finally:
         server.stop()
         shutil.rmtree(scratch, ignore_errors=True)
 
-    rows = [[kind, label, r[1], r[0], r[3], r[2], r[1] / r[3] if r[3] else float("inf")]
+    rows = [[kind, label, f"{r[1]:.1f} / {r[0]:.1f}", f"{r[3]:.1f} / {r[2]:.1f}",
+             f"{r[5]:.1f} / {r[4]:.1f}", f"{r[7]:.1f} / {r[6]:.1f}",
+             f"{r[3] / r[7]:.1f}x" if r[7] else "-"]
             for kind in ("flock", "particles") for _, label, r in results[kind]]
     print(f"\nload average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; "
-          f"{args.seconds:g} s of play each; software WebGL (SwiftShader)\n")
-    print(markdown_table(["scene", "size", "fresh frames/s", "render passes/s",
-                          "stream: fresh frames/s", "stream: passes/s", "speed-up"], rows))
+          f"{args.seconds:g} s counted per window; software WebGL (SwiftShader); "
+          "fresh frames / render passes per second\n")
+    print(markdown_table(["scene", "size", "first loop", "steady", "stream: first loop",
+                          "stream: steady", "steady vs stream"], rows))
     print("\ntarget: 30 frames per second or better for 500 boids and 20,000 particles")
     if args.plot:
         _plot(args.plot, results)
         print(f"plot written to {args.plot}")
+
+
+def _report(kind: str, label: str, r: list[float]) -> None:
+    print(f"{kind} {label}: fresh/passes per s {r[1]:.1f}/{r[0]:.1f} first loop, "
+          f"{r[3]:.1f}/{r[2]:.1f} steady; stream {r[5]:.1f}/{r[4]:.1f}, "
+          f"{r[7]:.1f}/{r[6]:.1f}", flush=True)
 
 
 def _plot(path: str, results: dict) -> None:
@@ -154,9 +170,10 @@ def _plot(path: str, results: dict) -> None:
         if not sizes:
             ax.set_visible(False)
             continue
-        ax.plot(sizes, [r[1] for _, _, r in results[kind]], "o-",
-                label="skinned bones" if kind == "flock" else "flipbook")
-        ax.plot(sizes, [r[3] for _, _, r in results[kind]], "s--",
+        name = "skinned bones" if kind == "flock" else "flipbook"
+        ax.plot(sizes, [r[3] for _, _, r in results[kind]], "o-", label=f"{name}, steady")
+        ax.plot(sizes, [r[1] for _, _, r in results[kind]], "o:", label=f"{name}, first loop")
+        ax.plot(sizes, [r[7] for _, _, r in results[kind]], "s--",
                 label="streamed from a kernel timer")
         ax.axhline(30, color="tab:red", lw=0.8, ls=":", label="30 frames/s")
         ax.set(xlabel=xlabel, ylabel="fresh frames per second", title=kind, ylim=(0, None))

@@ -231,7 +231,7 @@ class FlockLab(ipw.VBox):
         self.steps, self.dt, self.record_every, self.seed = steps, dt, record_every, seed
         self.viewer = Viewer3D(720, 380, camera_position=(-3.0, 12.0, 27.0),
                                target=(-3.0, 2.5, 0.0), grid_size=40, grid_divisions=20,
-                               axes_size=0)
+                               axes_size=0, antialias=False)  # see Viewer3D: dense scene
         self.viewer.controls.enableKeys = False  # arrow keys move the sliders, not the camera
         self.message = MessageLine()
         self.sliders = {}
@@ -371,7 +371,7 @@ class TurnbackComparison(ipw.VBox):
         labels = {"average": "plain averaging", "allocate": "allocation, leader first"}
         self.viewer = Viewer3D(720, 300, camera_position=(0.0, 14.0, 17.0),
                                target=(0.0, 4.0, 0.0), grid_size=48, grid_divisions=24,
-                               axes_size=0)
+                               axes_size=0, antialias=False)
         for combine in ("average", "allocate"):
             flock = turnback_scene(combine, n_followers, seed)
             clip = flock.run(steps, dt, 1, forward=FORWARD, body_up=BODY_UP)

@@ -194,7 +194,7 @@ class ParticleLab(ipw.VBox):
             return self._views[name]
         spec = SCENES[name]
         viewer = Viewer3D(720, 400, camera_position=spec["camera"], target=spec["target"],
-                          grid_size=24, grid_divisions=24, axes_size=0,
+                          grid_size=24, grid_divisions=24, axes_size=0, antialias=False,
                           background="#10131a" if name == "fireworks" else "#f7f7f7")
         viewer.controls.enableKeys = False  # arrow keys move the sliders, not the camera
         self._decorate(viewer, spec["build"](0, capacity=16))

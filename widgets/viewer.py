@@ -86,7 +86,9 @@ class Viewer3D:
     background : str, optional
         Canvas colour (CSS colour string).
     antialias : bool, optional
-        Ask WebGL for antialiasing.
+        Ask WebGL for antialiasing (multisampling). Turn it off for dense animated scenes
+        (a flock, tens of thousands of particles): in software WebGL (SwiftShader, as in
+        headless Chromium here) it halved their frame rate.
 
     Attributes
     ----------

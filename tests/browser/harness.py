@@ -560,12 +560,17 @@ _FRAME_RATES = """
 
 
 def measure_frame_rate(page: Any, scope: str, min_bytes: int, seconds: float = 3.0,
-                       warmup_ms: int = 600) -> tuple[float, float]:
-    """Press the Play button inside ``scope``, wait ``warmup_ms``, count for ``seconds``,
-    press Pause. Returns (render passes per second, fresh frames per second); needs
-    :data:`FRAME_PROBE` injected before the page loaded."""
+                       warmup_ms: int = 600, later_ms: int | None = None) -> list[float]:
+    """Press the Play button inside ``scope``, wait ``warmup_ms``, count for ``seconds``;
+    with ``later_ms``, keep playing until that long after Play and count again; then press
+    Pause. Returns [render passes per second, fresh frames per second] for each window
+    (needs :data:`FRAME_PROBE` injected before the page loaded)."""
     page.locator(f"{scope} .anima-play").first.click()
+    start = time.monotonic()
     page.wait_for_timeout(warmup_ms)
-    passes, fresh = page.evaluate(_FRAME_RATES, [int(min_bytes), int(seconds * 1000)])
+    rates = page.evaluate(_FRAME_RATES, [int(min_bytes), int(seconds * 1000)])
+    if later_ms is not None:
+        page.wait_for_timeout(max(0, later_ms - 1000 * (time.monotonic() - start)))
+        rates += page.evaluate(_FRAME_RATES, [int(min_bytes), int(seconds * 1000)])
     page.locator(f"{scope} .anima-pause").first.click()
-    return passes, fresh
+    return rates
