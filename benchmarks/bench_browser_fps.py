@@ -176,6 +176,7 @@ def _plot(path: str, results: dict) -> None:
         ax.plot(sizes, [r[7] for _, _, r in results[kind]], "s--",
                 label="streamed from a kernel timer")
         ax.axhline(30, color="tab:red", lw=0.8, ls=":", label="30 frames/s")
+        ax.set_xticks(sizes, [f"{size:,}" for size in sizes])
         ax.set(xlabel=xlabel, ylabel="fresh frames per second", title=kind, ylim=(0, None))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
