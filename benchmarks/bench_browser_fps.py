@@ -11,10 +11,11 @@ version of the same clip, then plays each for ``--seconds``. A script injected i
 counts render passes and *fresh frames*: passes that draw something new (see
 ``tests/browser/harness.py``, ``FRAME_PROBE``). The skinned flock interpolates its bones at
 every pass, so its fresh frames are its render passes; the particle flipbook can show at most
-its clip's 60 frames per second; the stream (sending frames at the clip's rate) shows what
-reaches the browser. Figures are for this
-machine and its load (printed); nothing here asserts a rate. Needs Chromium and the test
-extras (``scripts/setup-env.sh --test``); takes about a minute per configuration.
+its clip's frame rate (30 per second by default); the stream (sending frames at the clip's
+rate) shows what reaches the browser. Each is counted over the first pass through the clip
+and again once it has looped. Figures are for this machine and its load (printed); nothing
+here asserts a rate. Needs Chromium and the test extras (``scripts/setup-env.sh --test``);
+takes about a minute per configuration.
 """
 
 from __future__ import annotations

@@ -116,8 +116,10 @@ class ParticleLab(ipw.VBox):
     steps : int, optional
         Steps of ``dt`` simulated, each one a frame (default: 4 s).
     dt : float, optional
-        Step and frame time (default 1/60 s: the flipbook holds 60 frames a second, so the
-        browser shows as many as it can draw, up to its display rate).
+        Step and frame time (default 1/30 s). More frames per second is smoother on a fast
+        display but costs the first pass: in software WebGL here a 60 frames/s flipbook of
+        20,000 particles showed 14 new frames/s while each frame was drawn for the first
+        time (34 afterwards), a 30 frames/s one 28 throughout.
     seed : int, optional
 
     Attributes
@@ -130,8 +132,8 @@ class ParticleLab(ipw.VBox):
     viewer, player (the scene's ClipPlayer), message
     """
 
-    def __init__(self, scene: str = "fountain", capacity: int = 20_000, steps: int = 240,
-                 dt: float = 1 / 60, seed: int = 0) -> None:
+    def __init__(self, scene: str = "fountain", capacity: int = 20_000, steps: int = 120,
+                 dt: float = 1 / 30, seed: int = 0) -> None:
         super().__init__()
         if scene not in SCENES:
             raise ValueError(f"`scene` must be one of {list(SCENES)}; got {scene!r}")
