@@ -126,6 +126,7 @@ class Flipbook:
         self.viewer, self.name, self._make = viewer, name, make_frame
         self.frames: list[p3.Object3D] = []
         self.shown = 0
+        self._groups = 0  # groups added to the viewer so far (the pool grows group by group)
 
     def load(self, geometries: Sequence[p3.BufferGeometry], times: npt.ArrayLike) -> dict:
         """Put one geometry per frame time into the pool; return the ClipPlayer tracks.
@@ -137,8 +138,8 @@ class Flipbook:
         if len(geometries) > len(self.frames):
             fresh = [self._make(f"{self.name}-{k}", g) for k, g in
                      enumerate(geometries[len(self.frames):], start=len(self.frames))]
-            groups = sum(1 for n in self.viewer.names if n.startswith(f"{self.name}-group"))
-            self.viewer.add_group(f"{self.name}-group{groups}", fresh)
+            self.viewer.add_group(f"{self.name}-group{self._groups}", fresh)
+            self._groups += 1
             self.frames.extend(fresh)
         for k, frame in enumerate(self.frames):
             if k < len(geometries) and frame.geometry is geometries[k]:
