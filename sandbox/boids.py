@@ -59,9 +59,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validation import check_choice, check_in_range, check_positive
-from ._vectors import (  # noqa: F401  (private names once defined here, kept importable)
-    _EPS, _check_dt, _check_rng, _norm, _points, _unit_rows, _vec3,
-)
+from ._vectors import _check_dt, _check_rng, _norm, _points, _unit_rows, _vec3
 from .acceleration_allocation import (
     allocate_acceleration, allocation_fractions, average_urges, clamp_norm, clamp_speed,
 )
@@ -72,8 +70,8 @@ from .flock_urges import (
     external_velocity, leader_velocity, migration_velocity, path_velocity, separation_velocity,
     wander_velocity,
 )
-from .neighbour_search import (  # noqa: F401  (_brute_pairs: the baseline, kept importable)
-    MAX_PAIRS, Neighbours, _brute_pairs, find_neighbours, nearest_neighbour_distances,
+from .neighbour_search import (
+    MAX_PAIRS, Neighbours, find_neighbours, nearest_neighbour_distances,
 )
 
 

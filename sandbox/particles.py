@@ -65,11 +65,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validation import check_positive
-from ._vectors import _check_rng, _unit, _vec3  # noqa: F401  (_unit, _vec3: once defined here)
-from .particle_colliders import PlaneCollider, SphereCollider, _bounce  # noqa: F401
-from .particle_emitters import (  # noqa: F401  (private names once defined here, kept importable)
-    _MIN_LIFETIME, BoxEmitter, ConeEmitter, Emitter, PointEmitter, SphereEmitter,
-    _cone_directions, _random_directions, _unit_rows,
+from ._vectors import _check_rng
+from .particle_colliders import PlaneCollider, SphereCollider
+from .particle_emitters import (
+    BoxEmitter, ConeEmitter, Emitter, PointEmitter, SphereEmitter,
 )
 from .particle_forces import Attractor, Drag, Gravity, Wind, _Block, _Force, _integrate
 

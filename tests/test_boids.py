@@ -522,7 +522,7 @@ def test_the_split_modules_are_re_exported_by_boids(monkeypatch):
     with pytest.raises(ValueError, match="sandbox.neighbour_search.MAX_PAIRS"):
         find_neighbours(p, radius=2.0)
     monkeypatch.undo()
-    seen = []
+    seen, original = [], neighbour_search._brute_pairs
     monkeypatch.setattr(neighbour_search, "_brute_pairs",
-                        lambda q, r: (seen.append(r), B._brute_pairs(q, r))[1])
+                        lambda q, r: (seen.append(r), original(q, r))[1])
     assert find_neighbours(p, 1.0, method="brute").count().sum() > 0 and seen == [1.0]
