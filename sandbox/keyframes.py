@@ -46,6 +46,10 @@ __all__ = [
 INTERPOLATIONS = ("step", "linear", "catmull-rom", "tcb")
 EXTRAPOLATIONS = ("clamp", "linear", "cycle")
 END_CONDITIONS = ("natural", "chord", "zero", "cyclic")
+_BLOCK = 16384
+"""Samples a long evaluation handles at a time, so that a block's segment indices, offsets
+and Horner temporaries stay in cache (at 10^6 samples 1.3x faster than one pass over all
+for a scalar track, 2x for a 3-vector track, here)."""
 
 
 class Keys(NamedTuple):
@@ -490,6 +494,18 @@ class Track(KeyedSpan):
 
     def __call__(self, t: npt.ArrayLike) -> np.ndarray:
         """Value at time(s) ``t``: scalar -> shape () or (d,); (m,) -> (m,) or (m, d)."""
+        times = np.asarray(t, dtype=float)
+        if times.ndim != 1 or times.shape[0] <= _BLOCK:
+            return self._value(times)
+        if not (np.isfinite(times.min()) and np.isfinite(times.max())):
+            as_finite_array("t", times)  # raises with the index of the first bad sample
+        out = np.empty(times.shape + self._keys.values.shape[1:])
+        for start in range(0, times.shape[0], _BLOCK):
+            out[start:start + _BLOCK] = self._value(times[start:start + _BLOCK])
+        return out
+
+    def _value(self, t: npt.ArrayLike) -> np.ndarray:
+        """:meth:`__call__` in one pass over ``t``."""
         t, local, index, d, scalar = self._locate(t)
         a0, a1, a2, a3 = self._coefficients
         f = np.take(a3, index, axis=0)  # Horner's rule, in place

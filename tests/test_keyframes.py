@@ -63,6 +63,33 @@ def test_matches_slow_oracle_on_random_keys():
         np.testing.assert_allclose(track(samples), expected, rtol=1e-12, atol=1e-12)
 
 
+@pytest.mark.parametrize("extrapolation", ["clamp", "linear", "cycle"])
+@pytest.mark.parametrize("d", [None, 3])
+def test_long_evaluations_in_blocks_equal_one_pass(d, extrapolation):
+    """More samples than a block: the blocked evaluation equals short calls (one pass each)
+    bit for bit, and the oracle on interior segments; the error names the global index."""
+    import sandbox.keyframes as keyframes
+
+    rng = np.random.default_rng(7)
+    times, values = random_keys(rng, n=9, d=d)
+    tension, continuity, bias = random_tcb(rng, 9)
+    track = Track(times, values, tension=tension, continuity=continuity, bias=bias,
+                  extrapolation=extrapolation)
+    m = 2 * keyframes._BLOCK + 123
+    samples = rng.uniform(times[0] - 1.0, times[-1] + 1.0, m)
+    blocked = track(samples)
+    assert blocked.shape == (m,) + (() if d is None else (d,))
+    pieces = np.concatenate([track(samples[i:i + 1000]) for i in range(0, m, 1000)])
+    np.testing.assert_array_equal(blocked, pieces)
+    inner = np.flatnonzero((samples > times[1]) & (samples < times[-2]))[-20:]
+    assert inner.min() > keyframes._BLOCK  # checked in a later block
+    expected = [oracle_value(times, values, samples[i], tension, continuity, bias) for i in inner]
+    np.testing.assert_allclose(blocked[inner], expected, rtol=1e-12, atol=1e-12)
+    samples[keyframes._BLOCK + 5] = np.inf
+    with pytest.raises(ValueError, match=rf"`t` must be finite; got inf at index {keyframes._BLOCK + 5}"):
+        track(samples)
+
+
 # -- (a) reference values -------------------------------------------------------------
 def test_uniform_catmull_rom_midpoint():
     p = np.array([0.3, 1.0, -2.0, 0.5])
