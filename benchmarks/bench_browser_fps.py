@@ -21,7 +21,6 @@ takes about a minute per configuration.
 from __future__ import annotations
 
 import argparse
-import os
 import shutil
 import sys
 import tempfile
@@ -31,7 +30,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "tests" / "browser"))
 sys.path.insert(0, str(HERE))
 import harness  # noqa: E402
-from common import markdown_table  # noqa: E402
+from common import machine_load, markdown_table  # noqa: E402
 
 FLOCK_VIEW = dict(width=720, height=380, camera_position=(-3.0, 12.0, 27.0),
                   target=(-3.0, 2.5, 0.0), grid_size=40, grid_divisions=20, axes_size=0,
@@ -142,7 +141,7 @@ def main(argv=None) -> None:
              f"{r[5]:.1f} / {r[4]:.1f}", f"{r[7]:.1f} / {r[6]:.1f}",
              f"{r[3] / r[7]:.1f}x" if r[7] else "-"]
             for kind in ("flock", "particles") for _, label, r in results[kind]]
-    print(f"\nload average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; "
+    print(f"\n{machine_load()}; "
           f"{args.seconds:g} s counted per window; software WebGL (SwiftShader); "
           "fresh frames / render passes per second\n")
     print(markdown_table(["scene", "size", "first loop", "steady", "stream: first loop",

@@ -27,15 +27,19 @@ from __future__ import annotations
 import argparse
 import gc
 import math
-import os
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
-from sandbox.quaternion import random_quat
-from sandbox.quaternion_interpolation import quat_slerp
-from sandbox.rotation_conversions import matrix_from_quat
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import machine_load  # noqa: E402
+
+from sandbox.quaternion import random_quat  # noqa: E402
+from sandbox.quaternion_interpolation import quat_slerp  # noqa: E402
+from sandbox.rotation_conversions import matrix_from_quat  # noqa: E402
 
 
 def naive_slerp(q0: list, q1: list, t: float) -> list:
@@ -149,11 +153,7 @@ def table(results: dict, n: int, loop_n: int, call_n: int) -> str:
                      f"({'met' if ours <= 2 * scipy_time else 'NOT met'}), "
                      f"{loop / ours:.0f}x faster than the loop "
                      f"({'met' if loop >= 50 * ours else 'NOT met'})")
-    try:
-        load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    except OSError:
-        load = "unknown"
-    lines.append(f"(numpy {np.__version__}, {os.cpu_count()} cores, load average {load})")
+    lines.append(f"(numpy {np.__version__}, {machine_load()})")
     return "\n".join(lines)
 
 

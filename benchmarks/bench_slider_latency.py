@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "browser"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import harness  # noqa: E402
-from common import markdown_table  # noqa: E402
+from common import machine_load, markdown_table  # noqa: E402
 
 PROBE = """
 (() => {
@@ -106,6 +106,7 @@ def main(argv=None):
     reason = harness.browser_unavailable_reason()
     if reason:
         sys.exit(f"cannot run: {reason}")
+    loaded_before = machine_load().split(" on ")[0]
     lat = measure(args.changes)
     both = np.nanmax(lat, axis=1)
     missing = int(np.isnan(lat).any(axis=1).sum())
@@ -115,7 +116,8 @@ def main(argv=None):
         rows.append((label, float(np.median(col)), float(np.percentile(col, 95)), float(col.min()), float(col.max())))
     print(f"TCB slider change -> redraw, {args.changes} changes ({missing} without a redraw within 3 s)\n")
     print(markdown_table(["what", "median (ms)", "p95 (ms)", "min (ms)", "max (ms)"], rows))
-    print(f"\ntarget: p95 under 100 ms for both; got {rows[2][2]:.0f} ms")
+    print(f"\ntarget: p95 under 100 ms for both; got {rows[2][2]:.0f} ms ({machine_load()}; "
+          f"{loaded_before} before the run)")
     if args.plot:
         import matplotlib
         matplotlib.use("Agg")

@@ -6,6 +6,7 @@ machines are shared and noisy. Nothing here asserts a time.
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable, Sequence
 
@@ -21,6 +22,16 @@ def best_time(fn: Callable[[], object], repeat: int = 5, min_time: float = 0.0) 
         if i >= 1 and time.perf_counter() - start > max(min_time, 0) and time.perf_counter() - start > 5:
             break
     return best
+
+
+def machine_load() -> str:
+    """"load average 1.23, 0.98, 0.87 on 2 cores" (1, 5 and 15 minutes): how busy the shared
+    machine was, to read a timing by."""
+    try:
+        load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        load = "unknown"
+    return f"load average {load} on {os.cpu_count()} cores"
 
 
 def markdown_table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
