@@ -5,5 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-env.sh --test
 export MPLBACKEND=Agg
+# matplotlib's font cache inside the environment: a per-user cache left broken by another
+# run (fonts missing) cannot make the suite fail on font warnings.
+export MPLCONFIGDIR="$PWD/.venv/matplotlib"
 exec .venv/bin/python -m pytest tests chapters --nbval-lax \
     --nbval-sanitize-with tests/nbval_sanitize.cfg -p no:cacheprovider "$@"
