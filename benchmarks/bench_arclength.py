@@ -114,7 +114,7 @@ def main(argv=None):
     check = rng.uniform(0, table.length, 20_000)
     np.testing.assert_allclose(bisection_u(u_nodes, s_nodes, check.tolist()), table.u(check), atol=1e-13)
 
-    sizes = [10**3, 10**4, 10**5, args.samples]
+    sizes = sorted({m for m in (10**3, 10**4, 10**5) if m < args.samples} | {args.samples})
     fast, slow = [], []
     for m in sizes:
         s = rng.uniform(0, table.length, m)

@@ -148,11 +148,15 @@ def main(argv=None):
         f"{k} {t * 1e3:.2f} ms" for k, t in search.items())
         + f"; speed-up {search['cdist N^2'] / search['k-d tree']:.0f}x (cdist), "
         f"{search['numpy N^2'] / search['k-d tree']:.0f}x (numpy)")
-    k2 = slow_sizes.index(2000)
     at10k = f"{fast[sizes.index(10_000)] * 1e3:.1f} ms" if 10_000 in sizes else "not run"
+    if 2000 in slow_sizes:
+        k2, f2 = slow_sizes.index(2000), fast[sizes.index(2000)]
+        at2k = (f"{slow['numpy'][k2] / f2:.0f}x against numpy broadcasting, "
+                f"{slow['cdist'][k2] / f2:.0f}x against cdist")
+    else:
+        at2k = "not run"
     print(f"\ntargets: 10,000 boids under 33 ms per step (got {at10k}); at 2,000 boids >= 20x "
-          f"the N^2 step (got {slow['numpy'][k2] / fast[sizes.index(2000)]:.0f}x against numpy "
-          f"broadcasting, {slow['cdist'][k2] / fast[sizes.index(2000)]:.0f}x against cdist)")
+          f"the N^2 step (got {at2k})")
     if args.plot:
         _plot(args.plot, sizes, fast, slow_sizes, slow)
         print(f"scaling plot written to {args.plot}")

@@ -123,6 +123,9 @@ def main(argv=None):
               f"{series['float64 step'][k] * 1e3:.1f} ms (float64), "
               f"{series['float32 step'][k] * 1e3:.1f} ms (float32); copy floor "
               f"{series['copy floor (float64)'][k] * 1e3:.1f} ms")
+    else:
+        print("\ntarget: 10^6 live particles under 16 ms per step; not run (add 1000000 "
+              "to --counts)")
     if args.plot:
         plot_scaling(args.plot, args.counts, series, "live particles",
                      "Time per particle-system step")

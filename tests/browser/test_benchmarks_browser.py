@@ -1,0 +1,32 @@
+"""The two browser benchmarks run from a clean clone: a few slider changes and a short
+frame count each, printing their tables and drawing their figures (no rate is asserted)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+from test_benchmarks import BROWSER_BENCHMARKS, run_benchmark  # noqa: E402
+
+SMALL_RUNS = {
+    "bench_slider_latency.py": ["--changes", "3"],
+    "bench_browser_fps.py": ["--boids", "60", "--particles", "2000", "--seconds", "0.5"],
+}
+
+
+def test_the_list_of_browser_benchmarks_is_complete():
+    assert set(SMALL_RUNS) == BROWSER_BENCHMARKS
+
+
+@pytest.mark.parametrize("name", sorted(SMALL_RUNS))
+def test_browser_benchmark_prints_its_table_and_draws_its_figure(name, browser, tmp_path):
+    # `browser` only for its check that Chromium is there (skip, or fail in CI, if not):
+    # the benchmark starts its own JupyterLab and Chromium.
+    plot = tmp_path / "figure.png"
+    out = run_benchmark(name, SMALL_RUNS[name] + ["--plot", str(plot)], tmp_path, timeout=600)
+    assert "|---" in out, f"{name} printed no table:\n{out}"
+    assert plot.stat().st_size > 5000, f"{name} drew no figure"
