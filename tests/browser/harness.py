@@ -481,6 +481,17 @@ def changed_pixels(before: np.ndarray, after: np.ndarray, tolerance: int = 24) -
     return int(np.count_nonzero(diff > tolerance))
 
 
+def color_centroid(image: np.ndarray, rgb: tuple[int, int, int], rows: slice = slice(None),
+                   tolerance: int = 40) -> tuple[float, float] | None:
+    """Mean (x, y) in pixels of the pixels within ``tolerance`` of colour ``rgb`` among
+    ``rows`` of an image from :func:`image_of` (None if there are none): where a marker is."""
+    part = np.asarray(image)[rows, :, :3].astype(np.int16)
+    ys, xs = np.nonzero(np.abs(part - np.array(rgb, dtype=np.int16)).max(axis=-1) <= tolerance)
+    if xs.size == 0:
+        return None
+    return float(xs.mean()), float(ys.mean() + (rows.start or 0))
+
+
 # -- controls ------------------------------------------------------------------------------------
 def press_key(page: Any, selector: str, key: str, times: int = 1) -> None:
     """Focus the first element matching ``selector`` (e.g. a slider's ``.noUi-handle``),

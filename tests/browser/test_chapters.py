@@ -82,5 +82,53 @@ def test_keyframing_chapter(page, tmp_path):
     assert message.text_content().strip() == "", f"unexpected message: {message.text_content()}"
 
     _play_moves(page, lab, scene, tmp_path, "02")
+    _edit_keys_by_mouse(page, lab, curve, tmp_path)
     harness.assert_no_error_outputs(page)
     harness.assert_clean_console(page)
+
+
+def _wait_for_label(page, label, text):
+    page.wait_for_function("([el, text]) => el.textContent.includes(text)",
+                           arg=[label.element_handle(), text], timeout=8000)
+
+
+def _edit_keys_by_mouse(page, lab, curve, tmp_path):
+    """Drag the selected key, double-click to add one, delete it: a student's mouse."""
+    label = page.locator(f"{lab} .anima-key-editor .widget-html-content").first
+    before = harness.image_of(curve)
+    height, width = before.shape[:2]
+    # the selected key is the orange disc in the upper (curve) axes; the speed curve, also
+    # orange, is in the lower axes
+    found = harness.color_centroid(before, (0xC4, 0x51, 0x2B), rows=slice(0, int(0.5 * height)))
+    assert found is not None, "no selected key found in the key editor"
+    box = curve.bounding_box()
+    x, y = box["x"] + found[0], box["y"] + found[1]
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.mouse.move(x + 25, y - 35, steps=8)
+    page.mouse.up()
+    _wait_for_label(page, label, "key 2")
+    page.wait_for_function("el => !el.textContent.includes('t = 2.000 s')",
+                           arg=label.element_handle(), timeout=8000)  # dragged later in time
+    page.wait_for_timeout(800)
+    dragged = harness.image_of(curve)
+    harness.screenshot(curve, tmp_path / "02_editor_dragged.png")
+    assert harness.changed_pixels(before, dragged) > MOVED, "dragging a key did not move the curve"
+
+    # between the last two keys (t = 3 and 4 of 0..4), far from both
+    page.mouse.dblclick(box["x"] + 0.74 * width, box["y"] + 0.3 * height)
+    _wait_for_label(page, label, "key 4")
+    page.wait_for_timeout(800)
+    added = harness.image_of(curve)
+    harness.screenshot(curve, tmp_path / "02_editor_added.png")
+    assert harness.changed_pixels(dragged, added) > MOVED, "the added key did not change the curve"
+
+    page.locator(f"{lab} .anima-key-editor button", has_text="Delete key").first.click()
+    _wait_for_label(page, label, "key 4")  # the old last key moves into the freed index
+    page.wait_for_function("el => el.textContent.includes('t = 4.000 s')",
+                           arg=label.element_handle(), timeout=8000)
+    page.wait_for_timeout(800)
+    deleted = harness.image_of(curve)
+    assert harness.changed_pixels(added, deleted) > MOVED, "deleting the key did not change the curve"
+    assert harness.changed_pixels(dragged, deleted) < harness.changed_pixels(dragged, added), \
+        "after deleting the added key the curve should be back near the dragged one"
