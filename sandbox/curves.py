@@ -23,7 +23,7 @@ class Helix:
     Examples
     --------
     >>> round(float(Helix().s(4 * np.pi)), 6)
-    25.906637
+    25.906237
     """
 
     def __init__(self, radius: float = 2.0, pitch: float = 0.5) -> None:

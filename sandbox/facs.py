@@ -52,7 +52,8 @@ from ._facs_fields import generic_fields
 from ._validation import as_finite_array, check_in_range, check_positive
 from .face import Face, Generic
 from .quaternion import check_quat, quat_identity, quat_multiply
-from .rotation_conversions import matrix_from_quat, quat_from_euler
+from .euler_angles import quat_from_euler
+from .rotation_conversions import matrix_from_quat
 
 __all__ = [
     "ACTION_UNITS",

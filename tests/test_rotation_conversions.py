@@ -1,4 +1,5 @@
-"""Tests for sandbox.rotation_conversions: matrices, all 12 Euler/fixed orders, gimbal lock.
+"""Tests for sandbox.rotation_conversions (matrices and quaternions) and sandbox.euler_angles
+(all 12 Euler/fixed orders, gimbal lock), which share the scipy references and the error table.
 
 scipy's Rotation is the independent reference: its quaternions are scalar-LAST (converted
 below), its upper-case sequences are intrinsic and lower-case ones extrinsic.
@@ -13,17 +14,19 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from sandbox.quaternion import quat_from_axis_angle, quat_rotate, random_quat
-from sandbox.rotation_conversions import (
+from sandbox.euler_angles import (
     EULER_ORDERS,
     GimbalLockWarning,
-    check_rotation_matrix,
     euler_from_matrix,
     euler_from_quat,
     euler_rates_jacobian,
     matrix_from_euler,
+    quat_from_euler,
+)
+from sandbox.rotation_conversions import (
+    check_rotation_matrix,
     matrix_from_quat,
     matrix_lerp,
-    quat_from_euler,
     quat_from_matrix,
 )
 

@@ -11,8 +11,8 @@ import pythreejs as p3
 from sandbox.keyframes import Track
 from sandbox.quaternion import quat_angle_between, quat_from_axis_angle, random_quat
 from sandbox.quaternion_interpolation import QuaternionTrack, quat_de_casteljau, quat_slerp
-from sandbox.rotation_conversions import (euler_from_quat, matrix_from_quat, matrix_lerp,
-                                          quat_from_euler)
+from sandbox.euler_angles import euler_from_quat, quat_from_euler
+from sandbox.rotation_conversions import matrix_from_quat, matrix_lerp
 from widgets.convert import threejs_quat_from_quat, threejs_quat_tuple
 from widgets.rotation_views import (DEFAULT_METHODS, METHODS, InterpolationRace, MatrixLerpDemo,
                                     airplane_triangles, angular_speed, angular_speed_figure,

@@ -51,9 +51,9 @@ import pythreejs as p3
 
 from sandbox.face import CONFORMATION_RANGES, PRESETS, Face, conform, generic_face, vertex_normals
 from sandbox.facs import ACTION_UNITS, EMOTIONS, action_unit_basis, mix_emotions, pose
-from sandbox.quaternion import quat_multiply
-from sandbox.rotation_conversions import matrix_from_quat, quat_from_axis_angle
 from sandbox.keyframes import Track
+from sandbox.quaternion import quat_from_axis_angle, quat_multiply
+from sandbox.rotation_conversions import matrix_from_quat
 from sandbox.visemes import lip_sync_action_units, lip_sync_track
 
 from .convert import float32_array, threejs_quat_tuple

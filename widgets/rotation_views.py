@@ -8,8 +8,8 @@ flattens. Static figures show the chapter's 2D example, slerp against nlerp, and
 that nlerp projects back onto the sphere.
 
 Every orientation is sampled by the core (:mod:`sandbox.quaternion_interpolation`,
-:mod:`sandbox.rotation_conversions`, :class:`sandbox.keyframes.Track`); this module only
-converts and draws. Quaternions are scalar-first ``[s, x, y, z]`` here, as in the core;
+:mod:`sandbox.rotation_conversions`, :mod:`sandbox.euler_angles`,
+:class:`sandbox.keyframes.Track`); this module only converts and draws. Quaternions are scalar-first ``[s, x, y, z]`` here, as in the core;
 three.js order is made in :mod:`widgets.convert`.
 
 Taught in: chapters/04_rotations.ipynb
@@ -30,8 +30,8 @@ from sandbox.keyframes import Track
 from sandbox.quaternion import quat_angle_between, quat_from_axis_angle, quat_multiply
 from sandbox.quaternion_interpolation import (QuaternionTrack, align_keys, quat_de_casteljau,
                                               quat_nlerp, quat_slerp)
-from sandbox.rotation_conversions import (EULER_ORDERS, euler_from_quat, matrix_from_quat,
-                                          matrix_lerp, quat_from_euler, quat_from_matrix)
+from sandbox.euler_angles import EULER_ORDERS, euler_from_quat, quat_from_euler
+from sandbox.rotation_conversions import matrix_from_quat, matrix_lerp, quat_from_matrix
 
 from .convert import float32_array, threejs_quat_tuple
 from .gimbal import label_sprite, make_airplane
