@@ -244,7 +244,7 @@ def build_generic(density: float) -> Generic:
     rim = np.arange(n_surface)
 
     # pockets: rings sewn to each slit's loop (upper chain forwards, lower chain back)
-    new_pos, new_kind, new_ring, new_rim = [], [], [], []
+    new_kind, new_ring, new_rim = [], [], []
     centers = np.array([EYE_CENTER, EYE_CENTER * (-1, 1, 1)])
     mouth_apex_z = float(vertices[grid_id[r_m, nc // 2], 2] - 0.5)
     for pkind, r, ca, cb in slits:

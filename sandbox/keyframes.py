@@ -309,7 +309,7 @@ def frame_times(start: float, end: float, fps: float) -> np.ndarray:
 
 class KeyedSpan:
     """The time span of a keyed curve (keys in ``self._keys.times``) and its sampling;
-    shared by :class:`Track` and :class:`sandbox.quaternion_interpolation.QuaternionTrack`."""
+    shared by :class:`Track` and :class:`sandbox.quaternion_track.QuaternionTrack`."""
 
     @property
     def start(self) -> float:

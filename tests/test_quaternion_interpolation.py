@@ -1,4 +1,5 @@
-"""Tests for sandbox.quaternion_interpolation: slerp, nlerp, de Casteljau, squad, tracks.
+"""Tests for sandbox.quaternion_interpolation (slerp, nlerp, de Casteljau, squad) and
+sandbox.quaternion_track (keyframed orientations, built on them).
 
 scipy's Slerp and Rotation (scalar-LAST quaternions, converted below) are the independent
 reference; the continuity claims are checked with finite differences.
@@ -20,7 +21,6 @@ from sandbox.quaternion import (
     random_quat,
 )
 from sandbox.quaternion_interpolation import (
-    QuaternionTrack,
     align_keys,
     quat_de_casteljau,
     quat_nlerp,
@@ -29,6 +29,7 @@ from sandbox.quaternion_interpolation import (
     quat_squad_segment,
     squad_control_points,
 )
+from sandbox.quaternion_track import QuaternionTrack
 
 TOL = 1e-12
 IDENTITY = np.array([1.0, 0.0, 0.0, 0.0])

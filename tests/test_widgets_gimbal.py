@@ -9,8 +9,8 @@ import itertools
 import numpy as np
 import pytest
 
-from sandbox.quaternion import quat_angle_between
 from sandbox.euler_angles import EULER_ORDERS, euler_rates_jacobian, quat_from_euler
+from sandbox.quaternion import quat_angle_between
 from sandbox.rotation_conversions import matrix_from_quat
 from widgets.convert import quat_from_threejs_quat, threejs_quat_tuple
 from widgets.gimbal import (AXIS_COLORS, NEAR_LOCK_SIGMA, GimbalLab, make_airplane,

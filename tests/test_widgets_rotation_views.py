@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 import pythreejs as p3
 
+from sandbox.euler_angles import euler_from_quat, quat_from_euler
 from sandbox.keyframes import Track
 from sandbox.quaternion import quat_angle_between, quat_from_axis_angle, random_quat
-from sandbox.quaternion_interpolation import QuaternionTrack, quat_de_casteljau, quat_slerp
-from sandbox.euler_angles import euler_from_quat, quat_from_euler
+from sandbox.quaternion_interpolation import quat_de_casteljau, quat_slerp
+from sandbox.quaternion_track import QuaternionTrack
 from sandbox.rotation_conversions import matrix_from_quat, matrix_lerp
 from widgets.convert import threejs_quat_from_quat, threejs_quat_tuple
 from widgets.rotation_views import (DEFAULT_METHODS, METHODS, InterpolationRace, MatrixLerpDemo,

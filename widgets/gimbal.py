@@ -28,9 +28,9 @@ import PIL.Image
 import pythreejs as p3
 
 from sandbox._validation import as_finite_array, check_choice
-from sandbox.quaternion import quat_from_axis_angle
 from sandbox.euler_angles import (EULER_ORDERS, euler_from_quat, euler_rates_jacobian,
                                   quat_from_euler)
+from sandbox.quaternion import quat_from_axis_angle
 from sandbox.rotation_conversions import matrix_from_quat
 
 from .convert import threejs_quat_tuple

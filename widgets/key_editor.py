@@ -14,8 +14,8 @@ import numpy as np
 import traitlets
 from matplotlib.figure import Figure
 
-from sandbox.keyframes import END_CONDITIONS, EXTRAPOLATIONS, INTERPOLATIONS, Keys, Track
-from sandbox.keysets import delete_key, insert_key, move_key, nearest_key
+from sandbox.keyframes import END_CONDITIONS, INTERPOLATIONS, Keys, Track
+from sandbox.keysets import delete_key, insert_key, move_key
 
 from .blit_canvas import BlitCanvas
 from .curve_plots import CURVE_COLOR, KEY_STYLE, SPEED_COLOR

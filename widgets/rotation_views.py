@@ -8,8 +8,9 @@ flattens. Static figures show the chapter's 2D example, slerp against nlerp, and
 that nlerp projects back onto the sphere.
 
 Every orientation is sampled by the core (:mod:`sandbox.quaternion_interpolation`,
-:mod:`sandbox.rotation_conversions`, :mod:`sandbox.euler_angles`,
-:class:`sandbox.keyframes.Track`); this module only converts and draws. Quaternions are scalar-first ``[s, x, y, z]`` here, as in the core;
+:mod:`sandbox.quaternion_track`, :mod:`sandbox.rotation_conversions`,
+:mod:`sandbox.euler_angles`, :class:`sandbox.keyframes.Track`); this module only converts
+and draws. Quaternions are scalar-first ``[s, x, y, z]`` here, as in the core;
 three.js order is made in :mod:`widgets.convert`.
 
 Taught in: chapters/04_rotations.ipynb
@@ -26,11 +27,11 @@ import numpy.typing as npt
 import pythreejs as p3
 
 from sandbox._validation import as_finite_array, check_choice, check_in_range, check_positive
+from sandbox.euler_angles import EULER_ORDERS, euler_from_quat, quat_from_euler
 from sandbox.keyframes import Track
 from sandbox.quaternion import quat_angle_between, quat_from_axis_angle, quat_multiply
-from sandbox.quaternion_interpolation import (QuaternionTrack, align_keys, quat_de_casteljau,
-                                              quat_nlerp, quat_slerp)
-from sandbox.euler_angles import EULER_ORDERS, euler_from_quat, quat_from_euler
+from sandbox.quaternion_interpolation import align_keys, quat_de_casteljau, quat_nlerp, quat_slerp
+from sandbox.quaternion_track import QuaternionTrack
 from sandbox.rotation_conversions import matrix_from_quat, matrix_lerp, quat_from_matrix
 
 from .convert import float32_array, threejs_quat_tuple
