@@ -417,7 +417,7 @@ def solve(
 
     Each iteration runs FK, stacks every goal's error e = goal - current (position
     difference; rotation vector of R_goal R_currentᵀ for orientation) and Jacobian J (rows
-    of :func:`sandbox.skeleton.jacobian`, columns of all chains' parameters), and updates
+    of :func:`sandbox.kinematics.jacobian`, columns of all chains' parameters), and updates
 
     .. math::
 
@@ -480,7 +480,8 @@ def solve(
 
     Examples
     --------
-    >>> from sandbox.skeleton import planar_chain, forward_kinematics
+    >>> from sandbox.kinematics import forward_kinematics
+    >>> from sandbox.skeleton_examples import planar_chain
     >>> arm = planar_chain(3, 1.0)
     >>> pose, report = solve(arm, [0.3, 0.3, 0.3], {"tip": [1.5, 1.5, 0.0]}, tol=1e-8)
     >>> report.converged, bool(np.allclose(forward_kinematics(arm, pose)[-1, :3, 3], [1.5, 1.5, 0]))

@@ -34,7 +34,8 @@ import numpy.typing as npt
 import scipy.sparse
 
 from ._validation import as_finite_array, check_positive
-from .skeleton import Skeleton, forward_kinematics_vectorized
+from .kinematics import forward_kinematics_vectorized
+from .skeleton import Skeleton
 
 __all__ = [
     "MAX_TUBE_VERTICES",

@@ -73,7 +73,8 @@ def test_usual_column_slips_get_a_hint(wrong, hint):
 def test_column_checker_against_finite_differences_of_its_own_cases():
     """The reference the checker uses is a real derivative: a finite-difference column of the
     same chain matches student_column, so a checker bug cannot pass a wrong formula."""
-    from sandbox.skeleton import forward_kinematics, serial_chain
+    from sandbox.kinematics import forward_kinematics
+    from sandbox.skeleton_examples import serial_chain
     chain = serial_chain([0.6, 0.5, 0.4, 0.3], axes="alternate")
     pose = np.random.default_rng(3).uniform(-1.5, 1.5, 4)
     W = forward_kinematics(chain, pose)

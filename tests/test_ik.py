@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from sandbox.ik import MAX_ITER, METHODS, Goal, solve, two_link_ik
-from sandbox.skeleton import forward_kinematics, humanoid, joint_positions, planar_chain, serial_chain
+from sandbox.kinematics import forward_kinematics, joint_positions
+from sandbox.skeleton_examples import humanoid, planar_chain, serial_chain
 
 REACH = 1e-6          # the bar: FK(IK(target)) within 1e-6 of the target
 SOLVE_TOL = 1e-7      # what we ask the solvers for, so that the bar is met with a margin

@@ -9,20 +9,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from sandbox.skeleton import (
-    MAX_JOINTS,
-    Skeleton,
-    finite_difference_jacobian,
-    forward_kinematics,
-    forward_kinematics_vectorized,
-    humanoid,
-    jacobian,
-    joint_positions,
-    local_transforms,
-    planar_chain,
-    rotvec_from_matrix,
-    serial_chain,
-)
+from sandbox.kinematics import (finite_difference_jacobian, forward_kinematics,
+                                forward_kinematics_vectorized, jacobian, joint_positions,
+                                local_transforms)
+from sandbox.skeleton import MAX_JOINTS, Skeleton, rotvec_from_matrix
+from sandbox.skeleton_examples import humanoid, planar_chain, serial_chain
 
 TOL = 1e-12
 

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from sandbox.skeleton import forward_kinematics, humanoid
+from sandbox.kinematics import forward_kinematics
+from sandbox.skeleton_examples import humanoid
 from sandbox.skinning import (
     MAX_TUBE_VERTICES,
     bone_distances,

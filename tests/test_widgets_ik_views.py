@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from sandbox.ik import METHODS, solve, two_link_ik
-from sandbox.skeleton import forward_kinematics, humanoid, joint_positions, planar_chain
+from sandbox.kinematics import forward_kinematics, joint_positions
+from sandbox.skeleton_examples import humanoid, planar_chain
 from sandbox.rotation_conversions import matrix_from_quat
 from widgets.convert import quat_from_threejs_quat
 from widgets.ik_views import (FKStackView, IKLab, bone_frames, elbow_solutions_figure,

@@ -7,7 +7,7 @@ Headless; tests/browser/test_chapter_07.py bends the skin in a real browser.
 import numpy as np
 import pytest
 
-from sandbox.skeleton import forward_kinematics_vectorized
+from sandbox.kinematics import forward_kinematics_vectorized
 from sandbox.skinning import (bone_distances, corrective_bulge, distance_weights,
                               linear_blend_skin, nearest_joint, rigid_skin, tube_arm)
 from widgets.skinning_views import (JOINT_COLOURS, SkinningLab, arm_pose, skin_thickness,

@@ -9,7 +9,7 @@ slider, the residual of every iteration plotted, a status line from the core's
 pose to the solution, one iteration per frame). Extra goals hold other effectors where they
 were (two feet planted while a hand reaches).
 
-:class:`FKStackView` steps through the matrix stack of :func:`sandbox.skeleton.forward_kinematics`
+:class:`FKStackView` steps through the matrix stack of :func:`sandbox.kinematics.forward_kinematics`
 (push going down, pop when backtracking). Static figures compare the solvers' residuals, show
 the two elbow solutions of a two-link arm and a continuum of solutions of a three-link arm, and
 draw skeletons from the front.
@@ -33,8 +33,9 @@ import pythreejs as p3
 
 from sandbox._validation import as_finite_array, check_choice, check_positive
 from sandbox.ik import METHODS, Goal, IKReport, solve, two_link_ik
-from sandbox.skeleton import (Skeleton, forward_kinematics, humanoid, joint_positions,
-                              planar_chain)
+from sandbox.kinematics import forward_kinematics, joint_positions
+from sandbox.skeleton import Skeleton
+from sandbox.skeleton_examples import humanoid, planar_chain
 
 from .convert import threejs_quat_tuple, vector_tuple
 from .messages import MessageLine
@@ -200,7 +201,7 @@ class IKLab(ipw.VBox):
     Parameters
     ----------
     skeleton : Skeleton, optional
-        Default :func:`sandbox.skeleton.humanoid`.
+        Default :func:`sandbox.skeleton_examples.humanoid`.
     effector, root : str
         The chain being solved (its root's parent stays put). Default the left arm, from
         the shoulder to the hand.

@@ -27,7 +27,7 @@ import numpy.typing as npt
 import pythreejs as p3
 
 from sandbox._validation import check_in_range, check_positive
-from sandbox.skeleton import forward_kinematics_vectorized
+from sandbox.kinematics import forward_kinematics_vectorized
 from sandbox.skinning import (TubeArm, bone_distances, corrective_bulge, dense_weights,
                               distance_weights, linear_blend_skin, nearest_joint, rigid_skin,
                               tube_arm)

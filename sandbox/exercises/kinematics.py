@@ -14,9 +14,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..rotation_conversions import matrix_from_quat
+from ..kinematics import forward_kinematics, jacobian
 from ..quaternion import random_quat
-from ..skeleton import forward_kinematics, jacobian, planar_chain, serial_chain
+from ..rotation_conversions import matrix_from_quat
+from ..skeleton_examples import planar_chain, serial_chain
 from ..skinning import linear_blend_skin
 from .checking import CheckResult, call_student
 
@@ -45,8 +46,8 @@ def _two_link_slips(t1: float, t2: float, l1: float, l2: float) -> list[tuple[np
 def check_fk_two_link(fn: Callable, cases: int = 30, seed: int = 0) -> CheckResult:
     """Compare ``fn(theta1, theta2, l1, l2) -> (x, y)`` with the core's FK of a planar arm.
 
-    The reference is :func:`sandbox.skeleton.forward_kinematics` on
-    :func:`sandbox.skeleton.planar_chain` (two revolute joints about z); the tip is at
+    The reference is :func:`sandbox.kinematics.forward_kinematics` on
+    :func:`sandbox.skeleton_examples.planar_chain` (two revolute joints about z); the tip is at
     (l1 cos θ1 + l2 cos(θ1 + θ2), l1 sin θ1 + l2 sin(θ1 + θ2)). Hand-picked poses come first
     (straight, a right-angled elbow, folded back), then seeded random ones.
     """
@@ -81,7 +82,7 @@ def check_jacobian_column(fn: Callable, cases: int = 25, seed: int = 0) -> Check
 
     For a revolute joint turning about the unit world ``axis`` through ``joint_position``,
     the effector moves with velocity axis × (effector − joint) per radian: the column of
-    :func:`sandbox.skeleton.jacobian` for that joint. The cases are the joints of seeded
+    :func:`sandbox.kinematics.jacobian` for that joint. The cases are the joints of seeded
     random poses of a 4-joint chain that leaves the plane, so every column is a real one.
     """
     chain = serial_chain([0.6, 0.5, 0.4, 0.3], axes="alternate")
