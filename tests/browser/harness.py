@@ -379,6 +379,24 @@ def run_all_cells(page: Any, marker: str | None = None, timeout: float = 60.0) -
     wait_for_kernel_idle(page, timeout)
 
 
+def open_chapter(page: Any, name: str, timeout: float = 120.0) -> None:
+    """Open ``chapters/NAME.ipynb``, run every cell until it prints "chapter NN ready", and
+    check that no cell shows an error (NN: the first two characters of ``name``)."""
+    open_notebook(page, name)
+    run_all_cells(page, marker=f"chapter {name[:2]} ready", timeout=timeout)
+    assert_no_error_outputs(page)
+
+
+def assert_figures_loaded(page: Any, at_least: int) -> None:
+    """At least ``at_least`` static figures (PNG outputs) in the notebook, each loaded."""
+    figures = page.locator(f"{VISIBLE_PANEL} .jp-OutputArea-output img")
+    assert figures.count() >= at_least, \
+        f"expected at least {at_least} of the chapter's figures, found {figures.count()}"
+    for i in range(figures.count()):
+        size = figures.nth(i).evaluate("img => [img.naturalWidth, img.naturalHeight]")
+        assert min(size) > 100, f"figure {i} did not load: {size}"
+
+
 def describe(page: Any) -> str:
     """What the notebook looks like now: prompts, kernels, errors, and a saved screenshot."""
     import tempfile
@@ -501,6 +519,50 @@ def press_key(page: Any, selector: str, key: str, times: int = 1) -> None:
     handle.focus()
     for _ in range(times):
         page.keyboard.press(key)
+
+
+def slide(page: Any, slider: str, key: str, times: int, until: str, timeout: float = 5.0) -> None:
+    """Press ``key`` ``times`` times on the slider ``slider`` (a selector of the ipywidgets
+    slider) and wait until its readout ``x`` satisfies the JavaScript condition ``until``,
+    e.g. ``"x >= 0.99"``: the kernel has the new value once the readout shows it."""
+    press_key(page, f"{slider} .noUi-handle", key, times)
+    readout = page.locator(f"{slider} .widget-readout").first
+    page.wait_for_function(
+        f"el => {{ const x = parseFloat(el.textContent); return {until}; }}",
+        arg=readout.element_handle(), timeout=timeout * 1000)
+
+
+def assert_slider_changes(page: Any, slider: str, picture: Any, path: Path | str, *, times: int,
+                          until: str, key: str = "ArrowRight", settle_ms: int = 800,
+                          at_least: int = 150, what: str = "the slider") -> tuple[np.ndarray, np.ndarray]:
+    """Move a slider (as :func:`slide`) and check that the element ``picture`` changed by more
+    than ``at_least`` pixels ``settle_ms`` later; saves the new picture at ``path``.
+    Returns the (before, after) images for further checks."""
+    before = image_of(picture)
+    slide(page, slider, key, times, until)
+    page.wait_for_timeout(settle_ms)
+    after = image_of(picture, settle_ms=0)
+    save_image(after, path)
+    changed = changed_pixels(before, after)
+    assert changed > at_least, f"{what} left the picture as it was ({changed} pixels changed)"
+    return before, after
+
+
+def assert_play_moves(page: Any, scope: str, picture: Any, path: Path | str,
+                      at_least: int = 150, what: str = "Play", start_ms: int = 500,
+                      gap_ms: int = 400) -> None:
+    """Press the Play button in ``scope``, check that two pictures ``gap_ms`` apart (the first
+    ``start_ms`` after the press) differ by more than ``at_least`` pixels, saving the second
+    at ``path``; then press Pause."""
+    page.locator(f"{scope} .anima-play").first.click()
+    page.wait_for_timeout(start_ms)
+    a = image_of(picture, settle_ms=0)
+    page.wait_for_timeout(gap_ms)
+    b = image_of(picture, settle_ms=0)
+    save_image(b, path)
+    moved = changed_pixels(a, b)
+    assert moved > at_least, f"{what} did not move the picture ({moved} pixels changed)"
+    page.locator(f"{scope} .anima-pause").first.click()
 
 
 def save_image(image: np.ndarray, path: Path | str) -> Path:

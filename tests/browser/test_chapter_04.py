@@ -18,15 +18,8 @@ def _text(page, selector: str) -> str:
 
 
 def test_rotations_chapter(page, tmp_path):
-    harness.open_notebook(page, "04_rotations")
-    harness.run_all_cells(page, marker="chapter 04 ready", timeout=120)
-    harness.assert_no_error_outputs(page)
-
-    figures = page.locator(f"{VISIBLE_PANEL} .jp-OutputArea-output img")
-    assert figures.count() >= 5, f"expected the chapter's figures, found {figures.count()}"
-    for i in range(figures.count()):
-        size = figures.nth(i).evaluate("img => [img.naturalWidth, img.naturalHeight]")
-        assert min(size) > 100, f"figure {i} did not load: {size}"
+    harness.open_chapter(page, "04_rotations")
+    harness.assert_figures_loaded(page, 5)
 
     # -- the gimbal: draws, and locks when the middle angle reaches 90 degrees ---------------
     gimbal = f"{VISIBLE_PANEL} .anima-gimbal"
@@ -39,10 +32,7 @@ def test_rotations_chapter(page, tmp_path):
     plot = page.locator(f"{gimbal} .anima-gimbal-plot").first
     plot_before = harness.image_of(plot)
 
-    harness.press_key(page, f"{gimbal} .anima-gimbal-angle-2 .noUi-handle", "ArrowRight", 40)  # 50 -> 90
-    readout = page.locator(f"{gimbal} .anima-gimbal-angle-2 .widget-readout").first
-    page.wait_for_function("el => parseFloat(el.textContent) >= 90", arg=readout.element_handle(),
-                           timeout=5000)
+    harness.slide(page, f"{gimbal} .anima-gimbal-angle-2", "ArrowRight", 40, "x >= 90")  # 50 -> 90
     status = page.locator(f"{gimbal} .anima-gimbal-status").first
     page.wait_for_function("el => el.textContent.includes('Gimbal lock')",
                            arg=status.element_handle(), timeout=10000)
@@ -75,15 +65,8 @@ def test_rotations_chapter(page, tmp_path):
     race_scene.wait_for(state="visible")
     harness.screenshot(race_scene, tmp_path / "04_race_start.png")
     assert harness.count_drawn_pixels(harness.image_of(race_scene)) > 3000, "the race view is empty"
-    page.locator(f"{race} .anima-play").first.click()
-    page.wait_for_timeout(500)
-    a = harness.image_of(race_scene, settle_ms=0)
-    page.wait_for_timeout(400)
-    b = harness.image_of(race_scene, settle_ms=0)
-    harness.screenshot(race_scene, tmp_path / "04_race_playing.png", settle_ms=0)
-    moved = harness.changed_pixels(a, b)
-    assert moved > MOVED, f"Play did not move the airplanes ({moved} pixels changed)"
-    page.locator(f"{race} .anima-pause").first.click()
+    harness.assert_play_moves(page, race, race_scene, tmp_path / "04_race_playing.png",
+                              what="Play of the race")
     harness.screenshot(page.locator(race).first, tmp_path / "04_race_widget.png")
 
     harness.assert_no_error_outputs(page)

@@ -19,12 +19,9 @@ def _text(page, selector: str) -> str:
 
 
 def test_skeletons_ik_chapter(page, tmp_path):
-    harness.open_notebook(page, "06_skeletons_ik")
-    harness.run_all_cells(page, marker="chapter 06 ready", timeout=120)
-    harness.assert_no_error_outputs(page)
+    harness.open_chapter(page, "06_skeletons_ik")
 
-    figures = page.locator(f"{VISIBLE_PANEL} .jp-OutputArea-output img")
-    assert figures.count() >= 4, f"expected the chapter's figures, found {figures.count()}"
+    harness.assert_figures_loaded(page, 4)
 
     # -- the IK lab: draws, follows the target slider ---------------------------------------------
     root = page.locator(f"{VISIBLE_PANEL} .anima-ik").first
@@ -37,11 +34,7 @@ def test_skeletons_ik_chapter(page, tmp_path):
     assert "converged" in (status.text_content() or "")
     old_status = status.text_content()
 
-    handle = root.locator(".anima-ik-x .noUi-handle").first
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    for _ in range(12):
-        page.keyboard.press("ArrowLeft")
+    harness.press_key(page, f"{VISIBLE_PANEL} .anima-ik .anima-ik-x .noUi-handle", "ArrowLeft", 12)
     page.wait_for_function("([el, old]) => el.textContent !== old",
                            arg=[status.element_handle(), old_status], timeout=10000)
     page.wait_for_timeout(800)

@@ -14,12 +14,9 @@ MOVED = 150  # changed pixels that count as "the picture changed"
 
 
 def test_skinning_chapter(page, tmp_path):
-    harness.open_notebook(page, "07_skinning")
-    harness.run_all_cells(page, marker="chapter 07 ready", timeout=120)
-    harness.assert_no_error_outputs(page)
+    harness.open_chapter(page, "07_skinning")
 
-    figures = page.locator(f"{VISIBLE_PANEL} .jp-OutputArea-output img")
-    assert figures.count() >= 2, f"expected the chapter's figures, found {figures.count()}"
+    harness.assert_figures_loaded(page, 2)
 
     lab = page.locator(f"{VISIBLE_PANEL} .anima-skinning").first
     scene = lab.locator(".jupyter-threejs canvas").first

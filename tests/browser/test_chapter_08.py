@@ -15,18 +15,8 @@ from harness import VISIBLE_PANEL
 MOVED = 150  # changed pixels that count as "the picture changed"
 
 
-def _press(page, handle_selector: str, key: str, times: int) -> None:
-    handle = page.locator(handle_selector).first
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    for _ in range(times):
-        page.keyboard.press(key)
-
-
 def test_face_chapter(page, tmp_path):
-    harness.open_notebook(page, "08_facial_animation")
-    harness.run_all_cells(page, marker="chapter 08 ready", timeout=150)
-    harness.assert_no_error_outputs(page)
+    harness.open_chapter(page, "08_facial_animation", timeout=150)
 
     lab = page.locator(f"{VISIBLE_PANEL} .anima-face-lab").first
     scene = lab.locator(".jupyter-threejs canvas").first
@@ -39,7 +29,7 @@ def test_face_chapter(page, tmp_path):
 
     # -- AU12 (lip corner puller, both sides together): a smile, by morph targets -------------
     old = readout.text_content()
-    _press(page, f"{VISIBLE_PANEL} .anima-au-au12l .noUi-handle", "End", 1)
+    harness.press_key(page, f"{VISIBLE_PANEL} .anima-au-au12l .noUi-handle", "End", 1)
     page.wait_for_function("([el, old]) => el.textContent !== old && el.textContent.includes('AU12R 1.00')",
                            arg=[readout.element_handle(), old], timeout=10000)
     assert "morph targets blended by three.js" in readout.text_content()
@@ -53,7 +43,7 @@ def test_face_chapter(page, tmp_path):
     headers = lab.locator(".jupyter-widget-Collapse-header")  # brows/eyes, nose/cheeks, mouth/jaw
     headers.nth(1).click()
     old = readout.text_content()
-    _press(page, f"{VISIBLE_PANEL} .anima-au-au6l .noUi-handle", "End", 1)
+    harness.press_key(page, f"{VISIBLE_PANEL} .anima-au-au6l .noUi-handle", "End", 1)
     page.wait_for_function("([el, old]) => el.textContent !== old && el.textContent.includes('AU6R 1.00')",
                            arg=[readout.element_handle(), old], timeout=10000)
     page.wait_for_timeout(800)
@@ -63,7 +53,7 @@ def test_face_chapter(page, tmp_path):
 
     # -- AU26 jaw drop opens the mouth --------------------------------------------------------
     old = readout.text_content()
-    _press(page, f"{VISIBLE_PANEL} .anima-au-au26 .noUi-handle", "End", 1)
+    harness.press_key(page, f"{VISIBLE_PANEL} .anima-au-au26 .noUi-handle", "End", 1)
     page.wait_for_function("([el, old]) => el.textContent !== old && el.textContent.includes('AU26 1.00')",
                            arg=[readout.element_handle(), old], timeout=10000)
     page.wait_for_timeout(800)
@@ -89,7 +79,7 @@ def test_face_chapter(page, tmp_path):
     harness.screenshot(view, tmp_path / "08_keys_playing.png", settle_ms=0)
     assert changed > 20 * MOVED, f"keyed-expression Play did not turn the head ({changed} px changed)"
     keyed.locator(".anima-pause").first.click()
-    _press(page, f"{VISIBLE_PANEL} .anima-expression-keys .anima-scrubber .noUi-handle", "ArrowRight", 63)
+    harness.press_key(page, f"{VISIBLE_PANEL} .anima-expression-keys .anima-scrubber .noUi-handle", "ArrowRight", 63)
     page.wait_for_timeout(800)
     harness.screenshot(view, tmp_path / "08_keys_2s1.png")  # head turned right, full smile
     harness.screenshot(keyed, tmp_path / "08_keys_view.png")

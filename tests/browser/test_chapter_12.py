@@ -21,11 +21,8 @@ def _status(page) -> tuple[int, int]:
 
 
 def test_cellular_automata_chapter(page, tmp_path):
-    harness.open_notebook(page, "12_cellular_automata")
-    harness.run_all_cells(page, marker="chapter 12 ready", timeout=120)
-    harness.assert_no_error_outputs(page)
-    figures = page.locator(f"{VISIBLE_PANEL} .jp-OutputArea-output img")
-    assert figures.count() >= 5, f"expected the chapter's static figures, found {figures.count()}"
+    harness.open_chapter(page, "12_cellular_automata")
+    harness.assert_figures_loaded(page, 5)
 
     canvas = page.locator(f"{BOARD} .anima-life-canvas").first
     canvas.scroll_into_view_if_needed()

@@ -14,14 +14,8 @@ MOVED = 150
 
 
 def test_lsystems_chapter(page, tmp_path):
-    harness.open_notebook(page, "13_lsystems")
-    harness.run_all_cells(page, marker="chapter 13 ready", timeout=120)
-    harness.assert_no_error_outputs(page)
-    figures = page.locator(f"{VISIBLE_PANEL} .jp-OutputArea-output img")
-    assert figures.count() >= 5, f"expected the derivation figures, found {figures.count()}"
-    for i in range(figures.count()):
-        size = figures.nth(i).evaluate("img => [img.naturalWidth, img.naturalHeight]")
-        assert min(size) > 100, f"figure {i} did not load: {size}"
+    harness.open_chapter(page, "13_lsystems")
+    harness.assert_figures_loaded(page, 5)
 
     scene = page.locator(f"{LAB} .jupyter-threejs canvas").first
     scene.scroll_into_view_if_needed()
@@ -31,19 +25,10 @@ def test_lsystems_chapter(page, tmp_path):
     assert harness.count_drawn_pixels(grown) > 3000, "the 3D plant is empty"
 
     # edit the angle: 20 key presses of 0.5 degrees on the slider
-    handle = page.locator(f"{LAB} .anima-plant-angle .noUi-handle").first
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    for _ in range(20):
-        page.keyboard.press("ArrowRight")
-    readout = page.locator(f"{LAB} .anima-plant-angle .widget-readout").first
-    page.wait_for_function("el => parseFloat(el.textContent) >= 32.4", arg=readout.element_handle(),
-                           timeout=5000)
-    scene.scroll_into_view_if_needed()
-    page.wait_for_timeout(2000)
-    edited = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "13_plant_angle.png")
-    assert harness.changed_pixels(grown, edited) > MOVED, "changing the angle did not redraw the plant"
+    _, edited = harness.assert_slider_changes(page, f"{LAB} .anima-plant-angle", scene,
+                                              tmp_path / "13_plant_angle.png", times=20,
+                                              until="x >= 32.4", settle_ms=2000, at_least=MOVED,
+                                              what="changing the angle")
     message = page.locator(f"{LAB} .anima-message").first
     assert message.text_content().strip() == "", f"unexpected message: {message.text_content()}"
 

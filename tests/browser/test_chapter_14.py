@@ -15,11 +15,8 @@ TURNBACK = f"{VISIBLE_PANEL} .anima-turnback"
 MOVED = 150
 
 def test_flocking_chapter(page, tmp_path):
-    harness.open_notebook(page, "14_flocking")
-    harness.run_all_cells(page, marker="chapter 14 ready", timeout=120)
-    harness.assert_no_error_outputs(page)
-    figures = page.locator(f"{VISIBLE_PANEL} .jp-OutputArea-output img")
-    assert figures.count() >= 1, "the urges figure is missing"
+    harness.open_chapter(page, "14_flocking")
+    harness.assert_figures_loaded(page, 1)
 
     # the turn-back comparison: both runs in one scene, one player
     pair = page.locator(f"{TURNBACK} .jupyter-threejs canvas")
@@ -44,24 +41,11 @@ def test_flocking_chapter(page, tmp_path):
     start = harness.image_of(scene)
     harness.screenshot(scene, tmp_path / "14_flock_start.png")
     assert harness.count_drawn_pixels(start) > 3000, "the flock scene is empty"
-    page.locator(f"{LAB} .anima-play").first.click()
-    page.wait_for_timeout(700)
-    a = harness.image_of(scene, settle_ms=0)
-    page.wait_for_timeout(700)
-    b = harness.image_of(scene, settle_ms=0)
-    harness.screenshot(scene, tmp_path / "14_flock_playing.png", settle_ms=0)
-    page.locator(f"{LAB} .anima-pause").first.click()
-    assert harness.changed_pixels(a, b) > MOVED, "Play did not move the flock"
+    harness.assert_play_moves(page, LAB, scene, tmp_path / "14_flock_playing.png", MOVED,
+                              what="Play of the flock", start_ms=700, gap_ms=700)
 
     # 20 presses of 10 boids: 500 boids, then Recompute changes the flock
-    handle = page.locator(f"{LAB} .anima-count .noUi-handle").first
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    for _ in range(20):
-        page.keyboard.press("ArrowRight")
-    readout = page.locator(f"{LAB} .anima-count .widget-readout").first
-    page.wait_for_function("el => parseInt(el.textContent) === 500", arg=readout.element_handle(),
-                           timeout=5000)
+    harness.slide(page, f"{LAB} .anima-count", "ArrowRight", 20, "x === 500")
     page.locator(f"{LAB} .anima-recompute").first.click()
     summary = page.locator(f"{LAB} .anima-summary").first
     page.wait_for_function("el => el.textContent.includes('500 boids')",

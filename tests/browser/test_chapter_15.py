@@ -27,9 +27,7 @@ def _recompute(page):
 
 
 def test_particles_chapter(page, tmp_path):
-    harness.open_notebook(page, "15_particles")
-    harness.run_all_cells(page, marker="chapter 15 ready", timeout=120)
-    harness.assert_no_error_outputs(page)
+    harness.open_chapter(page, "15_particles")
 
     scene = page.locator(f"{LAB} .jupyter-threejs canvas").first
     scene.scroll_into_view_if_needed()
@@ -45,14 +43,7 @@ def test_particles_chapter(page, tmp_path):
     assert harness.changed_pixels(a, b) > MOVED, "Play did not move the particles"
 
     # emission rate x 3.6 (26 presses of 0.1): a denser fountain after Recompute
-    handle = page.locator(f"{LAB} .anima-rate .noUi-handle").first
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    for _ in range(26):
-        page.keyboard.press("ArrowRight")
-    readout = page.locator(f"{LAB} .anima-rate .widget-readout").first
-    page.wait_for_function("el => parseFloat(el.textContent) >= 3.55", arg=readout.element_handle(),
-                           timeout=5000)
+    harness.slide(page, f"{LAB} .anima-rate", "ArrowRight", 26, "x >= 3.55")
     page.wait_for_timeout(600)  # let the slider's last value reach the kernel
     harness.wait_for_kernel_idle(page)
     _recompute(page)

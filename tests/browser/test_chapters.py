@@ -11,40 +11,19 @@ from harness import VISIBLE_PANEL
 MOVED = 150  # changed pixels that count as "the picture changed"
 
 
-def _open_and_run(page, name, number):
-    harness.open_notebook(page, name)
-    harness.run_all_cells(page, marker=f"chapter {number} ready", timeout=120)
-    harness.assert_no_error_outputs(page)
-
-
-def _play_moves(page, scope, canvas, tmp_path, label):
-    page.locator(f"{scope} .anima-play").first.click()
-    page.wait_for_timeout(500)
-    a = harness.image_of(canvas, settle_ms=0)
-    page.wait_for_timeout(400)
-    b = harness.image_of(canvas, settle_ms=0)
-    harness.screenshot(canvas, tmp_path / f"{label}_playing.png", settle_ms=0)
-    moved = harness.changed_pixels(a, b)
-    assert moved > MOVED, f"{label}: Play did not move the object ({moved} pixels changed)"
-    page.locator(f"{scope} .anima-pause").first.click()
-
-
 def test_welcome_chapter(page, tmp_path):
-    _open_and_run(page, "00_welcome", "00")
+    harness.open_chapter(page, "00_welcome")
     canvas = page.locator(f"{VISIBLE_PANEL} .jupyter-threejs canvas").first
     harness.screenshot(canvas, tmp_path / "00_viewer.png")
     assert harness.canvas_has_drawing(canvas, min_pixels=2000), "the welcome 3D view is empty"
-    _play_moves(page, VISIBLE_PANEL, canvas, tmp_path, "00")
+    harness.assert_play_moves(page, VISIBLE_PANEL, canvas, tmp_path / "00_playing.png", MOVED,
+                              what="00: Play")
     harness.assert_clean_console(page)
 
 
 def test_keyframing_chapter(page, tmp_path):
-    _open_and_run(page, "02_keyframing", "02")
-    figures = page.locator(f"{VISIBLE_PANEL} .jp-OutputArea-output img")
-    assert figures.count() >= 6, f"expected the chapter's static figures, found {figures.count()}"
-    for i in range(figures.count()):
-        size = figures.nth(i).evaluate("img => [img.naturalWidth, img.naturalHeight]")
-        assert min(size) > 100, f"figure {i} did not load: {size}"
+    harness.open_chapter(page, "02_keyframing")
+    harness.assert_figures_loaded(page, 6)
 
     lab = f"{VISIBLE_PANEL} .anima-keyframe-lab"
     curve = page.locator(f"{lab} .anima-key-editor-canvas").first
@@ -63,14 +42,7 @@ def test_keyframing_chapter(page, tmp_path):
     assert harness.count_drawn_pixels(scene_before) > 2000, "the keyframing 3D view is empty"
 
     # Move the tension slider of the selected (middle) key by keyboard: 20 steps of 0.05.
-    handle = page.locator(f"{lab} .anima-tcb-slider .noUi-handle").first
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    for _ in range(20):
-        page.keyboard.press("ArrowRight")
-    readout = page.locator(f"{lab} .anima-tcb-slider .widget-readout").first
-    page.wait_for_function("el => parseFloat(el.textContent) >= 0.99", arg=readout.element_handle(),
-                           timeout=5000)
+    harness.slide(page, f"{lab} .anima-tcb-slider", "ArrowRight", 20, "x >= 0.99")
     page.wait_for_timeout(800)
     curve_after = harness.image_of(curve)
     scene_after = harness.image_of(scene)
@@ -81,7 +53,8 @@ def test_keyframing_chapter(page, tmp_path):
     message = page.locator(f"{lab} .anima-message").first
     assert message.text_content().strip() == "", f"unexpected message: {message.text_content()}"
 
-    _play_moves(page, lab, scene, tmp_path, "02")
+    harness.assert_play_moves(page, lab, scene, tmp_path / "02_playing.png", MOVED,
+                              what="02: Play")
     _edit_keys_by_mouse(page, lab, curve, tmp_path)
     harness.assert_no_error_outputs(page)
     harness.assert_clean_console(page)
