@@ -14,8 +14,8 @@ were (two feet planted while a hand reaches).
 the two elbow solutions of a two-link arm and a continuum of solutions of a three-link arm, and
 draw skeletons from the front.
 
-Every number is computed by the core (:mod:`sandbox.skeleton`, :mod:`sandbox.ik`); this module
-only converts and draws. Conventions: y up, metres for the demo figure, angles in radians in the
+Every number is computed by the core (:mod:`sandbox.skeleton`, :mod:`sandbox.kinematics`,
+:mod:`sandbox.ik`); this module only converts and draws. Conventions: y up, metres for the demo figure, angles in radians in the
 core; quaternions scalar-first ``[s, x, y, z]`` until :mod:`widgets.convert` reorders them.
 
 Taught in: chapters/06_skeletons_ik.ipynb
