@@ -152,6 +152,12 @@ def test_lip_sync_frames_follow_the_core():
     np.testing.assert_allclose(shown, blend(view.face, weights), atol=1e-5)
     view.play()  # no event loop here: shows the end, the mouth at rest
     assert np.allclose(view.mesh.morphTargetInfluences, 0.0, atol=1e-9)
+    assert view.time_slider.value == pytest.approx(view.times[-1])  # the timeline follows
+    view.seek(0.56)  # seeking moves the scrubber, whose observer shows the frame
+    assert view.time_slider.value == pytest.approx(0.56)
+    assert dict(zip(view.keys, view.mesh.morphTargetInfluences))["AU25"] > 0.9
+    view.seek(99.0)  # clamped to the clip
+    assert view.time_slider.value == pytest.approx(view.times[-1])
 
 
 def test_expression_keys_follow_the_tracks_through_the_core():
@@ -176,6 +182,7 @@ def test_expression_keys_follow_the_tracks_through_the_core():
     assert view.influences[:, view.keys.index("AU12")].max() == pytest.approx(1.0)
     view.play()  # no event loop: shows the last frame, head straight, face at rest
     assert np.allclose(view.mesh.morphTargetInfluences, 0.0, atol=1e-9)
+    assert view.time_slider.value == pytest.approx(view.times[-1])
     assert view.head.quaternion == pytest.approx((0.0, 0.0, 0.0, 1.0), abs=1e-12)
 
 
@@ -186,3 +193,16 @@ def test_expression_tracks_that_overshoot_or_are_unknown_are_refused():
     # tension 0 overshoots past 1 between these keys: pose refuses the weight
     with pytest.raises(ValueError, match="happiness"):
         expression_frames(face, {"happiness": Track([0.0, 0.5, 1.0, 1.5], [0.0, 1.0, 1.0, 0.0])})
+
+
+def test_timer_playback_moves_the_scrubber_through_the_clip():
+    import asyncio
+
+    view = LipSyncView(density=DENSITY)
+    view.times = view.times[:6]  # a 0.2 s clip keeps the test short
+    seen = []
+    view.time_slider.observe(lambda change: seen.append(change["new"]), names="value")
+    asyncio.run(view._run())
+    assert len(seen) >= 3, f"the scrubber moved {len(seen)} times during playback"
+    assert seen == sorted(seen) and seen[-1] == pytest.approx(view.times[-1])
+    assert view._task is None

@@ -492,7 +492,8 @@ class _TimerPlayback:
     """Play, pause and a scrubber stepping precomputed frames (:attr:`times`) from a kernel timer.
 
     A subclass sets ``times`` (m,) and implements ``show_time(t)``; each tick of the asyncio
-    loop that runs the kernel shows the frame of the elapsed time and sends only what changed.
+    loop that runs the kernel moves the scrubber to the elapsed time, whose observer shows
+    that frame (so the timeline follows the playback), and sends only what changed.
     """
 
     fps: float = LIP_SYNC_FPS
@@ -519,6 +520,14 @@ class _TimerPlayback:
     def show_time(self, t: float) -> None:  # pragma: no cover - overridden
         raise NotImplementedError
 
+    def seek(self, t: float) -> None:
+        """Move the scrubber to time ``t`` (s, clamped to the clip) and show that frame."""
+        t = float(np.clip(t, 0.0, self.times[-1]))
+        if self.time_slider.value == t:
+            self.show_time(t)  # the observer fires only on a change
+        else:
+            self.time_slider.value = t
+
     def play(self) -> None:
         """Play from the start (needs the kernel's event loop; without one, shows the end)."""
         import asyncio
@@ -527,7 +536,7 @@ class _TimerPlayback:
         try:
             loop = asyncio.get_running_loop()
         except RuntimeError:
-            self.show_time(float(self.times[-1]))
+            self.seek(float(self.times[-1]))
             return
         self._task = loop.create_task(self._run())
 
@@ -543,9 +552,9 @@ class _TimerPlayback:
 
         start = time.monotonic()
         while (t := time.monotonic() - start) <= self.times[-1]:
-            self.show_time(t)
+            self.seek(t)
             await asyncio.sleep(1.0 / self.fps)
-        self.show_time(float(self.times[-1]))
+        self.seek(float(self.times[-1]))
         self._task = None
 
     def _repr_mimebundle_(self, **kwargs):

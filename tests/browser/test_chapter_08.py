@@ -84,23 +84,30 @@ def test_face_chapter(page, tmp_path):
     harness.screenshot(view, tmp_path / "08_keys_2s1.png")  # head turned right, full smile
     harness.screenshot(keyed, tmp_path / "08_keys_view.png")
 
-    # -- lip sync: Play animates the mouth ----------------------------------------------------
+    # -- lip sync: Play runs the clip (the timeline follows it); at "OW" the mouth is open -----
+    # The clip lasts 1.57 s, about as long as a few screenshots take under load, so the
+    # picture is checked on the scrubber (deterministic) and Play by its timeline.
     lips = page.locator(f"{VISIBLE_PANEL} .anima-lipsync").first
     mouth = lips.locator(".jupyter-threejs canvas").first
+    scrubber = f"{VISIBLE_PANEL} .anima-lipsync .anima-scrubber"
+    readout = lips.locator(".anima-scrubber .widget-readout").first
     mouth.scroll_into_view_if_needed()
     mouth.hover()  # pythreejs shares 8 WebGL contexts; a view that lost one thaws on mouse-over
+    harness.slide(page, scrubber, "Home", 1, "x === 0")
+    harness.wait_for_kernel_idle(page)
     rest = harness.image_of(mouth, settle_ms=800)
     harness.screenshot(mouth, tmp_path / "08_lips_rest.png")
     assert harness.count_drawn_pixels(rest) > 20000, "the lip-sync view is empty"
     lips.locator(".anima-play").first.click()
-    changed = 0
-    for _ in range(60):  # the kernel timer steps the frames; catch the mouth open (slow
-        page.wait_for_timeout(100)  # under load: up to 6 s)
-        speaking = harness.image_of(mouth, settle_ms=0)
-        if (changed := harness.changed_pixels(rest, speaking)) > MOVED:
-            break
-    harness.screenshot(mouth, tmp_path / "08_lips_playing.png", settle_ms=0)
-    assert changed > MOVED, f"lip-sync Play did not move the mouth ({changed} px changed)"
+    page.wait_for_function("el => parseFloat(el.textContent) > 0.1", arg=readout.element_handle(),
+                           timeout=10000)  # the kernel timer runs and moves the timeline
+    page.wait_for_function("el => parseFloat(el.textContent) >= 1.56", arg=readout.element_handle(),
+                           timeout=15000)  # ... to the end of the clip
+    harness.slide(page, scrubber, "Home", 1, "x === 0")  # back to the closed mouth
+    harness.wait_for_kernel_idle(page)
+    harness.assert_slider_changes(page, scrubber, mouth, tmp_path / "08_lips_ow.png", times=16,
+                                  until="x >= 0.53", at_least=MOVED,
+                                  what='the scrubber at "OW" (0.53 s)')
 
     harness.assert_no_error_outputs(page)
     harness.assert_clean_console(page)
