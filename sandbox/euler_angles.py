@@ -79,6 +79,14 @@ def _elementary(axis: int, angle: np.ndarray) -> np.ndarray:
     return out
 
 
+def _turns(angles: npt.ArrayLike, order: str, degrees: bool):
+    """Checked order and angles, and the three elementary turns of the angles about the
+    order's axes: (axes, theta (..., 3) in radians, [R1, R2, R3] each (..., 3, 3))."""
+    axes = _check_order(order)
+    theta = _check_angles(angles, degrees)
+    return axes, theta, [_elementary(axes[k], theta[..., k]) for k in range(3)]
+
+
 def matrix_from_euler(
     angles: npt.ArrayLike, order: str, intrinsic: bool = True, degrees: bool = False
 ) -> np.ndarray:
@@ -122,9 +130,7 @@ def matrix_from_euler(
 
     Taught in: chapters/04_rotations.ipynb
     """
-    axes = _check_order(order)
-    theta = _check_angles(angles, degrees)
-    mats = [_elementary(axes[k], theta[..., k]) for k in range(3)]
+    mats = _turns(angles, order, degrees)[2]
     if not intrinsic:
         mats = mats[::-1]
     return mats[0] @ mats[1] @ mats[2]
@@ -384,9 +390,7 @@ def euler_rates_jacobian(
 
     Taught in: chapters/04_rotations.ipynb
     """
-    axes = _check_order(order)
-    theta = _check_angles(angles, degrees)
-    mats = [_elementary(axes[k], theta[..., k]) for k in range(3)]
+    axes, theta, mats = _turns(angles, order, degrees)
     e = [np.broadcast_to(_AXES[a], theta.shape) for a in axes]
     if intrinsic:
         first_two = mats[0] @ mats[1]
