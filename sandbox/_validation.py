@@ -16,7 +16,9 @@ __all__ = [
     "as_finite_array",
     "check_choice",
     "check_in_range",
+    "check_int",
     "check_positive",
+    "check_rng",
     "check_strictly_increasing",
     "per_key",
     "preview",
@@ -49,8 +51,16 @@ def as_finite_array(
     last_axis : int, optional
         Required length of the last axis (for example 3 for points, 4 for quaternions).
     """
+    if isinstance(values, (str, bytes)):
+        raise ValueError(f"`{name}` must be numeric; got {values!r}")
+    raw = np.asarray(values) if not isinstance(values, np.ndarray) else values
+    if np.iscomplexobj(raw):
+        raise ValueError(
+            f"`{name}` must be real; got complex values such as {preview(raw[np.iscomplex(raw)])}"
+            if raw.ndim else f"`{name}` must be real; got {values!r}"
+        )
     try:
-        arr = np.array(values, dtype=float)
+        arr = np.array(raw, dtype=float)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"`{name}` must be numeric; got {values!r}") from exc
     if ndim is not None:
@@ -103,7 +113,9 @@ def check_in_range(name: str, values: npt.ArrayLike, low: float, high: float) ->
 
 
 def check_positive(name: str, value: float, strict: bool = True) -> float:
-    """Raise unless a scalar is positive (or non-negative when ``strict`` is False)."""
+    """Raise unless a real scalar is positive (or non-negative when ``strict`` is False)."""
+    if isinstance(value, (bool, np.bool_, str, bytes, complex, np.complexfloating)):
+        raise ValueError(f"`{name}` must be a real number; got {value!r}")
     try:
         number = float(value)
     except (TypeError, ValueError) as exc:
@@ -124,3 +136,38 @@ def per_key(name: str, value: npt.ArrayLike, n: int) -> np.ndarray:
             f"`{name}` must be a scalar or have one value per key ({n}); got {arr.shape[0]} values"
         )
     return arr
+
+
+def check_int(
+    name: str,
+    value: object,
+    low: int | None = None,
+    high: int | None = None,
+    hint: str = "",
+) -> int:
+    """Raise unless ``value`` is an integer (not a bool, not a float) in [low, high]; return it.
+
+    ``high`` is a resource limit: the message says what the limit is, and ``hint`` how to
+    raise it (for example ``"; pass max_frames= to allow more"``).
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        want = "an integer" if low is None else f"an integer >= {low}"
+        raise ValueError(f"`{name}` must be {want}; got {value!r}")
+    number = int(value)
+    if low is not None and number < low:
+        raise ValueError(f"`{name}` must be an integer >= {low}; got {number}")
+    if high is not None and number > high:
+        raise ValueError(f"`{name}` = {number:,} exceeds the limit {high:,}{hint}")
+    return number
+
+
+def check_rng(name: str, rng: object) -> np.random.Generator:
+    """Return a Generator from ``rng`` (a Generator or a non-negative integer seed), or raise."""
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, (bool, np.bool_)) and rng >= 0:
+        return np.random.default_rng(int(rng))
+    raise ValueError(
+        f"`{name}` must be a numpy Generator or a non-negative integer seed, for example "
+        f"np.random.default_rng(0); got {rng!r}"
+    )

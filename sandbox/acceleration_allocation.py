@@ -86,11 +86,15 @@ def allocation_fractions(magnitudes: npt.ArrayLike, budget: float | npt.ArrayLik
     budget = as_finite_array("budget", budget)
     if np.any(budget < 0):
         raise ValueError(f"`budget` must be non-negative; got {budget.min():g}")
-    before = np.cumsum(m, axis=0) - m
+    # Exclusive prefix sums, added up rather than subtracted from the inclusive ones: a tiny
+    # request after a large one would otherwise vanish (1.0 + 1e-60 - 1.0 == 0), and the next
+    # urge would be served from a budget the first had already taken.
+    before = np.zeros_like(m)
+    np.cumsum(m[:-1], axis=0, out=before[1:])
     remaining = np.maximum(budget - before, 0.0)
-    return np.where(m > 0, np.minimum(1.0, np.divide(remaining, m, out=np.ones_like(m),
-                                                     where=m > 0)),
-                    (remaining > 0).astype(float))
+    partly = (m > 0) & (remaining < m)              # remaining / m < 1 here: no overflow
+    fractions = np.divide(remaining, m, out=np.ones_like(m), where=partly)
+    return np.where(m > 0, fractions, (remaining > 0).astype(float))
 
 
 def allocate_acceleration(requests: npt.ArrayLike, budget: float | npt.ArrayLike) -> np.ndarray:

@@ -4,7 +4,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy import integrate
 
@@ -118,7 +118,6 @@ def test_breakpoints_keep_a_kinked_curve_exact():
 # -- (b) round trips and properties -------------------------------------------------------
 
 @pytest.mark.parametrize("curve, u0, u1", CURVES, ids=IDS)
-@settings(max_examples=40, deadline=None, derandomize=True)
 @given(frac=st.lists(st.floats(0.0, 1.0), min_size=1, max_size=20))
 def test_round_trip_u_of_s_of_u(curve, u0, u1, frac):
     table = ArcLengthTable(curve, u0, u1, 300)

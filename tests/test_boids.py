@@ -6,7 +6,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -217,12 +217,38 @@ def test_allocation_reference_values():
     np.testing.assert_allclose(allocate_acceleration(opposed, 4.0), [[4.0, 0, 0]])
 
 
+def test_allocation_of_tiny_requests_after_tiny_ones_is_exact():
+    # a request far smaller than the next one must still count before it: the budget it
+    # takes is gone for the second urge, whatever the magnitudes
+    f = allocation_fractions([[7.9e-60], [1.0]], 1.7e-241)
+    assert 0 < f[0, 0] < 1 and f[1, 0] == 0.0
+    f = allocation_fractions([[1e-300], [1e-300], [1.0]], 1.5e-300)
+    np.testing.assert_allclose(f[:, 0], [1.0, 0.5, 0.0])
+    assert f[2, 0] == 0.0
+
+
+@given(st.lists(st.floats(0.0, 50.0), min_size=1, max_size=6), st.floats(0.0, 60.0),
+       st.integers(-1000, 1000))
+@example(magnitudes=[1.0, 7.9e-60, 3.0], budget=1.0, power=-700)
+def test_allocation_follows_one_rule_at_every_magnitude(magnitudes, budget, power):
+    # scaling requests and budget by a power of two is exact in floating point, so the
+    # fractions must not change unless the scaled values leave the normal range
+    scale = 2.0 ** power
+    m = np.array(magnitudes)
+    scaled_m, scaled_b = m * scale, budget * scale
+    tiny, huge = np.finfo(float).tiny, np.finfo(float).max / 8
+    assume(np.all((scaled_m == 0) | ((scaled_m >= tiny) & (scaled_m <= huge))))
+    assume(scaled_b == 0 or tiny <= scaled_b <= huge)
+    np.testing.assert_allclose(allocation_fractions(scaled_m, scaled_b),
+                               allocation_fractions(m, budget), rtol=1e-12, atol=0)
+
+
 vectors = st.lists(st.floats(-50, 50), min_size=3, max_size=3)
 
 
-@settings(max_examples=150, deadline=None)
 @given(st.lists(st.lists(vectors, min_size=1, max_size=4), min_size=1, max_size=6),
        st.floats(0.0, 60.0))
+@example(raw=[[[7.9e-60, 0.0, 0.0]], [[1.0, 0.0, 0.0]]], budget=1.7e-241)  # underflow
 def test_allocation_never_exceeds_budget_and_serves_priorities_in_order(raw, budget):
     n = min(len(row) for row in raw)
     requests = np.array([row[:n] for row in raw], dtype=float)       # (u, n, 3)

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
@@ -111,7 +111,6 @@ def test_clamped_outside_and_shape_preserved(name):
 
 
 @pytest.mark.parametrize("name", NAMES)
-@settings(max_examples=60, deadline=None, derandomize=True)
 @given(x=st.floats(0.0, 1.0))
 def test_monotone_and_in_unit_interval(name, x):
     f = EASINGS[name]

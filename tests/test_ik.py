@@ -11,7 +11,7 @@ bug; tests of pinv and DLS use the whole workspace).
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -43,7 +43,6 @@ def test_two_link_reference_values():
     assert bool(sol.reachable)
 
 
-@settings(max_examples=60, deadline=None)
 @given(l1=st.floats(0.1, 3.0), l2=st.floats(0.1, 3.0), frac=st.floats(0.01, 0.99),
        angle=st.floats(-np.pi, np.pi))
 def test_two_link_solutions_both_reach_the_target(l1, l2, frac, angle):

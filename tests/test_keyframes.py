@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy.interpolate import CubicHermiteSpline
 
@@ -200,7 +200,6 @@ def test_cyclic_ends_make_a_c1_loop():
 
 
 # -- (b) properties ---------------------------------------------------------------------
-@settings(max_examples=60, deadline=None)
 @given(
     seed=st.integers(0, 2**32 - 1),
     n=st.integers(2, 9),
@@ -215,7 +214,6 @@ def test_curve_passes_through_every_key(seed, n, interpolation, ends):
     np.testing.assert_allclose(track(times), values, rtol=1e-12, atol=1e-12)
 
 
-@settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_c1_at_keys_when_continuity_is_zero(seed):
     rng = np.random.default_rng(seed)

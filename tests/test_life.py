@@ -3,7 +3,7 @@ the fast engine against np.roll and a per-cell oracle, rules, RLE, and bad input
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 from scipy import ndimage
@@ -95,7 +95,6 @@ def test_boards_taller_than_one_row_block_match_reference():
                                           err_msg=f"{shape} {boundary}")
 
 
-@settings(max_examples=60, deadline=None)
 @given(board=hnp.arrays(bool, hnp.array_shapes(min_dims=2, max_dims=2, min_side=1, max_side=70)),
        birth=st.frozensets(st.integers(0, 8)), survival=st.frozensets(st.integers(0, 8)),
        boundary=st.sampled_from(["dead", "torus"]))
@@ -398,7 +397,6 @@ def test_rle_round_trips():
         assert info["rule"] == parse_rule("B36/S23")
 
 
-@settings(max_examples=50, deadline=None)
 @given(board=hnp.arrays(bool, hnp.array_shapes(min_dims=2, max_dims=2, min_side=1, max_side=40)))
 def test_rle_round_trip_hypothesis(board):
     np.testing.assert_array_equal(parse_rle(to_rle(board)), board)

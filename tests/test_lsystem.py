@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from sandbox.lsystem import MAX_LENGTH, LSystem, parse_productions
@@ -202,7 +202,6 @@ def test_context_matching_matches_the_oracle():
         assert got == "".join(expected), (s, got)
 
 
-@settings(max_examples=40, deadline=None)
 @given(axiom=st.text("AB+", min_size=1, max_size=6),
        succ_a=st.text("AB+[]", max_size=5), succ_b=st.text("AB-", max_size=5),
        n=st.integers(0, 5))

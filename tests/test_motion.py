@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy import integrate
 
@@ -150,7 +150,6 @@ def test_every_timing_is_non_decreasing(name):
     assert np.all(m.derivative(t) >= -1e-12)
 
 
-@settings(max_examples=60, deadline=None, derandomize=True)
 @given(steps=st.lists(st.floats(0.0, 5.0), min_size=2, max_size=8),
        gaps=st.lists(st.floats(0.05, 2.0), min_size=8, max_size=8))
 def test_distance_curve_is_monotone_for_any_monotone_keys(steps, gaps):

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -74,7 +74,6 @@ def test_rigid_switch_and_rest():
     assert squash_stretch(np.zeros((4, 2, 3)))[0].shape == (4, 2, 3)
 
 
-@settings(max_examples=80, deadline=None, derandomize=True)
 @given(st.lists(st.floats(-10, 10), min_size=3, max_size=3).filter(lambda a: np.linalg.norm(a) > 1e-6))
 def test_quaternion_maps_local_y_onto_the_direction(direction):
     d = np.array(direction)

@@ -6,7 +6,7 @@ is scalar-FIRST [s, x, y, z]. Every comparison goes through to_scipy / from_scip
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -189,7 +189,6 @@ unit_quats = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(
 )
 
 
-@settings(max_examples=60, deadline=None)
 @given(unit_quats, unit_quats, unit_quats)
 def test_product_is_associative_and_norm_multiplicative(p, q, r):
     pq_r = quat_multiply(quat_multiply(p, q), r)
@@ -198,7 +197,6 @@ def test_product_is_associative_and_norm_multiplicative(p, q, r):
     assert quat_norm(quat_multiply(p, q)) == pytest.approx(quat_norm(p) * quat_norm(q))
 
 
-@settings(max_examples=60, deadline=None)
 @given(unit_quats)
 def test_log_exp_round_trip(q):
     np.testing.assert_allclose(quat_exp(quat_log(q)), q, atol=1e-12)

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
 
@@ -140,7 +140,6 @@ def test_vectorised_slerp_over_many_pairs_matches_scipy():
     assert same_rotation_error(quat_slerp(q0, q1, t), from_scipy(theirs.as_quat())) < TOL
 
 
-@settings(max_examples=60, deadline=None)
 @given(st.integers(0, 2**31), st.floats(0, 1))
 def test_slerp_angle_is_linear_in_t(seed, t):
     q0, q1 = random_quat(seed, 2)

@@ -9,7 +9,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -192,7 +192,6 @@ def test_degrees_flags():
     )
 
 
-@settings(max_examples=40, deadline=None)
 @given(st.sampled_from(ALL_CONVENTIONS), st.integers(0, 2**31))
 def test_round_trips_quat_euler_matrix(convention, seed):
     order, intrinsic = convention
