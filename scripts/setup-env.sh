@@ -15,10 +15,12 @@ if [ ! -x .venv/bin/python ]; then
     "$PYTHON" -m venv .venv
 fi
 VPY=.venv/bin/python
+# Every dependency at the version the suite was last run green with, on every machine.
+PIN=(-c scripts/constraints.txt)
 "$VPY" -m pip install --quiet --upgrade pip
 
 if [ "${1:-}" = "--test" ]; then
-    "$VPY" -m pip install --quiet ".[test]"
+    "$VPY" -m pip install --quiet "${PIN[@]}" ".[test]"
     if ! command -v chromium >/dev/null 2>&1 && [ ! -x /usr/bin/chromium ]; then
         if [ "$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then
             echo "Installing Debian's chromium for the browser tests..."
@@ -31,7 +33,7 @@ if [ "${1:-}" = "--test" ]; then
         fi
     fi
 else
-    "$VPY" -m pip install --quiet .
+    "$VPY" -m pip install --quiet "${PIN[@]}" .
 fi
 # Reinstall the project itself so the installed copy matches the working tree.
 "$VPY" -m pip install --quiet --no-deps --force-reinstall .
