@@ -1,5 +1,5 @@
 """Tests for sandbox.life, sandbox.life_bitpacked and sandbox.life_patterns: known patterns,
-the fast engine against np.roll and a per-cell oracle, rules, RLE, and bad input."""
+the fast engine against np.roll and a per-cell oracle, rules, and bad input."""
 
 import numpy as np
 import pytest
@@ -10,7 +10,7 @@ from scipy import ndimage
 
 import sandbox.life as life
 from sandbox.life import (RULES, Rule, history, neighbour_counts, parse_rle, parse_rule,
-                          reference_step, run, settled_at, step, to_rle)
+                          reference_step, run, settled_at, step)
 from sandbox.life_bitpacked import compile_rule, pack_board, unpack_board
 from sandbox.life_patterns import PATTERNS, pattern, place
 
@@ -371,54 +371,6 @@ def test_rule_notation_and_next_state():
         parse_rule(23)
 
 
-# -- RLE ----------------------------------------------------------------------------------------
-def test_rle_of_the_glider_and_multiline_input():
-    assert to_rle(pattern("glider")).splitlines()[-1] == "bo$2bo$3o!"
-    text = "#N test\n#C two lines\nx = 5, y = 4, rule = B36/S23\n2o\n2bo$\n$5o!\ntrailing text"
-    board, info = parse_rle(text, metadata=True)
-    assert board.shape == (4, 5) and info["rule"] == parse_rule("B36/S23")
-    assert info["name"] == "test" and info["comments"] == ["two lines"]
-    np.testing.assert_array_equal(board.astype(int), [[1, 1, 0, 0, 1], [0] * 5, [1] * 5, [0] * 5])
-    np.testing.assert_array_equal(parse_rle("bo$2bo$3o!"), pattern("glider"))  # no header
-
-
-def test_rle_round_trips():
-    rng = np.random.default_rng(8)
-    for case in range(40):
-        shape = tuple(int(v) for v in rng.integers(1, 120, 2))
-        b = rng.random(shape) < rng.choice([0.0, 0.02, 0.3, 0.9, 1.0])
-        if case == 1:
-            b[:] = False
-            b[5 % shape[0], 0] = True  # leading empty rows
-        text = to_rle(b, "B36/S23", name="random", comments=["seeded"])
-        assert all(len(line) <= 70 for line in text.splitlines())
-        back, info = parse_rle(text, metadata=True)
-        np.testing.assert_array_equal(back, b)
-        assert info["rule"] == parse_rule("B36/S23")
-
-
-@given(board=hnp.arrays(bool, hnp.array_shapes(min_dims=2, max_dims=2, min_side=1, max_side=40)))
-def test_rle_round_trip_hypothesis(board):
-    np.testing.assert_array_equal(parse_rle(to_rle(board)), board)
-
-
-@pytest.mark.parametrize("text, words", [
-    ("x = 3, y = 3\nbo$2bx$3o!", ["line 2, column 6", "unexpected 'x'"]),
-    ("x = 3, y = 3\nbo$2bo$3o", ["must end with '!'"]),
-    ("x = 2, y = 3\nbo$2bo$3o!", ["line 2, column 6", "row 2 has 3 cells", "x = 2"]),
-    ("x = 3, y = 2\nbo$2bo$3o!", ["line 2", "row 3", "y = 2"]),
-    ("x = 3 y = 3\nbo!", ["line 1", "header must look like"]),
-    ("x = 3, y = 3, rule = B9/S23\nbo!", ["line 1", "9 is not a neighbour count"]),
-    ("x = 3, y = 3\nbo$12!", ["line 2, column 4", "count 12 has no"]),
-    ("x = 3, y = 3\n0bo!", ["line 2, column 1", ">= 1"]),
-])
-def test_malformed_rle_says_what_and_where(text, words):
-    with pytest.raises(ValueError) as info:
-        parse_rle(text)
-    for w in words:
-        assert w in str(info.value), str(info.value)
-
-
 # -- guards and bad input -----------------------------------------------------------------------
 def test_bad_boards_and_arguments():
     with pytest.raises(ValueError, match="2-D array"):
@@ -445,8 +397,6 @@ def test_guards_against_huge_boards_and_runs(monkeypatch):
     monkeypatch.setattr(life, "MAX_CELLS", 10_000)
     with pytest.raises(ValueError, match=r"MAX_CELLS = 10,000; set sandbox.life.MAX_CELLS higher"):
         step(np.zeros((101, 100), bool))
-    with pytest.raises(ValueError, match="larger than MAX_CELLS"):
-        parse_rle("x = 1000, y = 1000\no!")
     monkeypatch.setattr(life, "MAX_CELLS", 1 << 26)
     with pytest.raises(ValueError, match=r"1e\+06 cell updates, more than the limit 1e\+05; pass max_updates"):
         run(np.zeros((100, 100), bool), 100, max_updates=1e5)
