@@ -116,7 +116,8 @@ def ramp(x, a, b):
 
 def bump(p, c, r):
     """Compact C1 bump (1 - q)^2 with q = |(p - c) / r|^2, exactly 0 where q >= 1."""
-    q = np.sum(((np.asarray(p) - c) / r) ** 2, axis=-1)
+    with np.errstate(over="ignore"):  # a tiny r: q overflows to inf, far outside the bump
+        q = np.sum(((np.asarray(p) - c) / r) ** 2, axis=-1)
     return np.where(q < 1.0, (1.0 - np.minimum(q, 1.0)) ** 2, 0.0)
 
 
@@ -372,7 +373,8 @@ def vertex_normals(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> np.ndarray:
     Returns
     -------
     ndarray, shape (V, 3)
-        Unit normals; a vertex used by no triangle gets (0, 0, 0).
+        Unit normals; a vertex used by no triangle gets (0, 0, 0). The mesh is divided by
+        its largest coordinate first, so the normals of huge and tiny meshes are exact.
 
     Examples
     --------
@@ -384,13 +386,21 @@ def vertex_normals(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> np.ndarray:
     """
     p = as_finite_array("vertices", vertices, ndim=2, last_axis=3)
     tri = _check_faces(faces, p.shape[0])
+    p = p / _mesh_scale(p)  # directions do not depend on scale; products stay finite
     a, b, c = p[tri[:, 0]], p[tri[:, 1]], p[tri[:, 2]]
     cross = np.cross(b - a, c - a)
     n = np.zeros_like(p)
     for k in range(3):
         np.add.at(n, tri[:, k], cross)
+    n /= _mesh_scale(n)  # a tiny mesh: sums of tiny products, brought back to order one
     length = np.linalg.norm(n, axis=1, keepdims=True)
     return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+
+
+def _mesh_scale(p: np.ndarray) -> float:
+    """Largest absolute coordinate (1 for an empty or all-zero array)."""
+    big = float(np.abs(p).max(initial=0.0))
+    return big if big > 0 else 1.0
 
 
 def _check_faces(faces: npt.ArrayLike, n_vertices: int) -> np.ndarray:
@@ -415,6 +425,13 @@ def mesh_report(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> dict:
         triangles: inconsistent winding), ``euler`` (V - E + F; 2 for a closed surface
         with no handles), ``min_area`` and ``degenerate`` (triangles with area below
         1e-12 times the mean), ``volume`` (signed; positive when normals point outwards).
+        Computed in units of the largest coordinate and scaled back.
+
+    Raises
+    ------
+    ValueError
+        Wrong shapes, NaN or complex coordinates, faces that are not integer indices of
+        the vertices, or coordinates above 1e100 (the volume would overflow).
 
     Examples
     --------
@@ -427,6 +444,11 @@ def mesh_report(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> dict:
     """
     p = as_finite_array("vertices", vertices, ndim=2, last_axis=3)
     tri = _check_faces(faces, p.shape[0])
+    scale = _mesh_scale(p)
+    if scale > 1e100:
+        raise ValueError(f"`vertices` must have coordinates of at most 1e100 in size: the "
+                         f"volume (their cube) would overflow; got {scale:g}")
+    p = p / scale  # computed in units of the largest coordinate, then scaled back
     directed = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
     undirected = np.sort(directed, axis=1)
     _, counts = np.unique(undirected, axis=0, return_counts=True)
@@ -434,14 +456,15 @@ def mesh_report(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> dict:
     a, b, c = p[tri[:, 0]], p[tri[:, 1]], p[tri[:, 2]]
     area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
     used = np.unique(tri).size
+    volume = float(np.sum(np.einsum("ij,ij->i", a, np.cross(b, c))) / 6.0)
     return {
         "boundary_edges": int(np.sum(counts == 1)),
         "nonmanifold_edges": int(np.sum(counts > 2)),
         "misoriented_edges": int(np.sum(dcounts > 1)),
         "euler": int(used - counts.size + tri.shape[0]),
-        "min_area": float(area.min()) if area.size else 0.0,
+        "min_area": float(area.min()) * scale * scale if area.size else 0.0,
         "degenerate": int(np.sum(area < 1e-12 * max(area.mean(), 1e-300))) if area.size else 0,
-        "volume": float(np.sum(np.einsum("ij,ij->i", a, np.cross(b, c))) / 6.0),
+        "volume": volume * scale ** 3,
     }
 
 

@@ -38,7 +38,7 @@ from ._face_sculpt import (
     eye_pocket_points, hair_mask, lip_coordinate, lip_heights, mesh_report,
     mouth_pocket_points, plateau, ramp, surface_points, upper_side, vertex_normals,
 )
-from ._validation import check_in_range, check_positive
+from ._validation import as_finite_array, check_in_range, check_positive
 
 __all__ = [
     "CONFORMATION_RANGES",
@@ -555,7 +555,7 @@ def conform(face: Face, preset: str | None = None, **params: float) -> Face:
     if preset is None:
         merged = dict(face.params)
     else:
-        if preset not in PRESETS:
+        if not isinstance(preset, str) or preset not in PRESETS:
             raise ValueError(f"`preset` must be one of {', '.join(map(repr, PRESETS))}; "
                              f"got {preset!r}")
         merged = {name: 1.0 for name in CONFORMATION_RANGES} | dict(PRESETS[preset])
@@ -564,7 +564,7 @@ def conform(face: Face, preset: str | None = None, **params: float) -> Face:
             raise ValueError(f"unknown conformational parameter {name!r}; expected one of "
                              f"{', '.join(CONFORMATION_RANGES)}")
         low, high = CONFORMATION_RANGES[name]
-        merged[name] = float(check_in_range(name, value, low, high))
+        merged[name] = float(check_in_range(name, as_finite_array(name, value, ndim=0), low, high))
     return _make_face(face.generic, merged)
 
 

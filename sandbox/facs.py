@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import re
 import weakref
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from functools import lru_cache
 from types import MappingProxyType
 from typing import NamedTuple
@@ -148,32 +148,52 @@ def canonical_key(key: int | str) -> tuple[int, tuple[str, ...]]:
 
     Taught in: chapters/08_facial_animation.ipynb
     """
+    return _canonical_key(key, "key")
+
+
+def _canonical_key(key, param: str) -> tuple[int, tuple[str, ...]]:
+    """:func:`canonical_key`, with messages that name the public parameter ``param``."""
     if isinstance(key, (int, np.integer)) and not isinstance(key, bool):
         number, side = int(key), None
     elif isinstance(key, str) and (match := _KEY.match(key.strip().upper())) and not match[4]:
         if match[1] and match[3]:
-            raise ValueError(f"AU key {key!r} names a side twice")
+            raise ValueError(f"`{param}`: AU key {key!r} names a side twice")
         number, side = int(match[2]), match[1] or match[3]
     else:
-        raise ValueError(f"an AU key must be a number or a string like 'AU12', 'AU12L', "
-                         f"'L12'; got {key!r}")
+        raise ValueError(f"`{param}`: an AU key must be a number or a string like 'AU12', "
+                         f"'AU12L', 'L12'; got {key!r}")
     if number not in ACTION_UNITS:
-        raise ValueError(f"unknown action unit {number}; this face has AUs "
+        raise ValueError(f"`{param}` names an unknown action unit {number}; this face has AUs "
                          f"{', '.join(map(str, ACTION_UNITS))}")
     if side and not ACTION_UNITS[number].sided:
-        raise ValueError(f"AU{number} ({ACTION_UNITS[number].name}) is a midline action with "
-                         f"no left/right halves; got {key!r}")
+        raise ValueError(f"`{param}`: AU{number} ({ACTION_UNITS[number].name}) is a midline "
+                         f"action with no left/right halves; got {key!r}")
     return number, (side,) if side else _sides(number)
 
 
 @lru_cache(maxsize=512)
 def _cached_key(key):
-    return canonical_key(key)
+    return _canonical_key(key, "key")
 
 
-def _parsed_key(key):
+def _parsed_key(key, param: str):
     # cache only exact str / int keys: True == 1 and 12.0 == 12 must not hit the cache
-    return _cached_key(key) if type(key) in (str, int) else canonical_key(key)
+    if type(key) in (str, int):
+        try:
+            return _cached_key(key)
+        except ValueError:
+            pass  # not cached; raised again below with the caller's parameter name
+    return _canonical_key(key, param)
+
+
+def _intensity(name: str, value, low: float, high: float) -> float:
+    """One real number in [low, high], refusing arrays, complex numbers, NaN and bools."""
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"`{name}` must be a number in [{low:g}, {high:g}]; got {value!r}")
+    arr = as_finite_array(name, value)
+    if arr.ndim:
+        raise ValueError(f"`{name}` must be one number in [{low:g}, {high:g}]; got shape {arr.shape}")
+    return float(check_in_range(name, arr, low, high))
 
 
 def _component_weights(intensities: Mapping, name: str = "au_intensities") -> dict[str, float]:
@@ -183,11 +203,11 @@ def _component_weights(intensities: Mapping, name: str = "au_intensities") -> di
                          f"{type(intensities).__name__}")
     out: dict[str, float] = {}
     for key, value in intensities.items():
-        number, sides = _parsed_key(key)
+        number, sides = _parsed_key(key, name)
         if isinstance(value, (int, float)) and not isinstance(value, bool) and 0.0 <= value <= 1.0:
             a = float(value)  # the common case, without building an array
         else:
-            a = float(check_in_range(f"{name}[{key!r}]", value, 0.0, 1.0))
+            a = _intensity(f"{name}[{key!r}]", value, 0.0, 1.0)
         for s in sides:
             out[f"AU{number}{s}"] = out.get(f"AU{number}{s}", 0.0) + a
     for comp, a in out.items():
@@ -221,7 +241,7 @@ def parse_facs(code: str) -> dict[str, float]:
             raise ValueError(f"cannot read {part!r} in FACS code {code!r}; expected items "
                              f"like '12', '5B', 'L12', 'R14A'")
         side = match[1] or match[3] or ""
-        number, _ = canonical_key(f"AU{match[2]}{side}")
+        number, _ = _canonical_key(f"AU{match[2]}{side}", "code")
         out[f"AU{number}{side}"] = INTENSITY_LETTERS[match[4]] if match[4] else 1.0
     return out
 
@@ -272,13 +292,18 @@ def mix_emotions(weights: Mapping[str, float]) -> dict[str, float]:
 
     Taught in: chapters/08_facial_animation.ipynb
     """
+    return _mix_emotions(weights, "weights")
+
+
+def _mix_emotions(weights, param: str) -> dict[str, float]:
     if not isinstance(weights, Mapping):
-        raise ValueError(f"`weights` must map emotion names to weights; got {weights!r}")
+        raise ValueError(f"`{param}` must map emotion names to weights; got {weights!r}")
     out: dict[str, float] = {}
     for name, wgt in weights.items():
-        if name not in EMOTIONS:
-            raise ValueError(f"unknown emotion {name!r}; expected one of {', '.join(EMOTIONS)}")
-        wgt = float(check_in_range(f"weights[{name!r}]", wgt, 0.0, 1.0))
+        if not isinstance(name, str) or name not in EMOTIONS:
+            raise ValueError(f"`{param}` names an unknown emotion {name!r}; expected one of "
+                             f"{', '.join(EMOTIONS)}")
+        wgt = _intensity(f"{param}[{name!r}]", wgt, 0.0, 1.0)
         for comp, a in _component_weights(EMOTIONS[name]).items():
             out[comp] = min(1.0, out.get(comp, 0.0) + wgt * a)
     return out
@@ -334,6 +359,8 @@ def action_unit_displacements(face: Face, sided: bool = False) -> dict[str, np.n
     Taught in: chapters/08_facial_animation.ipynb
     """
     keys, stack = _basis(face)
+    if not isinstance(sided, (bool, np.bool_)):
+        raise ValueError(f"`sided` must be True or False; got {sided!r}")
     fields = dict(zip(keys, stack))
     if sided:
         return {k: v.copy() for k, v in fields.items()}
@@ -347,14 +374,31 @@ def action_unit_basis(face: Face, keys=None) -> tuple[tuple[str, ...], np.ndarra
     """Fields stacked for export as morph targets: (keys, array (K, V, 3)).
 
     ``keys`` lists AU keys (default: every AU, both halves together); a key naming both
-    halves gives their sum, so ``("AU1", "AU12L", "AU12R")`` is three targets.
+    halves gives their sum, so ``("AU1", "AU12L", "AU12R")`` is three targets. A target
+    may be named once (so at most one per AU and half: the stack stays small).
+
+    Raises
+    ------
+    ValueError
+        Not a Face, ``keys`` not a sequence of AU keys, an unknown or malformed key, or a
+        target named twice.
+
+    Taught in: chapters/08_facial_animation.ipynb
     """
     fields = dict(zip(*_basis(face)))
-    keys = tuple(f"AU{n}" for n in ACTION_UNITS) if keys is None else tuple(keys)
+    if keys is None:
+        keys = tuple(f"AU{n}" for n in ACTION_UNITS)
+    elif isinstance(keys, (str, bytes, int, np.integer)) or not isinstance(keys, Iterable):
+        raise ValueError(f"`keys` must be a sequence of AU keys such as ('AU1', 'AU12L'); got "
+                         f"{keys!r}")
     names, out = [], []
-    for key in keys:
-        number, sides = canonical_key(key)
-        names.append(f"AU{number}{sides[0] if len(sides) == 1 else ''}")
+    for i, key in enumerate(keys):
+        number, sides = _canonical_key(key, f"keys[{i}]")
+        target = f"AU{number}{sides[0] if len(sides) == 1 else ''}"
+        if target in names:
+            raise ValueError(f"`keys` must name each target once; got {target} twice "
+                             f"(at index {names.index(target)} and {i})")
+        names.append(target)
         out.append(sum(fields[f"AU{number}{s}"] for s in sides))
     return tuple(names), np.stack(out) if out else np.zeros((0,) + face.vertices.shape)
 
@@ -444,7 +488,8 @@ def feature_weights(face: Face, landmark: str, radius: float = FEATURE_RADIUS) -
     Raises
     ------
     ValueError
-        An unknown landmark or a non-positive radius.
+        Not a Face, an unknown landmark or a non-positive radius (a tiny one moves only
+        the landmark itself).
 
     Examples
     --------
@@ -456,8 +501,15 @@ def feature_weights(face: Face, landmark: str, radius: float = FEATURE_RADIUS) -
 
     Taught in: chapters/08_facial_animation.ipynb
     """
-    if landmark not in face.landmarks:
-        raise ValueError(f"unknown landmark {landmark!r}; expected one of "
+    if not isinstance(face, Face):
+        raise ValueError(f"`face` must be a Face (from sandbox.face.generic_face); got "
+                         f"{type(face).__name__}")
+    return _feature_weights(face, landmark, radius, "landmark")
+
+
+def _feature_weights(face: Face, landmark, radius, param: str) -> np.ndarray:
+    if not isinstance(landmark, str) or landmark not in face.landmarks:
+        raise ValueError(f"`{param}` names an unknown landmark {landmark!r}; expected one of "
                          f"{', '.join(sorted(face.landmarks))}")
     rho = check_positive("radius", radius)
     ref = face.reference
@@ -472,9 +524,10 @@ def feature_weights(face: Face, landmark: str, radius: float = FEATURE_RADIUS) -
 def _check_move(face: Face, name: str, move) -> np.ndarray:
     v = as_finite_array(f"feature_moves[{name!r}]", move, ndim=1, last_axis=3)
     limit = 0.5 * FEATURE_RADIUS * face.params["scale"]
-    if np.linalg.norm(v) > limit * (1 + 1e-9):
+    length = float(np.hypot.reduce(v))  # no squares: a huge move cannot overflow
+    if length > limit * (1 + 1e-9):
         raise ValueError(f"`feature_moves[{name!r}]` must be at most {limit:g} long (half the "
-                         f"reach of the move; further and the skin folds); got {np.linalg.norm(v):g}")
+                         f"reach of the move; further and the skin folds); got {length:g}")
     return v
 
 
@@ -527,9 +580,11 @@ def pose(
     Raises
     ------
     ValueError
-        Bad AU keys or intensities, unknown emotions, an eye opening outside [-1, 1], a
-        gaze beyond its limits, a zero quaternion, an unknown landmark or a feature move
-        longer than half its radius (the skin would fold).
+        Not a Face; bad AU keys or intensities (complex, arrays, outside [0, 1]); unknown
+        emotions; an eye opening outside [-1, 1]; a gaze beyond its limits; a zero
+        quaternion (huge and tiny ones are normalised exactly); ``feature_moves`` not a
+        mapping, an unknown landmark or a feature move longer than half its radius (the
+        skin would fold).
 
     Examples
     --------
@@ -543,8 +598,11 @@ def pose(
 
     Taught in: chapters/08_facial_animation.ipynb
     """
-    weights = _component_weights(action_units or {}, "action_units")
-    for comp, a in mix_emotions(emotions or {}).items():
+    if not isinstance(face, Face):
+        raise ValueError(f"`face` must be a Face (from sandbox.face.generic_face); got "
+                         f"{type(face).__name__}")
+    weights = _component_weights({} if action_units is None else action_units, "action_units")
+    for comp, a in _mix_emotions({} if emotions is None else emotions, "emotions").items():
         weights[comp] = min(1.0, weights.get(comp, 0.0) + a)
     opening = _pair("eye_opening", eye_opening, -1.0, 1.0)
     for value, side in zip(opening, "LR"):
@@ -555,11 +613,21 @@ def pose(
     if abs(yaw) > GAZE_LIMITS[0] or abs(pitch) > GAZE_LIMITS[1]:
         raise ValueError(f"`gaze` must have |yaw| <= {GAZE_LIMITS[0]} and |pitch| <= "
                          f"{GAZE_LIMITS[1]} radians; got ({yaw:g}, {pitch:g})")
+    if feature_moves is not None and not isinstance(feature_moves, Mapping):
+        raise ValueError(f"`feature_moves` must map landmark names to moves (3,); got "
+                         f"{feature_moves!r}")
+    moves = [(_feature_weights(face, name, FEATURE_RADIUS, "feature_moves"),
+              _check_move(face, name, move)) for name, move in (feature_moves or {}).items()]
+    if head_rotation is None:
+        q_head = quat_identity()
+    else:  # scaled by its largest entry first, so that |q|² can neither overflow nor vanish
+        q_head = as_finite_array("head_rotation", head_rotation, ndim=1, last_axis=4)
+        big = float(np.abs(q_head).max())  # below the smallest normal float: no direction left
+        q_head = q_head / big if big >= np.finfo(float).tiny else np.zeros(4)
+        q_head = check_quat("head_rotation", q_head, normalize=True)
     vertices = blend(face, weights)
-    for name, move in (feature_moves or {}).items():
-        vertices += feature_weights(face, name)[:, None] * _check_move(face, name, move)
-    q_head = quat_identity() if head_rotation is None else check_quat(
-        "head_rotation", head_rotation, normalize=True)
+    for w, move in moves:
+        vertices += w[:, None] * move
     q_eye = quat_from_euler([yaw, -pitch, 0.0], "YXZ")  # +pitch looks up: about -x
     centers = np.array(face.eye_centers)
     if head_rotation is not None:  # about the neck pivot (skipped when absent: exact)

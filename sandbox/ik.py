@@ -20,10 +20,16 @@ damping overshoot and oscillate on far targets. CCD lowers the error by construc
 Joint limits are respected by every method: a parameter at a limit that the step would push
 further out is frozen for that step and the system re-solved without it; every update is
 then projected onto the limits. Goals that cannot be reached (too far, blocked by limits, a
-local minimum, or an error orthogonal to every joint's motion, as for a straight arm whose
-target lies along it) are *reported*, not raised: the solver stops when the residual no
-longer falls. Start a straight limb slightly bent (a "preferred angle", as animation
-packages do) to stay clear of that last case.
+local minimum) are *reported*, not raised: the solver stops when the residual no longer
+falls.
+
+A straight arm whose target lies along its line is singular in a special way: the error is
+orthogonal to every joint's motion, Jᵀe = 0, and every method's step is zero. When a solve
+stops there and the pose is a saddle of the error rather than its minimum (the target is
+within reach, in front of or behind the base), the solver bends the chain out of it along
+the direction of most negative curvature of |e|² (deterministically, at most 0.1 rad per
+parameter) and carries on; ``report.singular_escapes`` and the summary say so. Animation
+packages avoid the case with a slightly bent "preferred angle" for each limb.
 
 :func:`two_link_ik` is the closed-form answer for a planar two-link arm (law of cosines),
 with both elbow solutions: the independent check of the iterative solvers.
@@ -44,13 +50,15 @@ from typing import Any, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_choice, check_positive
+from . import skeleton as _skeleton
+from ._validation import as_finite_array, check_choice, check_int, check_positive, preview
 from .quaternion import check_quat
 from .rotation_conversions import matrix_from_quat
-from .skeleton import Skeleton, rotvec_from_matrix
+from .skeleton import Skeleton, _check_flag, _rotvec_from_matrix, check_skeleton
 
 __all__ = [
     "MAX_ITER",
+    "MAX_WEIGHT",
     "METHODS",
     "Goal",
     "IKReport",
@@ -67,6 +75,12 @@ _PROGRESS = 1e-6     # ... by at least this fraction, or the solve counts as sta
 _SINGULAR = 1e-10    # relative size below which a singular value of J counts as zero (pinv)
 _AT_LIMIT = 1e-12    # a parameter this close to a limit is "at" it
 _HALVINGS = 12       # largest number of step halvings before a step counts as no progress
+_DAMPING_FLOOR = 1e-10  # λ² below this fraction of max J² is lost in JJᵀ + λ²I: use the SVD
+_ESCAPES = 3         # most bends out of a singular pose in one solve
+_BEND = 0.1          # largest parameter change of such a bend (radians)
+_FLAT = 1e-9         # gradient |Jᵀe| below this fraction of |J| |e| counts as zero
+MAX_WEIGHT = 1e50
+"""Largest goal weight accepted: weighted errors are squared, and must stay finite."""
 
 
 @dataclass(frozen=True)
@@ -86,7 +100,8 @@ class Goal:
         Default: the skeleton's root. Goals whose chains share no joint are solved
         independently (the stacked system is block diagonal); shared joints compromise.
     weight : float
-        Relative importance of this goal in the stacked least-squares system.
+        Relative importance of this goal in the stacked least-squares system, in
+        (0, :data:`MAX_WEIGHT`].
     """
 
     effector: str
@@ -107,7 +122,7 @@ class IKReport:
         Every goal within ``tol``.
     reason : str
         "converged", "stalled" (the residual stopped falling: unreachable, blocked by
-        limits or stuck at a singular pose) or "max_iter".
+        limits or a local minimum) or "max_iter".
     iterations : int
         Updates made (CCD: sweeps over the chain).
     residuals : ndarray, shape (iterations + 1,)
@@ -130,6 +145,10 @@ class IKReport:
         Parameters at one of their limits in the final pose.
     poses : ndarray, shape (iterations + 1, n_dof), or None
         The start pose and the pose after every update, with ``record=True``.
+    singular_escapes : tuple of int
+        Iterations at which the solver stood at a singular pose whose error no joint can
+        reduce to first order (a straight arm with the target along its line) and bent the
+        chain out of it (see :func:`solve`); empty when that never happened.
     """
 
     method: str
@@ -145,6 +164,7 @@ class IKReport:
     step_sizes: np.ndarray
     at_limit: tuple[str, ...]
     poses: np.ndarray | None = None
+    singular_escapes: tuple[int, ...] = ()
 
     def summary(self) -> str:
         """One line for a notebook or a widget, e.g. "dls: converged in 7 iterations ..."."""
@@ -152,6 +172,10 @@ class IKReport:
                  "max_iter": "stopped at max_iter"}[self.reason]
         head = (f"{self.method}: {words} after {self.iterations} "
                 f"iteration{'s' if self.iterations != 1 else ''}, residual {self.residuals[-1]:.2g}")
+        if self.singular_escapes:
+            times = len(self.singular_escapes)
+            head += (f"; bent out of a singular pose {'once' if times == 1 else f'{times} times'}"
+                     f" (iteration {', '.join(map(str, self.singular_escapes))})")
         missed = [f"{name} (target {d:.3g} from its root, reach {r:.3g})"
                   for name, ok, d, r in zip(self.effectors, self.reached, self.target_distance,
                                             self.reach) if not ok]
@@ -211,7 +235,8 @@ def two_link_ik(target: npt.ArrayLike, l1: float, l2: float) -> TwoLinkSolution:
     Raises
     ------
     ValueError
-        Non-positive lengths, a wrong shape, NaN or infinity.
+        Non-positive lengths, a wrong shape, NaN or infinity. Huge and tiny values are
+        fine: the lengths are divided by the largest one before squaring.
 
     Examples
     --------
@@ -225,34 +250,40 @@ def two_link_ik(target: npt.ArrayLike, l1: float, l2: float) -> TwoLinkSolution:
     t = as_finite_array("target", target, last_axis=2)
     l1 = check_positive("l1", l1)
     l2 = check_positive("l2", l2)
-    x, y = t[..., 0], t[..., 1]
-    d2 = x * x + y * y
-    c2 = (d2 - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    # The law of cosines is scale-free: divide every length by the largest one first, so
+    # that squaring neither overflows (huge targets) nor underflows (tiny arms).
+    scale = np.maximum(np.maximum(np.abs(t).max(axis=-1), l1), l2)
+    x, y = t[..., 0] / scale, t[..., 1] / scale
+    a, b = l1 / scale, l2 / scale
+    top = (x * x + y * y) - a * a - b * b
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        c2 = top / (2 * a * b)  # a link negligible against the other: ±inf, out of reach
+    c2 = np.where(top == 0, 0.0, c2)  # d² = l1² + l2² exactly: a right angle at the elbow
     reachable = np.abs(c2) <= 1 + 1e-12
     theta2 = np.arccos(np.clip(c2, -1.0, 1.0))
     out = np.empty(t.shape[:-1] + (2, 2))
     for k, sign in enumerate((1.0, -1.0)):
         t2 = sign * theta2
-        out[..., k, 0] = np.arctan2(y, x) - np.arctan2(l2 * np.sin(t2), l1 + l2 * np.cos(t2))
+        out[..., k, 0] = np.arctan2(y, x) - np.arctan2(b * np.sin(t2), a + b * np.cos(t2))
         out[..., k, 1] = t2
     out[..., 0] = (out[..., 0] + np.pi) % (2 * np.pi) - np.pi
     return TwoLinkSolution(out, reachable)
-
-
-def _check_count(name: str, value: Any, low: int, high: int) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < low:
-        raise ValueError(f"`{name}` must be an integer >= {low}; got {value!r}")
-    if value > high:
-        raise ValueError(f"`{name}` = {value:,} exceeds the limit {high:,}; raise "
-                         f"sandbox.ik.MAX_ITER on purpose if you need more")
-    return int(value)
 
 
 def _as_goals(goals: Any) -> list[Goal]:
     if isinstance(goals, Goal):
         return [goals]
     if isinstance(goals, Mapping):
-        return [g if isinstance(g, Goal) else Goal(str(name), position=g) for name, g in goals.items()]
+        out = []
+        for name, g in goals.items():
+            if isinstance(g, Goal):
+                out.append(g)
+            elif isinstance(name, str):
+                out.append(Goal(name, position=g))
+            else:
+                raise ValueError("`goals` as a mapping must have effector names as keys; got "
+                                 f"{name!r}")
+        return out
     if isinstance(goals, Sequence) and not isinstance(goals, str):
         items = list(goals)
         for i, g in enumerate(items):
@@ -271,7 +302,8 @@ def _prepare(skeleton: Skeleton, goals: list[Goal]) -> tuple[list[_Goal], np.nda
         if g.position is None and g.orientation is None:
             raise ValueError(f"`goals[{i}]` for {g.effector!r} must set a position, an orientation "
                              "or both; got neither")
-        cols = skeleton.chain_dofs(g.effector, g.root)
+        params = (f"goals[{i}].effector", f"goals[{i}].root")
+        cols = skeleton._chain_dofs(g.effector, g.root, params)
         if cols.size == 0:
             raise ValueError(f"`goals[{i}]`: the chain from {g.root or skeleton.names[skeleton.root]!r} "
                              f"to {g.effector!r} has no joint parameters to move")
@@ -279,19 +311,39 @@ def _prepare(skeleton: Skeleton, goals: list[Goal]) -> tuple[list[_Goal], np.nda
     active = np.unique(np.concatenate(chains))
     out = []
     for i, (g, cols) in enumerate(zip(goals, chains)):
-        position = None if g.position is None else as_finite_array(
-            f"goals[{i}].position", g.position, ndim=1, last_axis=3)
+        position = None
+        if g.position is not None:
+            position = as_finite_array(f"goals[{i}].position", g.position, ndim=1, last_axis=3)
+            if np.abs(position).max() > _skeleton.MAX_OFFSET:
+                raise ValueError(f"`goals[{i}].position` must have coordinates of at most "
+                                 f"{_skeleton.MAX_OFFSET:g} in size (sandbox.skeleton.MAX_OFFSET: "
+                                 f"squared distances must stay finite); got {preview(position)}")
         rotation = None
         if g.orientation is not None:
-            rotation = matrix_from_quat(check_quat(f"goals[{i}].orientation", g.orientation,
-                                                   normalize=True).reshape(4))
+            name = f"goals[{i}].orientation"
+            q = as_finite_array(name, g.orientation, ndim=1, last_axis=4)
+            q = _scaled_quat(q)
+            rotation = matrix_from_quat(check_quat(name, q, normalize=True).reshape(4))
         weight = check_positive(f"goals[{i}].weight", g.weight)
-        joints = skeleton.chain(g.effector, g.root)
+        if weight > MAX_WEIGHT:
+            raise ValueError(f"`goals[{i}].weight` must be at most {MAX_WEIGHT:g} (weights are "
+                             f"relative; weighted errors are squared); got {weight:g}")
+        joints = skeleton._chain(g.effector, g.root, (f"goals[{i}].effector", f"goals[{i}].root"))
         reach = float(skeleton.link_lengths[joints[1:]].sum())
         mask = np.isin(active, cols).astype(float)
-        out.append(_Goal(g.effector, skeleton.index(g.effector), int(joints[0]), mask, position,
-                         rotation, weight, reach))
+        out.append(_Goal(skeleton.names[joints[-1]], int(joints[-1]), int(joints[0]), mask,
+                         position, rotation, weight, reach))
     return out, active
+
+
+def _scaled_quat(q: np.ndarray) -> np.ndarray:
+    """q divided by its largest entry, so |q|² can neither overflow nor underflow.
+
+    Entries below the smallest normal float carry too few digits to give a direction; such
+    a quaternion is returned as zero, which the normalising check then refuses.
+    """
+    big = float(np.abs(q).max())
+    return q / big if big >= np.finfo(float).tiny else np.zeros_like(q)
 
 
 def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -313,7 +365,7 @@ def _evaluate(goals: list[_Goal], Rw: np.ndarray, pw: np.ndarray) -> tuple[np.nd
             rows.append(g.weight * ep)
             err[i] = np.sqrt(ep @ ep)
         if g.rotation is not None:
-            eo = rotvec_from_matrix(g.rotation @ Rw[g.effector].T)
+            eo = _rotvec_from_matrix(g.rotation @ Rw[g.effector].T)
             rows.append(g.weight * eo)
             err[i] = max(err[i], float(np.sqrt(eo @ eo)))
     return np.concatenate(rows), err
@@ -342,11 +394,20 @@ def _linear_step(method: str, J: np.ndarray, e: np.ndarray, damping: float) -> n
         keep = s > _SINGULAR * (s[0] if s.size else 0.0)
         inv = np.where(keep, 1.0 / np.where(keep, s, 1.0), 0.0)
         return Vt.T @ (inv * (U.T @ e))
-    m, n = J.shape  # dls: solve the smaller of the two equivalent normal systems
-    lam2 = damping * damping
-    if m <= n:
-        return J.T @ np.linalg.solve(J @ J.T + lam2 * np.eye(m), e)
-    return np.linalg.solve(J.T @ J + lam2 * np.eye(n), J.T @ e)
+    m, n = J.shape
+    lam2 = damping * damping  # a Python float: inf when damping > 1e154, never a warning
+    biggest = float(np.abs(J).max(initial=0.0))
+    if np.isfinite(lam2) and lam2 > _DAMPING_FLOOR * biggest * biggest:
+        # solve the smaller of the two equivalent normal systems; λ²I keeps it invertible
+        if m <= n:
+            return J.T @ np.linalg.solve(J @ J.T + lam2 * np.eye(m), e)
+        return np.linalg.solve(J.T @ J + lam2 * np.eye(n), J.T @ e)
+    # λ² lost against JJᵀ (or overflowed): the same step from the SVD, σ / (σ² + λ²) per
+    # direction, exact for any λ; directions with σ ≈ 0 get no step, as in pinv
+    U, s, Vt = np.linalg.svd(J, full_matrices=False)
+    keep = s > _SINGULAR * (s[0] if s.size else 0.0)
+    gain = np.where(keep, s / np.where(keep, s * s + lam2, 1.0), 0.0)
+    return Vt.T @ (gain * (U.T @ e))
 
 
 def _rodrigues(a: np.ndarray, angle: float) -> np.ndarray:
@@ -431,7 +492,12 @@ def solve(
     to the roots, each turned by the angle that best aligns the effectors (and their frames)
     with the goals, within its limits. The solve stops when every goal is within ``tol``
     ("converged"), when no step lowers the error or the residual fell by less than a
-    millionth over 10 iterations ("stalled"), or after ``max_iter`` updates.
+    millionth over 10 iterations ("stalled"), or after ``max_iter`` updates. Before
+    stalling at a singular pose whose error no joint can reduce to first order (Jᵀe = 0),
+    the solver checks the second-order term: if the pose is a saddle of |e|², it bends the
+    chain along the Hessian's most negative eigenvector (at most 0.1 rad, halved until the
+    error falls; at most 3 times per solve) and goes on; ``report.singular_escapes`` lists
+    the iterations where that happened.
 
     Parameters
     ----------
@@ -442,12 +508,15 @@ def solve(
         What to reach; see :class:`Goal`.
     method : {"dls", "pinv", "transpose", "ccd"}
     max_iter : int
-        Largest number of updates (CCD: sweeps).
+        Largest number of updates (CCD: sweeps), at most :data:`MAX_ITER`.
     tol : float
         Success when every goal's error (distance, and angle in radians) is at most ``tol``.
     damping : float
         λ of damped least squares (skeleton units); larger is smoother and slower. Steps
         along a direction with singular value σ are scaled by σ / (σ² + λ²), at most 1 / (2λ).
+        Any positive value works: when λ² is lost against JJᵀ (below 1e-10 of its largest
+        squared entry, or underflowing to 0) the step is taken from the SVD of J, which
+        then behaves as the pseudo-inverse; a λ whose square overflows gives no step.
     max_step : float
         Largest change of one parameter per update (radians), for the Jacobian methods.
     record : bool
@@ -463,10 +532,12 @@ def solve(
     Raises
     ------
     ValueError
-        A bad pose, NaN targets, unknown effectors or roots, a root that is not an
-        ancestor of its effector, an unknown method, non-positive ``tol``, ``damping`` or
-        ``max_step``, or ``max_iter`` above :data:`MAX_ITER`. Unreachable targets are not
-        errors: see ``report.reached``.
+        Not a Skeleton, a bad pose, NaN targets or targets beyond
+        :data:`sandbox.skeleton.MAX_OFFSET`, weights above :data:`MAX_WEIGHT`, unknown
+        effectors or roots, a root that is not an ancestor of its effector, an unknown
+        method, non-positive ``tol``, ``damping`` or ``max_step``, ``max_iter`` not an
+        integer or above :data:`MAX_ITER`, ``record`` not a bool. Unreachable targets are
+        not errors: see ``report.reached``.
 
     References
     ----------
@@ -489,14 +560,17 @@ def solve(
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
+    skeleton = check_skeleton("skeleton", skeleton)
     method = check_choice("method", method, METHODS)
     theta = skeleton.clamp(pose)
     if theta.ndim != 1:
         raise ValueError(f"`pose` must be one pose of shape ({skeleton.n_dof},); got {theta.shape}")
-    max_iter = _check_count("max_iter", max_iter, 0, MAX_ITER)
+    max_iter = check_int("max_iter", max_iter, low=0, high=MAX_ITER,
+                         hint="; raise sandbox.ik.MAX_ITER on purpose if you need more")
     tol = check_positive("tol", tol)
     damping = check_positive("damping", damping)
     max_step = check_positive("max_step", max_step)
+    record = _check_flag("record", record)
     goal_list, active = _prepare(skeleton, _as_goals(goals))
     lo, hi = skeleton.lower[active], skeleton.upper[active]
     pivot_joint = skeleton.dof_joint[active]
@@ -505,6 +579,7 @@ def solve(
         users = [[i for i, g in enumerate(goal_list) if g.mask[k]] for k in range(active.size)]
 
     residuals, steps, poses = [], [], [theta.copy()] if record else None
+    escapes: list[int] = []
     reason = "max_iter"
     Rw, pw = skeleton._world(theta)
     e, goal_err = _evaluate(goal_list, Rw, pw)
@@ -515,44 +590,39 @@ def solve(
             break
         if it == max_iter:
             break
-        if it >= _PATIENCE and residuals[-1] > (1 - _PROGRESS) * residuals[-1 - _PATIENCE]:
+        since = it - (escapes[-1] if escapes else 0)  # the patience rule restarts after a bend
+        stalled = since >= _PATIENCE and residuals[-1] > (1 - _PROGRESS) * residuals[-1 - _PATIENCE]
+        accepted = False
+        if not stalled:
+            axes = skeleton._dof_axes(theta, Rw)[active]
+            if method == "ccd":
+                steps.append(_ccd_sweep(skeleton, theta, goal_list, active, key, users, Rw, pw, axes))
+                Rw, pw = skeleton._world(theta)
+                e, goal_err = _evaluate(goal_list, Rw, pw)
+                accepted = steps[-1] > 0.0
+            else:
+                J = _jacobian_rows(goal_list, pw, axes, pw[pivot_joint])
+                d, largest = _limited_step(method, J, e, theta[active], lo, hi, damping)
+                steps.append(largest)
+                if largest > max_step:
+                    d *= max_step / largest
+                trial = _line_search(skeleton, theta, active, d, lo, hi, goal_list, e @ e)
+                if trial is not None:
+                    theta, Rw, pw, e, goal_err = trial
+                    accepted = True
+        if not accepted and len(escapes) < _ESCAPES:
+            bent = _escape_singular(skeleton, theta, goal_list, active, pivot_joint, lo, hi, e)
+            if bent is not None:  # a saddle of the error, not a minimum: bend out of it
+                theta, Rw, pw, e, goal_err, size = bent
+                if stalled:
+                    steps.append(size)
+                else:
+                    steps[-1] = size
+                escapes.append(it)
+                accepted = True
+        if not accepted and stalled:
             reason = "stalled"
             break
-        axes = skeleton._dof_axes(theta, Rw)[active]
-        if method == "ccd":
-            steps.append(_ccd_sweep(skeleton, theta, goal_list, active, key, users, Rw, pw, axes))
-            Rw, pw = skeleton._world(theta)
-            e, goal_err = _evaluate(goal_list, Rw, pw)
-            accepted = steps[-1] > 0.0
-        else:
-            J = _jacobian_rows(goal_list, pw, axes, pw[pivot_joint])
-            th = theta[active]
-            at_lo, at_hi = th <= lo + _AT_LIMIT, th >= hi - _AT_LIMIT
-            free = np.ones(active.size, dtype=bool)
-            for _ in range(4):  # freeze parameters the step would push past their limits
-                d = np.zeros(active.size)
-                if free.any():
-                    d[free] = _linear_step(method, J[:, free], e, damping)
-                outward = free & ((at_lo & (d < 0)) | (at_hi & (d > 0)))
-                if not outward.any():
-                    break
-                free &= ~outward
-            d[~free] = 0.0
-            largest = float(np.abs(d).max())
-            steps.append(largest)
-            if largest > max_step:
-                d *= max_step / largest
-            merit = e @ e
-            accepted = False
-            for _ in range(_HALVINGS):  # backtrack: halve the step until the error falls
-                trial = theta.copy()
-                trial[active] = np.clip(th + d, lo, hi)
-                Rt, pt = skeleton._world(trial)
-                et, errt = _evaluate(goal_list, Rt, pt)
-                if et @ et < merit:
-                    theta, Rw, pw, e, goal_err, accepted = trial, Rt, pt, et, errt, True
-                    break
-                d *= 0.5
         if record:
             poses.append(theta.copy())
         if not accepted:
@@ -579,5 +649,84 @@ def solve(
         step_sizes=np.array(steps),
         at_limit=at_limit,
         poses=None if poses is None else np.array(poses),
+        singular_escapes=tuple(escapes),
     )
     return theta, report
+
+
+def _limited_step(method: str, J: np.ndarray, e: np.ndarray, th: np.ndarray, lo: np.ndarray,
+                  hi: np.ndarray, damping: float) -> tuple[np.ndarray, float]:
+    """The linear step with parameters that it pushes past their limits frozen (re-solved)."""
+    at_lo, at_hi = th <= lo + _AT_LIMIT, th >= hi - _AT_LIMIT
+    free = np.ones(th.size, dtype=bool)
+    for _ in range(4):  # freeze parameters the step would push past their limits
+        d = np.zeros(th.size)
+        if free.any():
+            d[free] = _linear_step(method, J[:, free], e, damping)
+        outward = free & ((at_lo & (d < 0)) | (at_hi & (d > 0)))
+        if not outward.any():
+            break
+        free &= ~outward
+    d[~free] = 0.0
+    return d, float(np.abs(d).max(initial=0.0))
+
+
+def _line_search(skeleton: Skeleton, theta: np.ndarray, active: np.ndarray, d: np.ndarray,
+                 lo: np.ndarray, hi: np.ndarray, goals: list[_Goal], merit: float) -> tuple | None:
+    """Halve ``d`` until the squared error falls below ``merit``; the new state, or None."""
+    th = theta[active]
+    for _ in range(_HALVINGS):
+        trial = theta.copy()
+        trial[active] = np.clip(th + d, lo, hi)
+        Rt, pt = skeleton._world(trial)
+        et, errt = _evaluate(goals, Rt, pt)
+        if et @ et < merit:
+            return trial, Rt, pt, et, errt
+        d = d * 0.5
+    return None
+
+
+def _gradient(skeleton: Skeleton, theta: np.ndarray, goals: list[_Goal], active: np.ndarray,
+              pivots: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Jᵀe (minus the gradient of ½|e|² for position goals), with J and e, at ``theta``."""
+    Rw, pw = skeleton._world(theta)
+    e, _ = _evaluate(goals, Rw, pw)
+    J = _jacobian_rows(goals, pw, skeleton._dof_axes(theta, Rw)[active], pw[pivots])
+    return J.T @ e, J, e
+
+
+def _escape_singular(skeleton: Skeleton, theta: np.ndarray, goals: list[_Goal], active: np.ndarray,
+                     pivots: np.ndarray, lo: np.ndarray, hi: np.ndarray, e: np.ndarray) -> tuple | None:
+    """Bend out of a singular pose where the error is orthogonal to every joint's motion.
+
+    There Jᵀe = 0, so every Jacobian step (and every CCD turn) is zero: the pose is a
+    critical point of f = ½|e|². If it is a saddle or a maximum (a straight arm whose
+    target lies along its line within reach), the Hessian of f, taken by central
+    differences of the analytic Jᵀe, has a negative eigenvalue; the chain is bent along
+    that eigenvector (sign fixed so that its largest entry is positive: deterministic) by
+    at most ``_BEND`` radians, halved until f falls. A minimum (a target beyond reach along
+    the arm) has no such direction: None, and the solve reports "stalled".
+    """
+    g, J, e = _gradient(skeleton, theta, goals, active, pivots)
+    size = np.linalg.norm(J) * np.linalg.norm(e)
+    if size == 0 or np.linalg.norm(g) > _FLAT * size:
+        return None  # progress is blocked by limits or by the line search, not by a singularity
+    h = 1e-5
+    H = np.empty((active.size, active.size))
+    for k, dof in enumerate(active):
+        up, down = theta.copy(), theta.copy()
+        up[dof] += h
+        down[dof] -= h
+        H[:, k] = -(_gradient(skeleton, up, goals, active, pivots)[0]
+                    - _gradient(skeleton, down, goals, active, pivots)[0]) / (up[dof] - down[dof])
+    curvature, vectors = np.linalg.eigh(0.5 * (H + H.T))
+    if curvature[0] >= -1e-6 * max(float(np.abs(curvature).max()), 1e-300):
+        return None
+    v = vectors[:, 0]
+    v = v * (np.sign(v[np.argmax(np.abs(v))]) * _BEND / np.abs(v).max())
+    trial = _line_search(skeleton, theta, active, v, lo, hi, goals, e @ e)
+    if trial is None:  # the limits block that side: try the mirror bend
+        trial = _line_search(skeleton, theta, active, -v, lo, hi, goals, e @ e)
+    if trial is None:
+        return None
+    return (*trial, float(np.abs(trial[0][active] - theta[active]).max()))

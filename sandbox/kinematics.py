@@ -24,12 +24,19 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validation import check_positive
-from .skeleton import Skeleton, _homogeneous, rotvec_from_matrix
+from .skeleton import Skeleton, _check_flag, _homogeneous, _rotvec_from_matrix, check_skeleton
 
 __all__ = [
-    "FKStep", "finite_difference_jacobian", "forward_kinematics", "forward_kinematics_vectorized",
+    "FKStep", "MAX_STEP", "MIN_STEP", "finite_difference_jacobian", "forward_kinematics", "forward_kinematics_vectorized",
     "jacobian", "joint_positions", "local_transforms",
 ]
+
+
+MIN_STEP = 1e-12
+"""Smallest step :func:`finite_difference_jacobian` accepts (radians): rounding errors of
+the differences grow as about 1e-16 / h, which is 1e-4 of the entries at this step."""
+MAX_STEP = 1.0
+"""Largest step :func:`finite_difference_jacobian` accepts (radians)."""
 
 
 class FKStep(NamedTuple):
@@ -68,7 +75,7 @@ def local_transforms(skeleton: Skeleton, pose: npt.ArrayLike) -> np.ndarray:
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    theta = skeleton.check_pose(pose)
+    theta = check_skeleton("skeleton", skeleton).check_pose(pose)
     R = skeleton._local_rotations(theta)
     return _homogeneous(R, np.broadcast_to(skeleton.offsets, R.shape[:-1]))
 
@@ -126,7 +133,8 @@ def forward_kinematics(
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    theta = skeleton.check_pose(pose)
+    theta = check_skeleton("skeleton", skeleton).check_pose(pose)
+    trace = _check_flag("trace", trace)
     if theta.ndim != 1:
         raise ValueError(f"`pose` must be one pose of shape ({skeleton.n_dof},) here; got shape "
                          f"{theta.shape} (forward_kinematics_vectorized takes batches)")
@@ -261,11 +269,12 @@ def jacobian(
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    theta = skeleton.check_pose(pose)
+    theta = check_skeleton("skeleton", skeleton).check_pose(pose)
+    orientation = _check_flag("orientation", orientation)
     if theta.ndim != 1:
         raise ValueError(f"`pose` must be one pose of shape ({skeleton.n_dof},); got {theta.shape}")
-    e = skeleton.index(effector)
-    cols = skeleton.chain_dofs(e, root)
+    e = skeleton._lookup(effector, "effector")
+    cols = skeleton._chain_dofs(e, root, ("effector", "root"))
     Rw, pw = skeleton._world(theta)
     axes = skeleton._dof_axes(theta, Rw)[cols]
     J = np.zeros((6 if orientation else 3, skeleton.n_dof))
@@ -297,28 +306,50 @@ def finite_difference_jacobian(
     skeleton, pose, effector, root, orientation
         As for :func:`jacobian`.
     h : float
-        Step in radians (error O(h^2), rounding O(eps / h)).
+        Step in radians, in [:data:`MIN_STEP`, :data:`MAX_STEP`] (error O(h^2), rounding
+        O(eps / h)). The differences are divided by the step actually taken,
+        (θ + h) - (θ - h) in floating point, not by 2h.
 
     Returns
     -------
     ndarray, shape (3, n_dof) or (6, n_dof)
 
+    Raises
+    ------
+    ValueError
+        As for :func:`jacobian`; ``h`` outside [MIN_STEP, MAX_STEP], or so small against
+        the pose's angles that θ ± h rounds back to θ.
+
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    theta = skeleton.check_pose(pose)
+    theta = check_skeleton("skeleton", skeleton).check_pose(pose)
+    orientation = _check_flag("orientation", orientation)
+    if theta.ndim != 1:
+        raise ValueError(f"`pose` must be one pose of shape ({skeleton.n_dof},); got {theta.shape}")
     h = check_positive("h", h)
-    e = skeleton.index(effector)
-    cols = skeleton.chain_dofs(e, root)
-    steps = np.zeros((2 * cols.size, skeleton.n_dof))
-    steps[np.arange(cols.size), cols] = h
-    steps[cols.size + np.arange(cols.size), cols] = -h
-    W = forward_kinematics_vectorized(skeleton, theta + steps)[:, e]
+    if not MIN_STEP <= h <= MAX_STEP:
+        raise ValueError(f"`h` must lie in [{MIN_STEP:g}, {MAX_STEP:g}] radians (below, rounding "
+                         "error of about 1e-16 / h swamps the difference; above, the difference "
+                         f"no longer approximates a derivative); got {h:g}")
+    e = skeleton._lookup(effector, "effector")
+    cols = skeleton._chain_dofs(e, root, ("effector", "root"))
+    up, down = theta[cols] + h, theta[cols] - h
+    taken = up - down  # the step floating point actually made, at most a few ulps off 2h
+    if (taken == 0).any():
+        k = int(cols[np.argmax(taken == 0)])
+        raise ValueError(f"`h` = {h:g} is lost against the angle {theta[k]:g} of "
+                         f"{skeleton.dof_names[k]!r} (θ ± h rounds to θ); use a larger step or "
+                         "wrap the angles into [-π, π]")
+    stepped = np.tile(theta, (2 * cols.size, 1))
+    stepped[np.arange(cols.size), cols] = up
+    stepped[cols.size + np.arange(cols.size), cols] = down
+    W = forward_kinematics_vectorized(skeleton, stepped)[:, e]
     plus, minus = W[:cols.size], W[cols.size:]
     J = np.zeros((6 if orientation else 3, skeleton.n_dof))
-    J[:3, cols] = ((plus[:, :3, 3] - minus[:, :3, 3]) / (2 * h)).T
+    J[:3, cols] = (plus[:, :3, 3] - minus[:, :3, 3]).T / taken
     if orientation:
         turn = plus[:, :3, :3] @ np.swapaxes(minus[:, :3, :3], -1, -2)
-        J[3:, cols] = (rotvec_from_matrix(turn) / (2 * h)).T
+        J[3:, cols] = _rotvec_from_matrix(turn).T / taken
     return J
 
 

@@ -33,7 +33,8 @@ Taught in: chapters/06_skeletons_ik.ipynb
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from itertools import islice
 from typing import Any
 
 import numpy as np
@@ -42,16 +43,73 @@ import numpy.typing as npt
 from ._validation import as_finite_array, check_choice, preview
 from .rotation_conversions import matrix_from_quat, quat_from_matrix
 
-__all__ = ["JOINT_TYPES", "MAX_JOINTS", "Skeleton", "rotvec_from_matrix"]
+__all__ = ["JOINT_TYPES", "MAX_JOINTS", "MAX_OFFSET", "Skeleton", "check_skeleton",
+           "rotvec_from_matrix"]
 
 JOINT_TYPES = ("revolute", "ball", "fixed")
 _DOF_COUNT = {"revolute": 1, "ball": 3, "fixed": 0}
 MAX_JOINTS = 10_000
 """Largest skeleton accepted; raise it (``sandbox.skeleton.MAX_JOINTS = ...``) on purpose."""
+MAX_OFFSET = 1e50
+"""Largest offset coordinate accepted (in the skeleton's units).
+
+World positions are sums of offsets, and inverse kinematics squares distances and
+(weighted) Jacobian entries; below this bound those squares stay far from the largest
+double (about 1.8e308), so no step of FK, the Jacobian or IK can overflow to inf or NaN.
+"""
 
 
 def _is_int(value: Any) -> bool:
     return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+
+
+def _check_flag(name: str, value: Any) -> bool:
+    """Refuse anything but True or False for a switch (a string such as "no" is truthy)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"`{name}` must be True or False; got {value!r}")
+    return bool(value)
+
+
+def _norms(a: np.ndarray) -> np.ndarray:
+    """Euclidean norms along the last axis without overflow or underflow of the squares."""
+    a = np.asarray(a, dtype=float)
+    if a.shape[-1] == 0:
+        return np.zeros(a.shape[:-1])
+    return np.hypot.reduce(a, axis=-1)
+
+
+def _sequence(name: str, value: Any) -> list:
+    """A list from a non-string iterable, refusing numbers and other single objects."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise ValueError(f"`{name}` must be a sequence (one entry per joint); got {value!r}")
+    if isinstance(value, Sequence) and len(value) > MAX_JOINTS:
+        raise ValueError(f"`{name}` has {len(value):,} entries: a skeleton of that many joints "
+                         f"exceeds the limit {MAX_JOINTS:,}; raise sandbox.skeleton.MAX_JOINTS on "
+                         "purpose if you need more")
+    items = list(islice(value, MAX_JOINTS + 1))  # an endless generator stops here
+    if len(items) > MAX_JOINTS:
+        raise ValueError(f"`{name}` has more than {MAX_JOINTS:,} entries: a skeleton of that many "
+                         f"joints exceeds the limit {MAX_JOINTS:,}; raise "
+                         "sandbox.skeleton.MAX_JOINTS on purpose if you need more")
+    return items
+
+
+def check_skeleton(name: str, value: Any) -> Skeleton:
+    """Return ``value`` if it is a :class:`Skeleton`, else raise a ValueError naming ``name``.
+
+    Examples
+    --------
+    >>> check_skeleton("skeleton", 3.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: `skeleton` must be a Skeleton (for example sandbox.skeleton_examples.planar_chain(2)); got float
+
+    Taught in: chapters/06_skeletons_ik.ipynb
+    """
+    if not isinstance(value, Skeleton):
+        raise ValueError(f"`{name}` must be a Skeleton (for example "
+                         f"sandbox.skeleton_examples.planar_chain(2)); got {type(value).__name__}")
+    return value
 
 
 def _rot_x(a: np.ndarray) -> np.ndarray:
@@ -75,8 +133,33 @@ def _cross_matrix(axis: np.ndarray) -> np.ndarray:
     return np.stack([o, -z, y, z, o, -x, -y, x, o], axis=-1).reshape(axis.shape[:-1] + (3, 3))
 
 
-def rotvec_from_matrix(R: np.ndarray) -> np.ndarray:
-    """Rotation vector (angle times unit axis, angle in [0, π]) of rotation matrices (..., 3, 3)."""
+def rotvec_from_matrix(R: npt.ArrayLike) -> np.ndarray:
+    """Rotation vector (angle times unit axis, angle in [0, π]) of rotation matrices (..., 3, 3).
+
+    Raises
+    ------
+    ValueError
+        A shape other than (..., 3, 3), NaN or infinity, or matrices that are not rotations.
+
+    Examples
+    --------
+    >>> np.round(rotvec_from_matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]]), 6) + 0.0
+    array([0.      , 0.      , 1.570796])
+
+    Taught in: chapters/06_skeletons_ik.ipynb
+    """
+    arr = as_finite_array("R", R)
+    if arr.ndim < 2 or arr.shape[-2:] != (3, 3):
+        raise ValueError(f"`R` must have shape (..., 3, 3); got shape {arr.shape}")
+    big = np.abs(arr).max(initial=0.0)
+    if big > 1.0 + 1e-6:  # no entry of a rotation matrix exceeds 1 (and squares stay finite)
+        raise ValueError(f"`R` must hold rotation matrices (entries in [-1, 1]); got an entry "
+                         f"of size {big:g}")
+    return _rotvec_from_matrix(arr)
+
+
+def _rotvec_from_matrix(R: np.ndarray) -> np.ndarray:
+    """:func:`rotvec_from_matrix` without the entry check, for rotations the kernels built."""
     q = quat_from_matrix(R)  # s >= 0, robust near 180 degrees (Shepperd)
     v = q[..., 1:]
     sin_half = np.linalg.norm(v, axis=-1)
@@ -98,6 +181,7 @@ class Skeleton:
     offsets : array-like, shape (n, 3)
         Position of each joint's origin in its parent's frame (the link from the parent;
         its length is the link length). The root's offset is its world position.
+        Coordinates at most :data:`MAX_OFFSET` in size.
     rest_rotations : array-like, shape (n, 4), optional
         Rest orientation of each joint relative to its parent, quaternions [s, x, y, z]
         (normalised here). Default: identity.
@@ -139,8 +223,10 @@ class Skeleton:
     Raises
     ------
     ValueError
-        Duplicate or empty names, an unknown parent, no root or several, a cycle, wrong
-        shapes, NaN, an unknown joint type, a zero axis, a limit with low > high.
+        Duplicate or empty names, more than :data:`MAX_JOINTS` joints, an unknown parent,
+        no root or several, a cycle, wrong shapes or kinds (a number where a sequence is
+        expected, ``degrees`` not a bool), NaN or complex values, offsets beyond
+        :data:`MAX_OFFSET`, an unknown joint type, a zero axis, a limit with low > high.
 
     Examples
     --------
@@ -163,7 +249,7 @@ class Skeleton:
         limits: Mapping[str, Any] | npt.ArrayLike | None = None,
         degrees: bool = False,
     ) -> None:
-        names = tuple(names) if not isinstance(names, str) else (names,)
+        names = tuple(_sequence("names", names)) if not isinstance(names, str) else (names,)
         n = len(names)
         if n == 0:
             raise ValueError("`names` must name at least one joint; got none")
@@ -181,27 +267,31 @@ class Skeleton:
         self.names = names
         self._index = seen
         self.n_joints = n
+        degrees = _check_flag("degrees", degrees)
 
         self.parents = self._resolve_parents(parents)
         roots = np.flatnonzero(self.parents < 0)
+        cycle = self._first_cycle()
         if roots.size == 0:
-            cycle = self._find_cycle(0)
             raise ValueError("`parents` must name exactly one root (None or -1); got none, and "
                              "the joints form a cycle: " + " -> ".join(names[j] for j in cycle))
         if roots.size > 1:
             shown = ", ".join(repr(names[j]) for j in roots[:6])
             raise ValueError(f"`parents` must name exactly one root (None or -1); got {roots.size}: {shown}")
+        if cycle:
+            raise ValueError("`parents` must form a tree; got a cycle: "
+                             + " -> ".join(names[k] for k in cycle))
         self.root = int(roots[0])
-        for j in range(n):
-            cycle = self._find_cycle(j)
-            if cycle:
-                raise ValueError("`parents` must form a tree; got a cycle: "
-                                 + " -> ".join(names[k] for k in cycle))
 
         self.offsets = as_finite_array("offsets", offsets, ndim=2, last_axis=3)
         if self.offsets.shape[0] != n:
             raise ValueError(f"`offsets` must have one row per joint, shape ({n}, 3); "
                              f"got shape {self.offsets.shape}")
+        if self.offsets.size and np.abs(self.offsets).max() > MAX_OFFSET:
+            i, k = (int(x) for x in np.argwhere(np.abs(self.offsets) > MAX_OFFSET)[0])
+            raise ValueError(f"`offsets` must have coordinates of at most {MAX_OFFSET:g} in size "
+                             f"(world positions and IK's squared distances must stay finite); got "
+                             f"{self.offsets[i, k]:g} at index ({i}, {k}); use larger units")
         if rest_rotations is None:
             rest = np.tile([1.0, 0.0, 0.0, 0.0], (n, 1))
         else:
@@ -209,7 +299,7 @@ class Skeleton:
             if rest.shape[0] != n:
                 raise ValueError(f"`rest_rotations` must have one row per joint, shape ({n}, 4); "
                                  f"got shape {rest.shape}")
-            norm = np.linalg.norm(rest, axis=1)
+            norm = _norms(rest)
             if (norm < 1e-12).any():
                 i = int(np.argmax(norm < 1e-12))
                 raise ValueError(f"`rest_rotations` must be non-zero quaternions; got norm "
@@ -221,11 +311,14 @@ class Skeleton:
             joint_types = "ball"
         if isinstance(joint_types, str):
             joint_types = [joint_types] * n
-        joint_types = tuple(joint_types)
+        joint_types = tuple(_sequence("joint_types", joint_types))
         if len(joint_types) != n:
             raise ValueError(f"`joint_types` must be one string or one per joint ({n}); "
                              f"got {len(joint_types)}")
         for jt in joint_types:
+            if not isinstance(jt, str):
+                raise ValueError(f"`joint_types` must be strings, one of {', '.join(map(repr, JOINT_TYPES))}; "
+                                 f"got {jt!r}")
             check_choice("joint_types", jt, JOINT_TYPES)
         self.joint_types = joint_types
 
@@ -268,7 +361,7 @@ class Skeleton:
     # -- construction helpers -------------------------------------------------------------
     def _resolve_parents(self, parents: Sequence[Any]) -> np.ndarray:
         n = len(self.names)
-        parents = list(parents) if not isinstance(parents, str) else [parents]
+        parents = _sequence("parents", parents) if not isinstance(parents, str) else [parents]
         if len(parents) != n:
             raise ValueError(f"`parents` must have one entry per joint ({n}); got {len(parents)}")
         out = np.empty(n, dtype=int)
@@ -290,17 +383,24 @@ class Skeleton:
                 raise ValueError(f"`parents[{i}]` must be a joint name, an index or None; got {p!r}")
         return out
 
-    def _find_cycle(self, start: int) -> list[int]:
-        """The cycle met walking up from ``start`` (closed, e.g. [a, b, a]), or []."""
-        seen: dict[int, int] = {}
-        path = []
-        j = start
-        while j >= 0:
-            if j in seen:
-                return path[seen[j]:] + [j]
-            seen[j] = len(path)
-            path.append(j)
-            j = int(self.parents[j])
+    def _first_cycle(self) -> list[int]:
+        """The first cycle met walking up from joints 0, 1, ... (closed, e.g. [a, b, a]), or [].
+
+        Each joint is walked over once in all (joints already known to lead to a root or to
+        a reported cycle are not walked again), so the check costs O(n), not O(n^2).
+        """
+        done = np.zeros(self.n_joints, dtype=bool)
+        for start in range(self.n_joints):
+            seen: dict[int, int] = {}
+            path = []
+            j = start
+            while j >= 0 and not done[j]:
+                if j in seen:
+                    return path[seen[j]:] + [j]
+                seen[j] = len(path)
+                path.append(j)
+                j = int(self.parents[j])
+            done[path] = True
         return []
 
     def _resolve_axes(self, axes: Any) -> np.ndarray:
@@ -310,7 +410,7 @@ class Skeleton:
             pass
         elif isinstance(axes, Mapping):
             for name, axis in axes.items():
-                j = self.index(name)
+                j = self._lookup(name, "axes")
                 out[j] = as_finite_array(f"axes[{name!r}]", axis, ndim=1, last_axis=3)
         else:
             arr = as_finite_array("axes", axes, ndim=2, last_axis=3)
@@ -318,7 +418,7 @@ class Skeleton:
                 raise ValueError(f"`axes` must have one row per joint, shape ({n}, 3), or be a "
                                  f"mapping from names; got shape {arr.shape}")
             out[:] = arr
-        norm = np.linalg.norm(out, axis=1)
+        norm = _norms(out)
         for j, jt in enumerate(self.joint_types):
             if jt == "revolute" and norm[j] < 1e-12:
                 raise ValueError(f"`axes` of revolute joint {self.names[j]!r} must be a non-zero "
@@ -332,7 +432,7 @@ class Skeleton:
             pass
         elif isinstance(limits, Mapping):
             for name, value in limits.items():
-                j = self.index(name)
+                j = self._lookup(name, "limits")
                 k = int(self.dof_count[j])
                 if k == 0:
                     raise ValueError(f"`limits` names the fixed joint {name!r}, which has no "
@@ -380,19 +480,29 @@ class Skeleton:
     # -- public helpers -------------------------------------------------------------------
     def index(self, name: str | int) -> int:
         """Index of a joint given by name (or an index, checked)."""
-        if _is_int(name):
-            if not 0 <= name < self.n_joints:
-                raise ValueError(f"joint index must lie in [0, {self.n_joints - 1}]; got {name}")
-            return int(name)
-        if name not in self._index:
+        return self._lookup(name, "name")
+
+    def _lookup(self, value: Any, param: str) -> int:
+        """Index of the joint named (or indexed) by ``value``; errors name ``param``."""
+        if _is_int(value):
+            if not 0 <= value < self.n_joints:
+                raise ValueError(f"`{param}` must be a joint name or an index in "
+                                 f"[0, {self.n_joints - 1}]; got {value}")
+            return int(value)
+        if not isinstance(value, str) or value not in self._index:
             known = ", ".join(repr(s) for s in self.names[:12])
             more = ", ..." if self.n_joints > 12 else ""
-            raise ValueError(f"unknown joint {name!r}; known joints: {known}{more}")
-        return self._index[name]
+            what = "names an unknown joint" if isinstance(value, str) else \
+                "must be a joint name or an index; got the unknown joint"
+            raise ValueError(f"`{param}` {what} {value!r}; known joints: {known}{more}")
+        return self._index[value]
 
     def dofs(self, name: str | int) -> slice:
         """Slice of the pose vector holding one joint's parameters (empty for a fixed joint)."""
-        j = self.index(name)
+        return self._dofs(name, "name")
+
+    def _dofs(self, name: Any, param: str) -> slice:
+        j = self._lookup(name, param)
         start = int(self.dof_start[j])
         return slice(start, start + int(self.dof_count[j]))
 
@@ -420,9 +530,15 @@ class Skeleton:
         Joints not named keep their value in ``base`` (default: the rest pose). Values are
         not clamped: pass the result through :meth:`clamp` to respect the limits.
         """
+        if not isinstance(values, Mapping):
+            raise ValueError(f"`values` must be a mapping {{joint name: value}}; got {values!r}")
+        degrees = _check_flag("degrees", degrees)
         pose = self.rest_pose() if base is None else self.check_pose(base, "base").copy()
+        if pose.ndim != 1:
+            raise ValueError(f"`base` must be one pose of shape ({self.n_dof},); got shape "
+                             f"{pose.shape}")
         for name, value in values.items():
-            sl = self.dofs(name)
+            sl = self._dofs(name, "values")
             if sl.stop == sl.start:
                 raise ValueError(f"joint {name!r} is fixed: it has no parameters to set")
             arr = as_finite_array(f"values[{name!r}]", value, ndim=(0, 1))
@@ -437,13 +553,16 @@ class Skeleton:
 
         Raises ValueError unless ``root`` is ``effector`` or one of its ancestors.
         """
-        e = self.index(effector)
-        r = self.root if root is None else self.index(root)
+        return self._chain(effector, root, ("effector", "root"))
+
+    def _chain(self, effector: Any, root: Any, params: tuple[str, str]) -> np.ndarray:
+        e = self._lookup(effector, params[0])
+        r = self.root if root is None else self._lookup(root, params[1])
         path = [e]
         while path[-1] != r:
             p = int(self.parents[path[-1]])
             if p < 0:
-                raise ValueError(f"`root` {self.names[r]!r} must be an ancestor of the effector "
+                raise ValueError(f"`{params[1]}` {self.names[r]!r} must be an ancestor of the effector "
                                  f"{self.names[e]!r} (or the effector itself); the effector's "
                                  "ancestors are " + ", ".join(repr(self.names[k]) for k in path[1:] or [e]))
             path.append(p)
@@ -455,14 +574,17 @@ class Skeleton:
         The root joint's own parameters are included (its parent stays put); so are the
         effector's, which turn it without moving its origin.
         """
-        joints = self.chain(effector, root)
+        return self._chain_dofs(effector, root, ("effector", "root"))
+
+    def _chain_dofs(self, effector: Any, root: Any, params: tuple[str, str]) -> np.ndarray:
+        joints = self._chain(effector, root, params)
         return np.concatenate([np.arange(self.dof_start[j], self.dof_start[j] + self.dof_count[j])
                                for j in joints]).astype(int)
 
     @property
     def link_lengths(self) -> np.ndarray:
         """Length of the link from each joint's parent to the joint, shape (n,); 0 for the root."""
-        lengths = np.linalg.norm(self.offsets, axis=1)
+        lengths = _norms(self.offsets)
         lengths[self.root] = 0.0
         return lengths
 
@@ -475,6 +597,9 @@ class Skeleton:
         """A copy with the root placed at ``position`` (3,) in the world."""
         offsets = self.offsets.copy()
         offsets[self.root] = as_finite_array("position", position, ndim=1, last_axis=3)
+        if np.abs(offsets[self.root]).max() > MAX_OFFSET:
+            raise ValueError(f"`position` must have coordinates of at most {MAX_OFFSET:g} in size "
+                             f"(sandbox.skeleton.MAX_OFFSET); got {preview(offsets[self.root])}")
         return self.with_offsets(offsets)
 
     def __repr__(self) -> str:
@@ -524,9 +649,19 @@ class Skeleton:
 
 
 def _limit_array(name: str, value: Any) -> np.ndarray:
+    """Limits as a float array: real numbers, ±inf allowed (no limit), NaN refused."""
+    if isinstance(value, (str, bytes)):
+        raise ValueError(f"`{name}` must be numeric (low, high) pairs; got {value!r}")
     try:
-        arr = np.array(value, dtype=float)
+        raw = np.asarray(value)
+        if raw.dtype.kind == "c":
+            raise ValueError(f"`{name}` must be real (low, high) pairs; got {value!r}")
+        if raw.dtype.kind not in "iuf":
+            raise TypeError
+        arr = raw.astype(float)
     except (TypeError, ValueError) as exc:
+        if isinstance(exc, ValueError) and str(exc).startswith(f"`{name}`"):
+            raise
         raise ValueError(f"`{name}` must be numeric (low, high) pairs; got {value!r}") from exc
     if np.isnan(arr).any():
         raise ValueError(f"`{name}` must not contain NaN (use ±inf for no limit); got {preview(arr)}")

@@ -10,8 +10,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_choice, preview
-from .skeleton import Skeleton, _is_int, _limit_array
+from . import skeleton as _skeleton
+from ._validation import as_finite_array, check_choice, check_int, preview
+from .skeleton import Skeleton, _limit_array, _norms
 
 __all__ = ["humanoid", "planar_chain", "serial_chain"]
 
@@ -44,18 +45,37 @@ def serial_chain(
     Skeleton
         n + 1 joints; n parameters.
 
+    Raises
+    ------
+    ValueError
+        Non-positive lengths or lengths above :data:`sandbox.skeleton.MAX_OFFSET`, more than
+        ``MAX_JOINTS - 1`` links (:data:`sandbox.skeleton.MAX_JOINTS`), a zero direction,
+        an unknown axis name, or wrong shapes.
+
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    lengths = as_finite_array("lengths", lengths, ndim=(0, 1)).ravel()
+    return _serial_chain(lengths, axes, limits, direction, "lengths")
+
+
+def _serial_chain(lengths: Any, axes: Any, limits: Any, direction: Any, name: str) -> Skeleton:
+    lengths = as_finite_array(name, lengths, ndim=(0, 1)).ravel()
     if lengths.size == 0 or (lengths <= 0).any():
-        raise ValueError(f"`lengths` must be one or more positive numbers; got {preview(lengths)}")
+        raise ValueError(f"`{name}` must be one or more positive numbers; got {preview(lengths)}")
     n = lengths.size
+    if n + 1 > _skeleton.MAX_JOINTS:
+        raise ValueError(f"a chain of {n:,} links has {n + 1:,} joints, more than the limit "
+                         f"{_skeleton.MAX_JOINTS:,}; raise sandbox.skeleton.MAX_JOINTS on purpose "
+                         "if you need more")
+    if lengths.max() > _skeleton.MAX_OFFSET:
+        raise ValueError(f"`{name}` must be at most {_skeleton.MAX_OFFSET:g} (sandbox.skeleton."
+                         f"MAX_OFFSET); got {lengths.max():g}")
     d = as_finite_array("direction", direction, ndim=1, last_axis=3)
-    if np.linalg.norm(d) < 1e-12:
-        raise ValueError("`direction` must be a non-zero vector; got 0, 0, 0")
-    d = d / np.linalg.norm(d)
+    size = float(_norms(d))
+    if size < 1e-12:
+        raise ValueError(f"`direction` must be a non-zero vector; got {preview(d)}")
+    d = d / size
     named = {"x": [1.0, 0, 0], "y": [0, 1.0, 0], "z": [0, 0, 1.0]}
-    if isinstance(axes, str):
+    if isinstance(axes, str) or axes is None:
         if axes == "alternate":
             rows = np.array([named["z"] if k % 2 == 0 else named["y"] for k in range(n)])
         else:
@@ -93,6 +113,13 @@ def planar_chain(n_links: int = 2, link_length: float | npt.ArrayLike = 1.0,
     limits : array-like, shape (2,) or (n_links, 2), optional
         Radians.
 
+    Raises
+    ------
+    ValueError
+        ``n_links`` not an integer >= 1 or above ``MAX_JOINTS - 1``
+        (:data:`sandbox.skeleton.MAX_JOINTS`, checked before anything is allocated),
+        non-positive lengths, a ``link_length`` array of the wrong length.
+
     Examples
     --------
     >>> planar_chain(3).dof_names
@@ -100,10 +127,21 @@ def planar_chain(n_links: int = 2, link_length: float | npt.ArrayLike = 1.0,
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    if not _is_int(n_links) or n_links < 1:
-        raise ValueError(f"`n_links` must be a positive integer; got {n_links!r}")
-    lengths = np.broadcast_to(as_finite_array("link_length", link_length, ndim=(0, 1)), (n_links,))
-    return serial_chain(lengths, "z", limits)
+    limit = _skeleton.MAX_JOINTS - 1  # n links, n joints and the tip
+    try:
+        n_links = check_int("n_links", n_links, low=1, high=limit,
+                            hint=" links (one joint each, plus the tip); raise "
+                                 "sandbox.skeleton.MAX_JOINTS on purpose if you need more")
+    except ValueError as exc:
+        if "exceeds" in str(exc):
+            raise
+        raise ValueError(f"`n_links` must be a positive integer; got {n_links!r}") from None
+    lengths = as_finite_array("link_length", link_length, ndim=(0, 1))
+    if lengths.ndim == 1 and lengths.shape != (n_links,):
+        raise ValueError(f"`link_length` must be one number or {n_links} (one per link); got "
+                         f"{lengths.shape[0]}")
+    return _serial_chain(np.broadcast_to(lengths, (n_links,)), "z", limits, (1.0, 0.0, 0.0),
+                         "link_length")
 
 
 def humanoid() -> Skeleton:

@@ -33,9 +33,10 @@ import numpy as np
 import numpy.typing as npt
 import scipy.sparse
 
-from ._validation import as_finite_array, check_positive
+from . import skeleton as _skeleton
+from ._validation import as_finite_array, check_int, check_positive
 from .kinematics import forward_kinematics_vectorized
-from .skeleton import Skeleton
+from .skeleton import Skeleton, _check_flag, _norms, check_skeleton
 
 __all__ = [
     "MAX_TUBE_VERTICES",
@@ -80,9 +81,17 @@ def _check_vertices(name: str, vertices: npt.ArrayLike) -> np.ndarray:
 
 def _check_indices(name: str, indices: npt.ArrayLike, shape: tuple[int, ...], n_joints: int) -> np.ndarray:
     """Joint indices of the given shape in [0, n_joints), returned as contiguous int32."""
-    arr = np.asarray(indices)
+    try:
+        arr = np.asarray(indices)
+    except ValueError as exc:  # ragged nested lists
+        raise ValueError(f"`{name}` must be an array of joint indices; got {indices!r}") from exc
     if arr.dtype.kind not in "iu":
-        if arr.dtype.kind == "f" and arr.size and np.isfinite(arr).all() and (arr == np.round(arr)).all():
+        whole = (arr.dtype.kind == "f" and arr.size and np.isfinite(arr).all()
+                 and (arr == np.round(arr)).all())
+        if whole and np.abs(arr).max() >= n_joints:  # out of range: report before any cast
+            bad = float(arr.ravel()[np.argmax(np.abs(arr) >= n_joints)])
+            raise ValueError(f"`{name}` must index joints 0 ... {n_joints - 1}; got {bad:g}")
+        if whole:
             arr = arr.astype(np.int64)
         else:
             raise ValueError(f"`{name}` must hold integer joint indices; got dtype {arr.dtype}")
@@ -101,8 +110,16 @@ def _check_indices(name: str, indices: npt.ArrayLike, shape: tuple[int, ...], n_
 def _check_weights(weights: npt.ArrayLike, n_vertices: int | None = None) -> np.ndarray:
     """Non-negative finite weights (V, K) whose rows have positive sums; not copied if float."""
     try:
-        w = np.asarray(weights, dtype=float)
+        raw = np.asarray(weights)
+        if raw.dtype.kind == "c":
+            raise ValueError(f"`weights` must be real; got complex values such as "
+                             f"{raw.ravel()[np.flatnonzero(np.iscomplex(raw))[:1]]}")
+        if raw.dtype.kind not in "biuf":
+            raise TypeError
+        w = raw.astype(float, copy=False)
     except (TypeError, ValueError) as exc:
+        if str(exc).startswith("`weights`"):
+            raise
         raise ValueError(f"`weights` must be numeric; got {weights!r}") from exc
     if w.ndim != 2:
         raise ValueError(f"`weights` must have 2 dimension(s); got shape {w.shape}")
@@ -113,7 +130,8 @@ def _check_weights(weights: npt.ArrayLike, n_vertices: int | None = None) -> np.
                          f"{w.shape}")
     if w.size == 0:
         return w
-    sums = w @ np.ones(w.shape[1])  # a BLAS pass: far quicker than w.sum(axis=1) for small K
+    with np.errstate(over="ignore", invalid="ignore"):  # overflowing sums are reported below
+        sums = w @ np.ones(w.shape[1])  # a BLAS pass: far quicker than w.sum(axis=1) for small K
     if not np.isfinite(sums).all():  # NaN or inf somewhere (or sums that overflow)
         as_finite_array("weights", w)
     if w.min() < 0:
@@ -123,7 +141,19 @@ def _check_weights(weights: npt.ArrayLike, n_vertices: int | None = None) -> np.
         i = int(np.argmax(sums <= 0))
         raise ValueError(f"every row of `weights` must have a positive sum (a vertex must follow "
                          f"some joint); row {i} sums to 0")
+    if not np.isfinite(sums).all():  # finite weights whose sum overflows
+        i = int(np.argmax(~np.isfinite(sums)))
+        raise ValueError(f"`weights` of row {i} must have a finite sum; they add up past the "
+                         f"largest float (largest weight {w[i].max():g})")
     return w
+
+
+def _finite_result(out: np.ndarray, what: str) -> np.ndarray:
+    """Refuse a result that overflowed although every input was finite."""
+    if not np.isfinite(out).all():
+        raise ValueError(f"the skinned vertices overflow (beyond about 1.8e308): {what} are too "
+                         "large together; scale the mesh or the transforms down")
+    return out
 
 
 def _flat(M: np.ndarray) -> np.ndarray:
@@ -196,7 +226,8 @@ def rigid_skin(
     Raises
     ------
     ValueError
-        Wrong shapes, NaN, joint indices out of range, bad transforms.
+        Wrong shapes, NaN or complex values, joint indices out of range, bad transforms,
+        or vertices and transforms so large together that the result overflows.
 
     Examples
     --------
@@ -210,7 +241,9 @@ def rigid_skin(
     v = _check_vertices("rest_vertices", rest_vertices)
     M = skinning_matrices(rest_transforms, pose_transforms)
     j = _check_indices("joints", joints, (v.shape[0],), M.shape[0])
-    return _apply(_flat(M)[j], v)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _apply(_flat(M)[j], v)
+    return _finite_result(out, "`rest_vertices` and the transforms")
 
 
 def linear_blend_skin(
@@ -250,8 +283,9 @@ def linear_blend_skin(
     Raises
     ------
     ValueError
-        Wrong shapes, NaN, negative weights, a row of weights summing to zero, joint
-        indices out of range, bad transforms.
+        Wrong shapes, NaN or complex values, negative weights, a row of weights summing to
+        zero (or past the largest float), joint indices out of range, bad transforms, or a
+        blend that overflows.
 
     References
     ----------
@@ -285,7 +319,9 @@ def linear_blend_skin(
         indptr = np.arange(0, V * K + 1, K, dtype=np.int32 if V * K < 2**31 else np.int64)
         W = scipy.sparse.csr_array((w.ravel(), idx.ravel(), indptr), shape=(V, n_joints))
         blended = W @ flat
-    return _apply(blended, v)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _apply(blended, v)
+    return _finite_result(out, "`rest_vertices`, `weights` and the transforms")
 
 
 def normalize_weights(weights: npt.ArrayLike) -> np.ndarray:
@@ -299,7 +335,7 @@ def normalize_weights(weights: npt.ArrayLike) -> np.ndarray:
     Taught in: chapters/07_skinning.ipynb
     """
     w = _check_weights(weights)
-    return w / w.sum(axis=1, keepdims=True)
+    return w / w.sum(axis=1, keepdims=True)  # the sums are finite and positive: checked
 
 
 def dense_weights(weights: npt.ArrayLike, indices: npt.ArrayLike, n_joints: int) -> np.ndarray:
@@ -308,11 +344,20 @@ def dense_weights(weights: npt.ArrayLike, indices: npt.ArrayLike, n_joints: int)
     Column j is joint j's weight at every vertex, ready to show as vertex colours.
     Repeated indices in a row add up.
 
+    Raises
+    ------
+    ValueError
+        Bad weights or indices, or ``n_joints`` not an integer in [1,
+        :data:`sandbox.skeleton.MAX_JOINTS`] (checked before the table is allocated).
+
     Taught in: chapters/07_skinning.ipynb
     """
     w = _check_weights(weights)
-    idx = _check_indices("indices", indices, w.shape, int(n_joints))
-    out = np.zeros((w.shape[0], int(n_joints)))
+    n_joints = check_int("n_joints", n_joints, low=1, high=_skeleton.MAX_JOINTS,
+                         hint=" (the largest skeleton); raise sandbox.skeleton.MAX_JOINTS on "
+                              "purpose if you need more")
+    idx = _check_indices("indices", indices, w.shape, n_joints)
+    out = np.zeros((w.shape[0], n_joints))
     np.add.at(out, (np.arange(w.shape[0])[:, None], idx), w)
     return out
 
@@ -321,7 +366,14 @@ def point_segment_distance(points: npt.ArrayLike, starts: npt.ArrayLike,
                            ends: npt.ArrayLike) -> np.ndarray:
     """Distance from every point to every segment [start, end], shape (V, m).
 
-    A segment of zero length is a point.
+    A segment of zero length is a point. Lengths are taken without squaring, so huge and
+    tiny coordinates give exact distances.
+
+    Raises
+    ------
+    ValueError
+        Wrong shapes, NaN or complex values, or points and segments so far apart that
+        their differences overflow.
 
     Taught in: chapters/07_skinning.ipynb
     """
@@ -330,13 +382,20 @@ def point_segment_distance(points: npt.ArrayLike, starts: npt.ArrayLike,
     b = as_finite_array("ends", ends, ndim=2, last_axis=3)
     if a.shape != b.shape:
         raise ValueError(f"`starts` and `ends` must have the same shape; got {a.shape} and {b.shape}")
-    ab = b - a
-    length2 = np.einsum("mi,mi->m", ab, ab)
-    ap = p[:, None, :] - a[None, :, :]
-    t = np.einsum("vmi,mi->vm", ap, ab) / np.where(length2 > 0, length2, 1.0)
-    t = np.clip(t, 0.0, 1.0)
-    closest = a[None] + t[..., None] * ab[None]
-    return np.linalg.norm(p[:, None, :] - closest, axis=-1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        ab = b - a
+        length = _norms(ab)  # no squares: huge and tiny coordinates stay finite
+        unit = ab / np.where(length > 0, length, 1.0)[:, None]
+        ap = p[:, None, :] - a[None, :, :]
+        # parameter of the closest point, t = (ap . u) / |ab|, clipped to the segment
+        t = np.einsum("vmi,mi->vm", ap, unit) / np.where(length > 0, length, 1.0)
+        t = np.clip(np.nan_to_num(t, nan=0.0), 0.0, 1.0)
+        closest = a[None] + t[..., None] * ab[None]
+        out = _norms(p[:, None, :] - closest)
+    if not np.isfinite(out).all():
+        raise ValueError("`points`, `starts` and `ends` must be closer together than about "
+                         "1.8e308 (their differences overflow); scale them down")
+    return out
 
 
 def bone_distances(skeleton: Skeleton, vertices: npt.ArrayLike,
@@ -349,8 +408,12 @@ def bone_distances(skeleton: Skeleton, vertices: npt.ArrayLike,
 
     Taught in: chapters/07_skinning.ipynb
     """
+    skeleton = check_skeleton("skeleton", skeleton)
     v = _check_vertices("vertices", vertices)
-    theta = skeleton.rest_pose() if pose is None else pose
+    theta = skeleton.rest_pose() if pose is None else skeleton.check_pose(pose)
+    if theta.ndim != 1:
+        raise ValueError(f"`pose` must be one pose of shape ({skeleton.n_dof},); got shape "
+                         f"{theta.shape}")
     origins = forward_kinematics_vectorized(skeleton, theta)[:, :3, 3]
     parents, children = skeleton.bones[:, 0], skeleton.bones[:, 1]
     out = np.full((v.shape[0], skeleton.n_joints), np.inf)
@@ -363,9 +426,13 @@ def bone_distances(skeleton: Skeleton, vertices: npt.ArrayLike,
 
 def _check_distances(distances: npt.ArrayLike) -> np.ndarray:
     try:
-        D = np.array(distances, dtype=float)
+        raw = np.asarray(distances)
+        if raw.dtype.kind not in "biuf":
+            raise TypeError
+        D = np.array(raw, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"`distances` must be numeric; got {distances!r}") from exc
+        what = "real" if np.iscomplexobj(distances) else "numeric"
+        raise ValueError(f"`distances` must be {what}; got {distances!r}") from exc
     if D.ndim != 2 or D.shape[1] == 0:
         raise ValueError(f"`distances` must have shape (V, J) with J >= 1; got shape {D.shape}")
     if np.isnan(D).any():
@@ -434,8 +501,8 @@ def distance_weights(
     Raises
     ------
     ValueError
-        NaN or negative distances, a vertex with no finite distance, a negative falloff,
-        ``max_influences`` < 1.
+        NaN, complex or negative distances, a vertex with no finite distance, a negative
+        falloff, ``max_influences`` not an integer >= 1, ``normalize`` not a bool.
 
     Examples
     --------
@@ -448,11 +515,10 @@ def distance_weights(
     """
     D = _check_distances(distances)
     falloff = check_positive("falloff", falloff, strict=False)
-    if isinstance(max_influences, bool) or not isinstance(max_influences, (int, np.integer)) \
-            or max_influences < 1:
-        raise ValueError(f"`max_influences` must be an integer >= 1; got {max_influences!r}")
+    max_influences = check_int("max_influences", max_influences, low=1)
+    normalize = _check_flag("normalize", normalize)
     excess = D - D.min(axis=1, keepdims=True)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", over="ignore"):  # inf / falloff: far beyond the zone
         raw = (excess == 0).astype(float) if falloff == 0 else _smoothstep(1.0 - excess / falloff)
     raw[~np.isfinite(D)] = 0.0
     K = min(int(max_influences), D.shape[1])
@@ -505,6 +571,12 @@ def corrective_bulge(
     -------
     ndarray, shape (V, 3)
 
+    Raises
+    ------
+    ValueError
+        Wrong shapes, NaN or complex values, a non-positive radius, a negative strength, or
+        a strength so large that the corrected vertices overflow.
+
     Taught in: chapters/07_skinning.ipynb
     """
     d = _check_vertices("deformed", deformed)
@@ -516,12 +588,17 @@ def corrective_bulge(
     c = as_finite_array("center", center, ndim=1, last_axis=3)
     radius = check_positive("radius", radius)
     strength = check_positive("strength", strength, strict=False)
-    r0 = np.linalg.norm(v - c0, axis=1)
-    offset = d - c
-    r = np.linalg.norm(offset, axis=1)
-    push = strength * _smoothstep(2.0 - 2.0 * r0 / radius) * np.maximum(r0 - r, 0.0)
-    push[r < 1e-12] = 0.0  # no direction to push along
-    return d + (push / np.where(r < 1e-12, 1.0, r))[:, None] * offset
+    with np.errstate(over="ignore", invalid="ignore"):
+        r0 = _norms(v - c0)  # no squares: huge coordinates do not overflow
+        offset = d - c
+        r = _norms(offset)
+        push = strength * _smoothstep(2.0 - 2.0 * (r0 / radius)) * np.maximum(r0 - r, 0.0)
+        push[r < 1e-12] = 0.0  # no direction to push along
+        out = d + (push / np.where(r < 1e-12, 1.0, r))[:, None] * offset
+    if not np.isfinite(out).all():
+        raise ValueError("the corrected vertices overflow (beyond about 1.8e308): `strength` and "
+                         "the vertex coordinates are too large together")
+    return out
 
 
 @dataclass(frozen=True)
@@ -582,7 +659,9 @@ def tube_arm(
     Raises
     ------
     ValueError
-        Non-positive sizes, ``sides`` < 3, or a mesh above :data:`MAX_TUBE_VERTICES`.
+        Non-positive sizes, lengths above :data:`sandbox.skeleton.MAX_OFFSET`, ``sides`` not
+        an integer >= 3, or a mesh above :data:`MAX_TUBE_VERTICES` (counted before anything
+        is allocated).
 
     Examples
     --------
@@ -595,16 +674,24 @@ def tube_arm(
     L = as_finite_array("lengths", lengths, ndim=1)
     if L.shape != (3,) or (L <= 0).any():
         raise ValueError(f"`lengths` must be three positive numbers; got {L.tolist()}")
+    if L.max() > _skeleton.MAX_OFFSET:
+        raise ValueError(f"`lengths` must be at most {_skeleton.MAX_OFFSET:g} "
+                         f"(sandbox.skeleton.MAX_OFFSET); got {L.max():g}")
     radius = check_positive("radius", radius)
     spacing = check_positive("spacing", spacing)
-    if isinstance(sides, bool) or not isinstance(sides, (int, np.integer)) or sides < 3:
-        raise ValueError(f"`sides` must be an integer >= 3; got {sides!r}")
-    counts = np.maximum(np.ceil(L / spacing).astype(int), 1)
-    n_vertices = (int(counts.sum()) + 1) * sides + 2
-    if n_vertices > MAX_TUBE_VERTICES:
-        raise ValueError(f"a tube of {n_vertices:,} vertices exceeds the limit {MAX_TUBE_VERTICES:,}; "
+    try:
+        sides = check_int("sides", sides, low=3)
+    except ValueError:
+        raise ValueError(f"`sides` must be an integer >= 3; got {sides!r}") from None
+    with np.errstate(over="ignore"):
+        rings = np.maximum(np.ceil(L / spacing), 1.0)  # floats: counted before any cast
+    total = (float(rings.sum()) + 1.0) * sides + 2.0
+    if not total <= MAX_TUBE_VERTICES:
+        shown = f"{int(total):,}" if np.isfinite(total) and total < 1e18 else f"{total:.3g}"
+        raise ValueError(f"a tube of {shown} vertices exceeds the limit {MAX_TUBE_VERTICES:,}; "
                          "use a larger `spacing` or fewer `sides`, or raise "
                          "sandbox.skinning.MAX_TUBE_VERTICES on purpose")
+    counts = rings.astype(int)
     starts = np.concatenate([[0.0], np.cumsum(L)[:-1]])
     x = np.concatenate([s + np.linspace(0.0, length, c, endpoint=False)
                         for s, length, c in zip(starts, L, counts)] + [[L.sum()]])

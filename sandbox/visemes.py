@@ -40,6 +40,8 @@ __all__ = [
     "COMPONENTS",
     "LipSync",
     "MAX_PHONEMES",
+    "MAX_TIME",
+    "MIN_DURATION",
     "PHONEMES",
     "VISEMES",
     "VISEME_NAMES",
@@ -51,6 +53,12 @@ __all__ = [
 ]
 
 MAX_PHONEMES = 20_000  # a long speech; raise it with care (keys and memory grow linearly)
+MIN_DURATION = 1e-6
+"""Shortest phoneme accepted (s): far below any spoken sound (tens of milliseconds), and
+long enough that its keys stay distinct and the track's key spacing stays well resolved."""
+MAX_TIME = 1e6
+"""Largest phoneme time accepted (s), about eleven days: a microsecond is still resolved
+there in double precision, and the track's squared key spacings stay finite."""
 
 
 class Viseme(NamedTuple):
@@ -161,7 +169,20 @@ class LipSync(NamedTuple):
 
     def weights(self, t: npt.ArrayLike) -> np.ndarray:
         """Viseme weights at time(s) t: shape (len(VISEME_NAMES),) or (m, ...)."""
-        return self.track(t)
+        return self.track(as_finite_array("t", t))
+
+
+def _time(i: int, which: str, value) -> float:
+    """One phoneme time in seconds: a real, finite number within ±MAX_TIME."""
+    real = (isinstance(value, (int, float, np.integer, np.floating))
+            or (isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf"))
+    if isinstance(value, (bool, np.bool_)) or not real:
+        raise ValueError(f"`phonemes[{i}]` must have a real {which} time in seconds; got {value!r}")
+    t = float(value)
+    if not np.isfinite(t) or abs(t) > MAX_TIME:
+        raise ValueError(f"`phonemes[{i}]` must have a finite {which} time within ±{MAX_TIME:g} s "
+                         f"(sandbox.visemes.MAX_TIME); got {t:g}")
+    return t
 
 
 def _check_phonemes(phonemes) -> list[tuple[str, float, float]]:
@@ -178,10 +199,13 @@ def _check_phonemes(phonemes) -> list[tuple[str, float, float]]:
         if not isinstance(item, Sequence) or isinstance(item, str) or len(item) != 3:
             raise ValueError(f"`phonemes[{i}]` must be (phoneme, start, end); got {item!r}")
         symbol, start, end = item
-        start, end = (float(x) for x in as_finite_array(f"phonemes[{i}] times", [start, end]))
+        start, end = _time(i, "start", start), _time(i, "end", end)
         if end <= start:
             raise ValueError(f"`phonemes[{i}]` ({symbol!r}) must end after it starts; got start "
                              f"{start:g} s, end {end:g} s")
+        if end - start < MIN_DURATION:
+            raise ValueError(f"`phonemes[{i}]` ({symbol!r}) must last at least {MIN_DURATION:g} s "
+                             f"(sandbox.visemes.MIN_DURATION); got {end - start:g} s")
         if out and start < out[-1][2]:
             prev_symbol, prev_start, prev_end = phonemes[i - 1]
             what = ("starts before the one before it (not in time order)" if start < prev_start
@@ -227,7 +251,8 @@ def lip_sync_track(
     Raises
     ------
     ValueError
-        An unknown phoneme, a phoneme ending before it starts, phonemes out of order or
+        An unknown phoneme, a phoneme ending before it starts or lasting less than
+        :data:`MIN_DURATION`, a time beyond :data:`MAX_TIME`, phonemes out of order or
         overlapping, more than :data:`MAX_PHONEMES`, or bad track parameters.
 
     Examples
@@ -245,7 +270,8 @@ def lip_sync_track(
     rest_gap = check_positive("rest_gap", rest_gap, strict=False)
     keys = [(items[0][1], "rest")]
     for k, (viseme, start, end) in enumerate(items):
-        if k and start - items[k - 1][2] > rest_gap:
+        gap = start - items[k - 1][2] if k else 0.0
+        if gap > rest_gap and gap >= MIN_DURATION:  # shorter pauses count as touching
             keys += [(items[k - 1][2], "rest"), (start, "rest")]
         keys.append((0.5 * (start + end), viseme))
     keys.append((items[-1][2], "rest"))

@@ -238,11 +238,47 @@ def test_pinv_steps_blow_up_near_a_singular_pose_and_dls_steps_do_not():
     assert dls.converged and pinv.converged
 
 
-def test_a_straight_arm_with_the_target_along_it_is_reported_as_stalled():
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("n_links", [2, 3, 5])
+def test_a_straight_chain_reaches_a_target_straight_behind_its_base(method, n_links):
+    chain = planar_chain(n_links, 1.0)
+    target = [-0.5 * n_links, 0.0, 0.0]                   # behind the base, within reach
+    pose, report = solve(chain, np.zeros(n_links), {"tip": target}, method=method,
+                         tol=SOLVE_TOL, max_iter=2000)
+    assert report.converged, report.summary()
+    np.testing.assert_allclose(tip(chain, pose), target, atol=REACH)
+    if report.singular_escapes:                           # what happened is in the report
+        assert report.singular_escapes[0] == 0
+        assert "bent out of a singular pose" in report.summary()
+
+
+@pytest.mark.parametrize("method", ["transpose", "pinv", "dls"])
+def test_the_jacobian_methods_report_the_bend_out_of_the_singular_start(method):
     chain = planar_chain(2, 1.0)
-    pose, report = solve(chain, [0.0, 0.0], {"tip": [1.0, 0.0, 0.0]}, method="dls")
-    assert report.reason == "stalled" and not report.converged
-    np.testing.assert_array_equal(pose, [0.0, 0.0])       # J^T e = 0: no joint can help
+    pose, report = solve(chain, [0.0, 0.0], {"tip": [1.0, 0.0, 0.0]}, method=method)
+    assert report.converged and report.singular_escapes == (0,)   # J^T e = 0 at the start
+    assert "bent out of a singular pose once (iteration 0)" in report.summary()
+    assert report.step_sizes[0] == pytest.approx(0.1)     # the bend: at most 0.1 rad per joint
+    again, _ = solve(chain, [0.0, 0.0], {"tip": [1.0, 0.0, 0.0]}, method=method)
+    np.testing.assert_array_equal(pose, again)            # deterministic, no random kick
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_a_target_beyond_reach_along_a_straight_arm_is_a_minimum_not_a_singularity(method):
+    chain = planar_chain(2, 1.0)
+    pose, report = solve(chain, [0.0, 0.0], {"tip": [3.0, 0.0, 0.0]}, method=method)
+    assert report.reason == "stalled" and report.singular_escapes == ()
+    np.testing.assert_array_equal(pose, [0.0, 0.0])       # straight is already the best pose
+
+
+@given(st.integers(2, 6), st.floats(0.05, 0.9), st.sampled_from([-1.0, 1.0]),
+       st.sampled_from(METHODS))
+def test_straight_chains_reach_targets_along_their_line(n_links, frac, side, method):
+    chain = planar_chain(n_links, 1.0)
+    target = [side * frac * n_links, 0.0, 0.0]
+    pose, report = solve(chain, np.zeros(n_links), {"tip": target}, method=method, max_iter=2000)
+    assert report.converged, report.summary()
+    assert np.linalg.norm(tip(chain, pose) - target) <= 1e-4
 
 
 # -- several solutions, orientation, several goals -------------------------------------------
