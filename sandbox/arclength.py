@@ -35,7 +35,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy import integrate
 
-from ._validation import as_finite_array, check_choice, check_in_range, check_positive
+from ._validation import as_finite_array, check_choice, check_in_range, check_int, check_positive
 from .interval_lookup import IntervalLookup, search_interval
 
 __all__ = [
@@ -50,6 +50,7 @@ METHODS = ("quadrature", "chord")
 MAX_SAMPLES = 2_000_000
 """Largest table size accepted; raise it (``sandbox.arclength.MAX_SAMPLES = ...``) on purpose."""
 _BLOCK = 1 << 15  # intervals integrated per vectorised block, to bound memory
+_FINEST_EPSREL = 50 * np.finfo(float).eps  # quad refuses to aim any finer
 
 
 class ConvergenceWarning(UserWarning):
@@ -66,17 +67,27 @@ def _check_interval(u0: float, u1: float) -> tuple[float, float]:
     u1 = float(as_finite_array("u1", u1, ndim=0))
     if not u1 > u0:
         raise ValueError(f"`u1` must be greater than `u0`; got u0={u0:g}, u1={u1:g}")
+    with np.errstate(over="ignore"):
+        if not np.isfinite(u1 - u0):
+            raise ValueError(f"`u1` - `u0` must be finite; got u0={u0:g}, u1={u1:g}, whose "
+                             "difference overflows")
     return u0, u1
 
 
 def _check_count(name: str, value: Any, low: int, high: int, hint: str = "") -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"`{name}` must be an integer >= {low}; got {value!r}")
-    if value < low:
-        raise ValueError(f"`{name}` must be an integer >= {low}; got {value}")
-    if value > high:
-        raise ValueError(f"`{name}` = {value:,} exceeds the limit {high:,}{hint}")
-    return int(value)
+    return check_int(name, value, low=low, high=high, hint=hint)
+
+
+def _check_flag(name: str, value: object) -> bool:
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"`{name}` must be True or False; got {value!r}")
+
+
+def _check_length(total: float, u0: float, u1: float) -> None:
+    if not np.isfinite(total):
+        raise ValueError(f"`curve` is too long on [u0, u1] = [{u0:g}, {u1:g}]: its arc length "
+                         "overflows the floating-point range")
 
 
 def _check_curve(curve: Any, need_derivative: bool) -> None:
@@ -91,7 +102,10 @@ def _check_curve(curve: Any, need_derivative: bool) -> None:
 
 def _evaluate(fn: Any, name: str, u: np.ndarray) -> np.ndarray:
     """Call ``fn`` on u of shape (m,) and return shape (m, d), checked."""
-    out = np.asarray(fn(u), dtype=float)
+    raw = np.asarray(fn(u))
+    if raw.dtype.kind not in "fiub":
+        raise ValueError(f"`{name}` must return real numbers; got values of type {raw.dtype}")
+    out = raw.astype(float, copy=False)
     m = u.shape[0]
     if out.shape == (m,):
         out = out[:, None]
@@ -106,7 +120,15 @@ def _evaluate(fn: Any, name: str, u: np.ndarray) -> np.ndarray:
 
 
 def _speed(curve: Any, u: np.ndarray) -> np.ndarray:
-    return np.linalg.norm(_evaluate(curve.derivative, "curve.derivative", u), axis=1)
+    dp = _evaluate(curve.derivative, "curve.derivative", u)
+    with np.errstate(over="ignore"):
+        speed = np.linalg.norm(dp, axis=1)
+    if not np.isfinite(speed).all():  # squares of components above about 1e154 overflow
+        m = np.max(np.abs(dp), axis=1)
+        scaled = dp / np.where(m > 0, m, 1.0)[:, None]
+        with np.errstate(over="ignore"):
+            speed = m * np.linalg.norm(scaled, axis=1)
+    return speed
 
 
 def _integrate_speed(curve: Any, a: np.ndarray, b: np.ndarray, order: int) -> np.ndarray:
@@ -183,6 +205,9 @@ def arc_length(
     u0, u1 = _check_interval(u0, u1)
     _check_curve(curve, need_derivative=True)
     epsrel = check_positive("epsrel", epsrel)
+    if epsrel < _FINEST_EPSREL:
+        raise ValueError(f"`epsrel` must be at least {_FINEST_EPSREL:.3g} (50 machine epsilons, "
+                         f"the most quad can be asked for); got {epsrel:g}")
     limit = _check_count("limit", limit, 1, 100_000)
     points = None
     if breakpoints is not None:
@@ -192,8 +217,10 @@ def arc_length(
     def speed(u: float) -> float:
         return float(_speed(curve, np.array([u]))[0])
 
-    result = integrate.quad(speed, u0, u1, epsabs=0.0, epsrel=epsrel, limit=limit,
-                            points=points, full_output=1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        result = integrate.quad(speed, u0, u1, epsabs=0.0, epsrel=epsrel, limit=limit,
+                                points=points, full_output=1)
+    _check_length(result[0], u0, u1)
     if len(result) > 3:  # quad appends a message when it did not converge
         warnings.warn(f"arc_length: quad did not reach epsrel={epsrel:g}: {result[3]}",
                       integrate.IntegrationWarning, stacklevel=2)
@@ -290,19 +317,22 @@ class ArcLengthTable:
         self.u0, self.u1 = _check_interval(u0, u1)
         self.samples = _check_count("samples", samples, 2, MAX_SAMPLES,
                                     "; raise sandbox.arclength.MAX_SAMPLES to allow more")
-        self.method = check_choice("method", method, METHODS)
+        self.method = check_choice("method", method if isinstance(method, str) else repr(method),
+                                   METHODS)
         self.order = _check_count("order", order, 1, 64)
-        _check_curve(curve, need_derivative=method == "quadrature")
+        _check_curve(curve, need_derivative=self.method == "quadrature")
         self.curve = curve
         nodes = np.linspace(self.u0, self.u1, self.samples)
         if breakpoints is not None:
             bp = as_finite_array("breakpoints", breakpoints, ndim=(0, 1)).ravel()
             nodes = np.union1d(nodes, bp[(bp > self.u0) & (bp < self.u1)])
-        if method == "chord":
-            ds = np.linalg.norm(np.diff(_evaluate(curve, "curve", nodes), axis=0), axis=1)
-        else:
-            ds = _integrate_speed(curve, nodes[:-1], nodes[1:], self.order)
-        s_nodes = np.concatenate([[0.0], np.cumsum(ds)])
+        with np.errstate(over="ignore", invalid="ignore"):
+            if self.method == "chord":
+                ds = np.linalg.norm(np.diff(_evaluate(curve, "curve", nodes), axis=0), axis=1)
+            else:
+                ds = _integrate_speed(curve, nodes[:-1], nodes[1:], self.order)
+            s_nodes = np.concatenate([[0.0], np.cumsum(ds)])
+        _check_length(s_nodes[-1], self.u0, self.u1)
         if not s_nodes[-1] > 0:
             raise ValueError(
                 f"`curve` has zero length on [u0, u1] = [{self.u0:g}, {self.u1:g}]; "
@@ -312,7 +342,7 @@ class ArcLengthTable:
         s_nodes.flags.writeable = False
         self.u_nodes, self.s_nodes = nodes, s_nodes
         self.length = float(s_nodes[-1])
-        self._exact_nodes = s_nodes if method == "quadrature" else None
+        self._exact_nodes = s_nodes if self.method == "quadrature" else None
         self._node_speed = None  # |p'(u_i)|, computed on the first Newton call
         du, ds = np.diff(nodes), np.diff(s_nodes)
         self._ds_du = ds / du
@@ -354,7 +384,7 @@ class ArcLengthTable:
         u = check_in_range("u", u, self.u0, self.u1)
         flat = u.ravel()
         i = self._u_lookup(flat)
-        if exact:
+        if _check_flag("exact", exact):
             nodes = self._quadrature_nodes()
             out = nodes[i] + _integrate_speed(self.curve, self.u_nodes[i], flat, self.order)
         else:
@@ -411,6 +441,12 @@ class ArcLengthTable:
             (stacklevel=2) some values did not reach ``tol`` within ``max_iter`` updates.
         """
         s = as_finite_array("s", s)
+        newton = _check_flag("newton", newton)
+        return_iterations = _check_flag("return_iterations", return_iterations)
+        tol = check_positive("tol", tol)  # checked even without Newton: NaN is never right
+        max_iter = _check_count("max_iter", max_iter, 0, 1000)
+        check_choice("start", start if isinstance(start, str) else repr(start),
+                     ("quadratic", "linear"))
         flat = s.ravel()
         if flat.size and (flat.min() < 0 or flat.max() > self.length):
             k = int(np.flatnonzero((flat < 0) | (flat > self.length))[0])
@@ -423,9 +459,6 @@ class ArcLengthTable:
         u = self.u_nodes[i] + (flat - self.s_nodes[i]) * self._du_ds[i]
         iterations = np.zeros(flat.shape, dtype=int)
         if newton:
-            tol = check_positive("tol", tol)
-            max_iter = _check_count("max_iter", max_iter, 0, 1000)
-            check_choice("start", start, ("quadratic", "linear"))
             u, iterations, residual = self._newton(flat, u, i, tol, max_iter, start == "quadratic")
             failed = np.abs(residual) > tol * self.length
             if failed.any():
@@ -448,11 +481,17 @@ class ArcLengthTable:
             if self._node_speed is None:
                 self._node_speed = _speed(self.curve, self.u_nodes)
             h, ds, a = hi - lo, exact[j + 1] - exact[j], self._node_speed[j]
-            b = (ds - a * h) / (h * h)
-            r = s - exact[j]
-            # the root of a x + b x^2 = r in [0, h]; the discriminant is >= 0 for r in [0, ds]
-            root = np.sqrt(np.maximum(a * a + 4 * b * r, 0.0))
-            guess = start + np.divide(2 * r, a + root, out=np.zeros_like(r), where=a + root > 0)
+            # The root x in [0, h] of a x + b x^2 = r with b = (ds - a h) / h^2, written in
+            # the fraction y = x / h of the interval so that no h^2 can over- or underflow:
+            # alpha y + (1 - alpha) y^2 = rho with alpha = a h / ds and rho = r / ds.
+            positive = ds > 0
+            safe = np.where(positive, ds, 1.0)
+            alpha = np.where(positive, a * h / safe, 1.0)
+            rho = np.where(positive, (s - exact[j]) / safe, 0.0)
+            # the discriminant is >= 0 for rho in [0, 1]
+            root = np.sqrt(np.maximum(alpha * alpha + 4 * (1 - alpha) * rho, 0.0))
+            y = np.divide(2 * rho, alpha + root, out=np.zeros_like(rho), where=alpha + root > 0)
+            guess = start + h * y
         atol = tol * self.length
         # a value within tol of a node is that node (Newton is slow where the speed vanishes)
         guess = np.where(s - exact[j] <= atol, lo, np.where(exact[j + 1] - s <= atol, hi, guess))

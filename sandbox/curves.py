@@ -3,6 +3,8 @@
 Each curve follows the curve protocol of :mod:`sandbox.arclength`: ``curve(u)`` takes a
 scalar or an array (m,) and returns (d,) or (m, d); ``curve.derivative(u)`` returns dp/du
 of the same shape. ``s(u)`` gives the exact arc length from u = 0 where a closed form exists.
+Each raises ValueError for a ``u`` that is not finite and real, or so large that the point
+overflows.
 
 Taught in: chapters/03_motion_control.ipynb
 """
@@ -15,6 +17,16 @@ import numpy.typing as npt
 from ._validation import as_finite_array, check_positive
 
 __all__ = ["CircleArc", "CubicBezier", "Helix"]
+
+
+def _param(u: npt.ArrayLike) -> np.ndarray:
+    return as_finite_array("u", u)
+
+
+def _finite(out: np.ndarray) -> np.ndarray:
+    if not np.isfinite(out).all():
+        raise ValueError("`u` is too large: the curve's value overflows the floating-point range")
+    return out
 
 
 class Helix:
@@ -31,16 +43,19 @@ class Helix:
         self.pitch = check_positive("pitch", pitch, strict=False)
 
     def __call__(self, u: npt.ArrayLike) -> np.ndarray:
-        u = np.asarray(u, dtype=float)
-        return np.stack([self.radius * np.cos(u), self.radius * np.sin(u), self.pitch * u], axis=-1)
+        u = _param(u)
+        with np.errstate(over="ignore"):
+            return _finite(np.stack([self.radius * np.cos(u), self.radius * np.sin(u),
+                                     self.pitch * u], axis=-1))
 
     def derivative(self, u: npt.ArrayLike) -> np.ndarray:
-        u = np.asarray(u, dtype=float)
+        u = _param(u)
         return np.stack([-self.radius * np.sin(u), self.radius * np.cos(u), self.pitch + 0 * u], axis=-1)
 
     def s(self, u: npt.ArrayLike) -> np.ndarray:
         """Exact arc length from u = 0: u sqrt(r^2 + c^2)."""
-        return np.asarray(u, dtype=float) * np.hypot(self.radius, self.pitch)
+        with np.errstate(over="ignore"):
+            return _finite(_param(u) * np.hypot(self.radius, self.pitch))
 
 
 class CircleArc:
@@ -54,17 +69,25 @@ class CircleArc:
         self.angle = check_positive("angle", angle)
 
     def __call__(self, u: npt.ArrayLike) -> np.ndarray:
-        th = self.angle * np.asarray(u, dtype=float) ** 2
+        th = self._angle(_param(u))
         return self.radius * np.stack([np.cos(th), np.sin(th)], axis=-1)
 
     def derivative(self, u: npt.ArrayLike) -> np.ndarray:
-        u = np.asarray(u, dtype=float)
-        th, dth = self.angle * u**2, 2 * self.angle * u
-        return self.radius * dth[..., None] * np.stack([-np.sin(th), np.cos(th)], axis=-1)
+        u = _param(u)
+        th = self._angle(u)
+        with np.errstate(over="ignore"):
+            dth = 2 * self.angle * u
+            return _finite(self.radius * dth[..., None]
+                           * np.stack([-np.sin(th), np.cos(th)], axis=-1))
 
     def s(self, u: npt.ArrayLike) -> np.ndarray:
         """Exact arc length from u = 0: r * angle * u^2."""
-        return self.radius * self.angle * np.asarray(u, dtype=float) ** 2
+        with np.errstate(over="ignore"):
+            return _finite(self.radius * self._angle(_param(u)))
+
+    def _angle(self, u: np.ndarray) -> np.ndarray:
+        with np.errstate(over="ignore"):
+            return _finite(self.angle * u**2)
 
 
 class CubicBezier:
@@ -77,14 +100,22 @@ class CubicBezier:
         P = as_finite_array("control_points", control_points, ndim=2)
         if P.shape[0] != 4:
             raise ValueError(f"`control_points` must hold 4 points; got {P.shape[0]}")
+        with np.errstate(over="ignore"):
+            bound = 24 * np.abs(P).sum(axis=0)  # above |p(u)| and |p'(u)| on [0, 1]
+        if not np.isfinite(bound).all():
+            raise ValueError("`control_points` are too large: the curve would overflow the "
+                             "floating-point range")
         self.P = P
 
     def __call__(self, u: npt.ArrayLike) -> np.ndarray:
-        u = np.asarray(u, dtype=float)[..., None]
+        u = _param(u)[..., None]
         v, P = 1 - u, self.P
-        return v**3 * P[0] + 3 * v * v * u * P[1] + 3 * v * u * u * P[2] + u**3 * P[3]
+        with np.errstate(over="ignore", invalid="ignore"):
+            return _finite(v**3 * P[0] + 3 * v * v * u * P[1] + 3 * v * u * u * P[2] + u**3 * P[3])
 
     def derivative(self, u: npt.ArrayLike) -> np.ndarray:
-        u = np.asarray(u, dtype=float)[..., None]
+        u = _param(u)[..., None]
         v, P = 1 - u, self.P
-        return 3 * (v * v * (P[1] - P[0]) + 2 * v * u * (P[2] - P[1]) + u * u * (P[3] - P[2]))
+        with np.errstate(over="ignore", invalid="ignore"):
+            return _finite(3 * (v * v * (P[1] - P[0]) + 2 * v * u * (P[2] - P[1])
+                                + u * u * (P[3] - P[2])))

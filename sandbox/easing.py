@@ -64,6 +64,12 @@ class Easing:
     """
 
     def __init__(self, name: str, value: _ArrayFn, slope: _ArrayFn) -> None:
+        if not isinstance(name, str):
+            raise ValueError(f"`name` must be a str; got {name!r}")
+        for label, fn in (("value", value), ("slope", slope)):
+            if not callable(fn):
+                raise TypeError(f"`{label}` must be callable as {label}(x); got "
+                                f"{type(fn).__name__}")
         self.name = name
         self._value = value
         self._slope = slope
@@ -141,7 +147,8 @@ its point reflection over the second half, so it is C1 at x = 1/2.
 def _lookup(name: str | Easing) -> Easing:
     if isinstance(name, Easing):
         return name
-    return EASINGS[check_choice("name", name, tuple(EASINGS))]
+    shown = name if isinstance(name, str) else repr(name)  # an array cannot be looked up
+    return EASINGS[check_choice("name", shown, tuple(EASINGS))]
 
 
 def ease(name: str | Easing, x: npt.ArrayLike) -> np.ndarray:
@@ -216,7 +223,8 @@ class CubicBezierEasing(Easing):
     Raises
     ------
     ValueError
-        ``x1`` or ``x2`` outside [0, 1], or a non-finite value.
+        ``x1`` or ``x2`` outside [0, 1], a non-finite value, or ``y1`` and ``y2`` so large
+        (|y1| + |y2| above about 1e295) that the curve's slope would overflow.
 
     References
     ----------
@@ -232,10 +240,15 @@ class CubicBezierEasing(Easing):
     """
 
     def __init__(self, x1: float, y1: float, x2: float, y2: float) -> None:
-        self.x1 = float(check_in_range("x1", x1, 0.0, 1.0))
-        self.x2 = float(check_in_range("x2", x2, 0.0, 1.0))
+        self.x1 = float(check_in_range("x1", as_finite_array("x1", x1, ndim=0), 0.0, 1.0))
+        self.x2 = float(check_in_range("x2", as_finite_array("x2", x2, ndim=0), 0.0, 1.0))
         self.y1 = float(as_finite_array("y1", y1, ndim=0))
         self.y2 = float(as_finite_array("y2", y2, ndim=0))
+        # |Y| and its derivatives are below 18 (|y1| + |y2|) + 6, and slopes are taken where
+        # |X'| > 1e-12: both must stay finite.
+        if not np.isfinite(1e12 * (18 * (abs(self.y1) + abs(self.y2)) + 6)):
+            raise ValueError(f"`y1` and `y2` are too large for the curve's slope to be finite; "
+                             f"got y1={self.y1:g}, y2={self.y2:g}")
         name = f"cubic_bezier({self.x1:g}, {self.y1:g}, {self.x2:g}, {self.y2:g})"
         super().__init__(name, self._bezier_value, self._bezier_slope)
 

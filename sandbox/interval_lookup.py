@@ -9,15 +9,45 @@ two array gathers per value instead of a binary search.
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
+
+from ._validation import as_finite_array, check_int
 
 __all__ = ["IntervalLookup", "search_interval"]
 
 MAX_BUCKETS = 1 << 20
 
 
-def search_interval(nodes: np.ndarray, values: np.ndarray) -> np.ndarray:
+def _check_nodes(nodes: npt.ArrayLike) -> np.ndarray:
+    nodes = as_finite_array("nodes", nodes, ndim=1)
+    if nodes.shape[0] < 2:
+        raise ValueError(f"`nodes` must hold at least 2 values; got {nodes.shape[0]}")
+    down = np.flatnonzero(np.diff(nodes) < 0)
+    if down.size:
+        i = int(down[0]) + 1
+        raise ValueError(f"`nodes` must be non-decreasing; got {nodes[i - 1]:g}, {nodes[i]:g} "
+                         f"at index {i}")
+    return nodes
+
+
+def search_interval(nodes: npt.ArrayLike, values: npt.ArrayLike) -> np.ndarray:
     """Index k of the interval [nodes[k], nodes[k+1]) holding each value, clipped to [0, n-2],
-    by binary search (the slow obvious way; also the fallback of :class:`IntervalLookup`)."""
+    by binary search (the slow obvious way; also the fallback of :class:`IntervalLookup`).
+
+    ``nodes`` is a non-decreasing table (n,), n >= 2; ``values`` any shape, finite.
+    Raises ValueError otherwise.
+
+    Examples
+    --------
+    >>> search_interval([0.0, 1.0, 3.0], [-1.0, 0.5, 1.0, 9.0]).tolist()
+    [0, 0, 1, 1]
+    """
+    nodes = _check_nodes(nodes)
+    values = as_finite_array("values", values)
+    return _search(nodes, values)
+
+
+def _search(nodes: np.ndarray, values: np.ndarray) -> np.ndarray:
     return np.clip(np.searchsorted(nodes, values, side="right") - 1, 0, nodes.shape[0] - 2)
 
 
@@ -47,14 +77,18 @@ class IntervalLookup:
     [0, 0, 1, 1, 1]
     """
 
-    def __init__(self, nodes: np.ndarray, max_buckets: int = MAX_BUCKETS) -> None:
+    def __init__(self, nodes: npt.ArrayLike, max_buckets: int = MAX_BUCKETS) -> None:
+        nodes = _check_nodes(nodes)
+        max_buckets = check_int("max_buckets", max_buckets, low=1)
         self.nodes = nodes
         self._before = None
-        gaps, span = np.diff(nodes), nodes[-1] - nodes[0]
-        if gaps.min() <= 0:
+        with np.errstate(over="ignore", divide="ignore"):
+            gaps, span = np.diff(nodes), nodes[-1] - nodes[0]
+            ratio = 4 * span / gaps.min()  # buckets for one node each at the smallest gap
+        if gaps.min() <= 0 or not np.isfinite(span) or not np.isfinite(ratio):
             return
         n = nodes.shape[0]
-        buckets = int(min(max(4 * n, 4 * span / gaps.min()), 64 * n, max_buckets))
+        buckets = int(min(max(4 * n, ratio), 64 * n, max_buckets))
         self._scale = buckets / span
         self._shift = nodes[0] * self._scale
         size = buckets + 2  # room for rounding at the last node, so values need no clipping
@@ -76,12 +110,36 @@ class IntervalLookup:
         scaled -= self._shift
         return scaled.astype(np.intp)
 
-    def __call__(self, values: np.ndarray) -> np.ndarray:
-        """Interval index of each value, shape like ``values`` (int)."""
+    def __call__(self, values: npt.ArrayLike) -> np.ndarray:
+        """Interval index of each value, shape like ``values`` (int).
+
+        Raises ValueError for values outside [nodes[0], nodes[-1]] (NaN included).
+        """
+        values = _as_values(values)
+        if values.ndim == 0:
+            return self(values[None])[0]
+        if values.size:  # one min and one max: also catches NaN, which compares False
+            low, high = values.min(), values.max()
+            if not (low >= self.nodes[0] and high <= self.nodes[-1]):
+                bad = ~((values >= self.nodes[0]) & (values <= self.nodes[-1]))
+                shown = float(values[tuple(np.argwhere(bad)[0])] if values.ndim else values)
+                raise ValueError(f"`values` must lie in [{self.nodes[0]:g}, {self.nodes[-1]:g}] "
+                                 f"(clamp them first); got {shown:g}")
         if self._before is None:
-            return search_interval(self.nodes, values)
+            return _search(self.nodes, values)
         bucket = self._bucket(values)
         np.clip(bucket, 0, self._before.shape[0] - 1, out=bucket)  # guards rounding only
         index = self._before[bucket]
         index += values >= self._split[bucket]
         return index
+
+
+def _as_values(values: npt.ArrayLike) -> np.ndarray:
+    """``values`` as a float array, without a copy when it is one already."""
+    try:
+        arr = None if isinstance(values, (str, bytes)) else np.asarray(values)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None or arr.dtype.kind not in "fiu":
+        return as_finite_array("values", values)  # refuses complex, text and objects by name
+    return arr.astype(float, copy=False)

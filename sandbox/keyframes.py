@@ -33,6 +33,7 @@ __all__ = [
     "END_CONDITIONS",
     "EXTRAPOLATIONS",
     "INTERPOLATIONS",
+    "MAX_FRAMES",
     "Keys",
     "Track",
     "KeyedSpan",
@@ -46,6 +47,9 @@ __all__ = [
 INTERPOLATIONS = ("step", "linear", "catmull-rom", "tcb")
 EXTRAPOLATIONS = ("clamp", "linear", "cycle")
 END_CONDITIONS = ("natural", "chord", "zero", "cyclic")
+MAX_FRAMES = 1_000_000
+"""Most frames :func:`frame_times` (and so ``sample``) produces; raise it
+(``sandbox.keyframes.MAX_FRAMES = ...``) on purpose."""
 _BLOCK = 16384
 """Samples a long evaluation handles at a time, so that a block's segment indices, offsets
 and Horner temporaries stay in cache (at 10^6 samples 1.3x faster than one pass over all
@@ -76,7 +80,8 @@ def check_keys(times: npt.ArrayLike, values: npt.ArrayLike) -> tuple[np.ndarray,
     ------
     ValueError
         Fewer than two keys, times not strictly increasing, NaN or infinite entries,
-        or mismatched lengths.
+        mismatched lengths, or times or values so far apart that their differences
+        overflow.
     """
     times = as_finite_array("times", times, ndim=1)
     values = as_finite_array("values", values, ndim=(1, 2))
@@ -86,8 +91,44 @@ def check_keys(times: npt.ArrayLike, values: npt.ArrayLike) -> tuple[np.ndarray,
         raise ValueError(
             f"`values` must have one entry per key time ({times.shape[0]}); got {values.shape[0]}"
         )
-    check_strictly_increasing("times", times)
+    with np.errstate(over="ignore"):  # a difference of huge times is +inf: still increasing
+        check_strictly_increasing("times", times)
+    with np.errstate(over="ignore", invalid="ignore"):
+        span, jumps = times[-1] - times[0], np.diff(values, axis=0)
+    if not np.isfinite(span):
+        raise ValueError(f"`times` must span a finite duration; got {times[0]:g} to "
+                         f"{times[-1]:g} s, whose difference overflows")
+    if not np.isfinite(jumps).all():
+        k = int(np.argwhere(~np.isfinite(jumps))[0][0])
+        raise ValueError(f"`values` of neighbouring keys must differ by a finite amount; the "
+                         f"difference between keys {k} and {k + 1} overflows")
     return times, values
+
+
+def _shown(value: object) -> object:
+    """A choice argument as check_choice can compare it (an array by its repr)."""
+    return value if isinstance(value, (str, int, float, type(None))) else repr(value)
+
+
+def _check_finite_curve(times: np.ndarray, per_segment: np.ndarray) -> None:
+    """Refuse a curve whose tangents or coefficients overflowed or underflowed (a bool
+    per segment): keys too close together, or too far apart, for their values."""
+    if per_segment.any():
+        k = int(np.argmax(per_segment))
+        raise ValueError(
+            f"`times` and `values` give a curve that floating point cannot represent between "
+            f"keys {k} and {k + 1} (t = {times[k]:g} to {times[k + 1]:g} s, "
+            f"{times[k + 1] - times[k]:g} s apart): the keys are too close together (the "
+            "slopes overflow) or too far apart for their values, or the values are too "
+            "large; rescale the times or the values")
+
+
+def _bad_keys(times: np.ndarray, *tangents: np.ndarray) -> np.ndarray:
+    """Per segment: True where a key at either end has a non-finite tangent."""
+    bad = np.zeros(times.shape[0], dtype=bool)
+    for arr in tangents:
+        bad |= ~np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1)
+    return bad[:-1] | bad[1:]
 
 
 def _tcb_parameters(n: int, tension, continuity, bias) -> tuple[np.ndarray, ...]:
@@ -131,26 +172,31 @@ def _tcb_core(times, values, tension, continuity, bias, ends, printed=False):
     if ends == "cyclic":  # the last key is the first key again
         for arr in (tension, continuity, bias):
             arr[-1] = arr[0]
-    t_left, t_right, f_left, f_right = _neighbours(times, values, ends)
-    left = values - f_left  # chord arriving at the key, f_k - f_{k-1}
-    right = f_right - values  # chord leaving the key, f_{k+1} - f_k
-    if printed:  # the chapter's printed pairing: (1 + b) goes with the right chord
-        left, right = right, left
-    # Kochanek & Bartels (1984), eqs. 8-10, written as derivatives per second.
-    # Their tangents are per unit segment parameter; rescaling each by its segment's
-    # length (the non-uniform spacing adjustment) gives the common factor 2 / (dt_in + dt_out).
-    scale = 2.0 / (t_right - t_left)
-    one_t = 1.0 - tension
-    a_in = one_t * (1 - continuity) * (1 + bias) / 2 * scale
-    b_in = one_t * (1 + continuity) * (1 - bias) / 2 * scale
-    a_out = one_t * (1 + continuity) * (1 + bias) / 2 * scale
-    b_out = one_t * (1 - continuity) * (1 - bias) / 2 * scale
-    if values.ndim == 2:
-        a_in, b_in, a_out, b_out = (c[:, None] for c in (a_in, b_in, a_out, b_out))
-    incoming = a_in * left + b_in * right
-    outgoing = a_out * left + b_out * right
-    if ends in ("natural", "zero"):
-        _set_end_tangents(times, values, incoming, outgoing, ends)
+    # Keys very close together for their values make the slopes overflow: computed
+    # quietly here, then refused with the keys named.
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        t_left, t_right, f_left, f_right = _neighbours(times, values, ends)
+        left = values - f_left  # chord arriving at the key, f_k - f_{k-1}
+        right = f_right - values  # chord leaving the key, f_{k+1} - f_k
+        if printed:  # the chapter's printed pairing: (1 + b) goes with the right chord
+            left, right = right, left
+        # Kochanek & Bartels (1984), eqs. 8-10, written as derivatives per second.
+        # Their tangents are per unit segment parameter; rescaling each by its segment's
+        # length (the non-uniform spacing adjustment) gives the common factor
+        # 2 / (dt_in + dt_out).
+        scale = 2.0 / (t_right - t_left)
+        one_t = 1.0 - tension
+        a_in = one_t * (1 - continuity) * (1 + bias) / 2 * scale
+        b_in = one_t * (1 + continuity) * (1 - bias) / 2 * scale
+        a_out = one_t * (1 + continuity) * (1 + bias) / 2 * scale
+        b_out = one_t * (1 - continuity) * (1 - bias) / 2 * scale
+        if values.ndim == 2:
+            a_in, b_in, a_out, b_out = (c[:, None] for c in (a_in, b_in, a_out, b_out))
+        incoming = a_in * left + b_in * right
+        outgoing = a_out * left + b_out * right
+        if ends in ("natural", "zero"):
+            _set_end_tangents(times, values, incoming, outgoing, ends)
+    _check_finite_curve(times, _bad_keys(times, incoming, outgoing))
     return incoming, outgoing
 
 
@@ -222,7 +268,8 @@ def tcb_tangents(
     ------
     ValueError
         Bad keys (see :func:`check_keys`), TCB values outside [-1, 1] or of the wrong
-        length, an unknown end condition, or "cyclic" ends whose last value differs.
+        length, an unknown end condition, "cyclic" ends whose last value differs, or keys
+        so close together for their values that the tangents overflow.
 
     References
     ----------
@@ -238,7 +285,7 @@ def tcb_tangents(
     Taught in: chapters/02_keyframing.ipynb
     """
     times, values = check_keys(times, values)
-    check_choice("ends", ends, END_CONDITIONS)
+    check_choice("ends", _shown(ends), END_CONDITIONS)
     return _tcb_core(times, values, tension, continuity, bias, ends)
 
 
@@ -285,6 +332,12 @@ def hermite_segment(
     -------
     ndarray, shape (m,) or (m, d)
 
+    Raises
+    ------
+    ValueError
+        NaN or infinity, ends and tangents of different shapes, or values too large for
+        floating point (x far outside [0, 1], say).
+
     Examples
     --------
     >>> float(hermite_segment(0.0, 1.0, 0.0, 0.0, 0.5))
@@ -293,18 +346,52 @@ def hermite_segment(
     Taught in: chapters/02_keyframing.ipynb
     """
     x = as_finite_array("x", x)
-    p0, p1, m0, m1 = (as_finite_array(n, v) for n, v in (("p0", p0), ("p1", p1), ("m0", m0), ("m1", m1)))
-    if p0.ndim:
+    ends = {n: as_finite_array(n, v, ndim=(0, 1)) for n, v in
+            (("p0", p0), ("p1", p1), ("m0", m0), ("m1", m1))}
+    try:
+        shape = np.broadcast_shapes(*(v.shape for v in ends.values()))
+    except ValueError:
+        listed = ", ".join(f"`{n}` {v.shape}" for n, v in ends.items())
+        raise ValueError(f"the ends and tangents must be scalars or of one shape (d,); got "
+                         f"{listed}") from None
+    p0, p1, m0, m1 = ends.values()
+    if shape:
         x = x[..., None]
-    x2, x3 = x * x, x * x * x
-    return (2 * x3 - 3 * x2 + 1) * p0 + (x3 - 2 * x2 + x) * m0 + (-2 * x3 + 3 * x2) * p1 + (x3 - x2) * m1
+    with np.errstate(over="ignore", invalid="ignore"):
+        x2, x3 = x * x, x * x * x
+        out = ((2 * x3 - 3 * x2 + 1) * p0 + (x3 - 2 * x2 + x) * m0 + (-2 * x3 + 3 * x2) * p1
+               + (x3 - x2) * m1)
+    if not np.isfinite(out).all():
+        raise ValueError("`x`, `p0`, `p1`, `m0` and `m1` are too large: the segment's value "
+                         "overflows the floating-point range")
+    return out
 
 
 def frame_times(start: float, end: float, fps: float) -> np.ndarray:
-    """Frame times every 1/fps seconds from ``start`` to ``end`` (s), both ends included."""
+    """Frame times every 1/fps seconds from ``start`` to ``end`` (s), both ends included.
+
+    Raises ValueError for ``end <= start``, a non-positive ``fps``, or more than
+    :data:`MAX_FRAMES` frames (lower ``fps``, or raise ``sandbox.keyframes.MAX_FRAMES``).
+
+    Examples
+    --------
+    >>> frame_times(0.0, 1.0, 4).tolist()
+    [0.0, 0.25, 0.5, 0.75, 1.0]
+    """
+    start = float(as_finite_array("start", start, ndim=0))
+    end = float(as_finite_array("end", end, ndim=0))
     fps = check_positive("fps", fps)
-    count = max(int(np.ceil((end - start) * fps)) + 1, 2)
-    return np.linspace(start, end, count)
+    if not end > start:
+        raise ValueError(f"`end` must be later than `start`; got start={start:g}, end={end:g}")
+    with np.errstate(over="ignore"):
+        steps = np.ceil((end - start) * fps)  # inf when the span or fps is huge
+    if not steps + 1 <= MAX_FRAMES:
+        shown = (f"{steps + 1:,.0f}" if steps < 1e15 else f"about {steps:.3g}"
+                 if np.isfinite(steps) else "more than can be counted")
+        raise ValueError(f"`fps` = {fps:g} over [`start`, `end`] = [{start:g}, {end:g}] s gives "
+                         f"{shown} frames, more than the limit {MAX_FRAMES:,}; lower `fps` or "
+                         "raise sandbox.keyframes.MAX_FRAMES")
+    return np.linspace(start, end, max(int(steps) + 1, 2))
 
 
 class KeyedSpan:
@@ -354,6 +441,14 @@ class Track(KeyedSpan):
     ends : {"natural", "chord", "zero", "cyclic"}
         End condition of the cubic interpolants (see :func:`tcb_tangents`).
 
+    Raises
+    ------
+    ValueError
+        Bad keys (see :func:`check_keys`), an unknown option, TCB values outside [-1, 1],
+        or keys so close together (or far apart) for their values that the curve's
+        coefficients cannot be represented in floating point; evaluating at a time whose
+        linear or cyclic extrapolation overflows.
+
     Examples
     --------
     >>> track = Track([0.0, 1.0, 2.0, 3.0], [0.0, 1.0, 0.0, 1.0], interpolation="catmull-rom")
@@ -375,9 +470,10 @@ class Track(KeyedSpan):
         ends: str = "natural",
     ) -> None:
         times, values = check_keys(times, values)
-        self.interpolation = check_choice("interpolation", interpolation, INTERPOLATIONS)
-        self.extrapolation = check_choice("extrapolation", extrapolation, EXTRAPOLATIONS)
-        self.ends = check_choice("ends", ends, END_CONDITIONS)
+        self.interpolation = check_choice("interpolation", _shown(interpolation), INTERPOLATIONS)
+        self.extrapolation = check_choice("extrapolation", _shown(extrapolation), EXTRAPOLATIONS)
+        self.ends = check_choice("ends", _shown(ends), END_CONDITIONS)
+        interpolation, ends = self.interpolation, self.ends
         n = times.shape[0]
         tcb = _tcb_parameters(n, tension, continuity, bias)
         self._keys = Keys(times, values, *tcb)
@@ -385,7 +481,9 @@ class Track(KeyedSpan):
             used = tcb if interpolation == "tcb" else (0.0, 0.0, 0.0)
             incoming, outgoing = _tcb_core(times, values, *used, ends)
         elif interpolation == "linear":
-            slopes = np.diff(values, axis=0) / _column(np.diff(times), values)
+            with np.errstate(over="ignore"):
+                slopes = np.diff(values, axis=0) / _column(np.diff(times), values)
+            _check_finite_curve(times, ~np.isfinite(slopes.reshape(n - 1, -1)).all(axis=1))
             incoming = np.concatenate([slopes[:1], slopes])
             outgoing = np.concatenate([slopes, slopes[-1:]])
         else:  # step: flat between keys
@@ -409,7 +507,7 @@ class Track(KeyedSpan):
         Animation systems let an animator edit the computed tangents directly; this is
         that curve. Its ``interpolation`` is "hermite" and its TCB values are zero.
         """
-        track = cls(times, values, "linear", extrapolation=extrapolation)
+        track = cls(times, values, "step", extrapolation=extrapolation)
         shape = track._keys.values.shape
         incoming = as_finite_array("incoming", incoming)
         outgoing = as_finite_array("outgoing", outgoing)
@@ -454,13 +552,35 @@ class Track(KeyedSpan):
         zeros = np.zeros_like(p0)
         if self.interpolation == "step":
             return np.stack([p0, zeros, zeros, zeros])
-        if self.interpolation == "linear":
-            return np.stack([p0, (p1 - p0) / h, zeros, zeros])
-        m0, m1 = self._outgoing[:-1], self._incoming[1:]  # cubic Hermite in power form
-        chord = (p1 - p0) / h
-        a2 = (3 * chord - 2 * m0 - m1) / h
-        a3 = (m0 + m1 - 2 * chord) / h**2
-        return np.stack([p0, m0, a2, a3])
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            jump = p1 - p0
+            if self.interpolation == "linear":  # f stays between the two key values
+                out = np.stack([p0, jump / h, zeros, zeros])
+                unit = [jump]  # what a_i h^i must give back: the coefficients per unit of d/h
+            else:
+                m0, m1 = self._outgoing[:-1], self._incoming[1:]  # cubic Hermite in power form
+                chord = jump / h
+                a2 = (3 * chord - 2 * m0 - m1) / h
+                a3 = (m0 + m1 - 2 * chord) / h / h  # not h**2, which overflows for h > 1e154
+                out = np.stack([p0, m0, a2, a3])
+                unit = [m0 * h, 3 * jump - (2 * m0 + m1) * h, (m0 + m1) * h - 2 * jump]
+            # The power form is exact when each a_i h^i gives back its coefficient per unit
+            # of d/h, b_i (a_i underflows when keys are very far apart), and safe when the
+            # bound sum |b_i| >= |f| on the segment is finite (very close keys overflow it).
+            bound = np.abs(p0) + sum(np.abs(b) for b in unit)
+            if self.interpolation == "linear":
+                bound = np.abs(p0)
+            scale = np.maximum(np.abs(p0), np.abs(p1))
+            lost = np.zeros(scale.shape, dtype=bool)
+            for i, (a, b) in enumerate(zip(out[1:], unit), start=1):
+                scale = np.maximum(scale, np.abs(b))
+                back = a
+                for _ in range(i):
+                    back = back * h
+                lost |= np.abs(back - b) > 1e-9 * scale
+        bad = ~(np.isfinite(out).all(axis=0) & np.isfinite(bound)) | lost
+        _check_finite_curve(times, bad.reshape(bad.shape[0], -1).any(axis=1))
+        return out
 
     def _segment_index(self, local: np.ndarray) -> np.ndarray:
         """Index k of the segment [t_k, t_{k+1}) holding each time in the keyed span, in [0, n-2]."""
@@ -469,7 +589,7 @@ class Track(KeyedSpan):
     def _locate(self, t: npt.ArrayLike):
         """Validate ``t``; return it (m,), the time mapped into the keyed span, the
         segment index and the offset d = t - t_k into the segment."""
-        t = np.asarray(t, dtype=float)
+        t = _as_times(t)
         if t.ndim > 1:
             raise ValueError(f"`t` must be a scalar or have shape (m,); got shape {t.shape}")
         scalar = t.ndim == 0
@@ -479,7 +599,12 @@ class Track(KeyedSpan):
             as_finite_array("t", t)  # raises with the index of the first bad sample
         t0, t1 = self._keys.times[0], self._keys.times[-1]
         if self.extrapolation == "cycle" and (low < t0 or high > t1):
-            local = t0 + np.mod(t - t0, t1 - t0)
+            with np.errstate(over="ignore", invalid="ignore"):
+                local = t0 + np.mod(t - t0, t1 - t0)
+            if not np.isfinite(local).all():
+                k = int(np.argmax(~np.isfinite(local)))
+                raise ValueError(f"`t` = {t[k]:g} is too far from the keys to repeat them: its "
+                                 f"distance from t_0 = {t0:g} overflows")
             # A time that lands exactly on a period boundary after the start maps to the end.
             local = np.where((local == t0) & (t > t0), t1, local)
         elif low < t0 or high > t1:
@@ -494,7 +619,7 @@ class Track(KeyedSpan):
 
     def __call__(self, t: npt.ArrayLike) -> np.ndarray:
         """Value at time(s) ``t``: scalar -> shape () or (d,); (m,) -> (m,) or (m, d)."""
-        times = np.asarray(t, dtype=float)
+        times = _as_times(t)
         if times.ndim != 1 or times.shape[0] <= _BLOCK:
             return self._value(times)
         if not (np.isfinite(times.min()) and np.isfinite(times.max())):
@@ -518,7 +643,12 @@ class Track(KeyedSpan):
         if self.interpolation == "step":
             f = np.where(_column(local >= self.end, f), self._keys.values[-1], f)
         if self.extrapolation == "linear":
-            f = f + self._linear_extension(t)
+            with np.errstate(over="ignore", invalid="ignore"):
+                f = f + self._linear_extension(t)
+            if not np.isfinite(f).all():
+                k = int(np.argwhere(~np.isfinite(f))[0][0])
+                raise ValueError(f"`t` = {t[k]:g} is too far outside the keys: the linear "
+                                 "extrapolation overflows the floating-point range")
         return f[0] if scalar else f
 
     def derivative(self, t: npt.ArrayLike) -> np.ndarray:
@@ -548,6 +678,18 @@ class Track(KeyedSpan):
             before, after = before[:, None], after[:, None]
         return before * self._outgoing[0] + after * self._incoming[-1]
 
+
+
+def _as_times(t: npt.ArrayLike) -> np.ndarray:
+    """``t`` as a float array without a copy when it is one; complex, text or other objects
+    go through :func:`as_finite_array`, which refuses them by name."""
+    try:
+        arr = None if isinstance(t, (str, bytes)) else np.asarray(t)
+    except (TypeError, ValueError):  # ragged nesting, say
+        arr = None
+    if arr is None or arr.dtype.kind not in "fiu":
+        return as_finite_array("t", t)
+    return arr.astype(float, copy=False)
 
 
 def _column(arr: np.ndarray, like: np.ndarray) -> np.ndarray:

@@ -15,17 +15,30 @@ from collections.abc import Mapping
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array
-from .keyframes import Keys, Track, frame_times
+from ._validation import as_finite_array, check_int, check_positive, per_key
+from .keyframes import Keys, Track, check_keys, frame_times
 
 __all__ = ["Animation", "delete_key", "insert_key", "move_key", "nearest_key"]
 
 MIN_KEY_GAP = 1e-3  # seconds kept between neighbouring keys when a key is dragged
 
 
+def _check_keys(keys: object) -> Keys:
+    """``keys`` validated: a :class:`Keys` with valid times, values and one TCB value each."""
+    if not isinstance(keys, Keys):
+        raise ValueError(f"`keys` must be the Keys of a track (track.keys); got "
+                         f"{type(keys).__name__}")
+    times, values = check_keys(keys.times, keys.values)
+    n = times.shape[0]
+    tcb = (per_key(f"keys.{name}", getattr(keys, name), n)
+           for name in ("tension", "continuity", "bias"))
+    return Keys(times, values, *tcb)
+
+
 def _check_index(keys: Keys, index: int) -> int:
     n = keys.times.shape[0]
-    if not isinstance(index, (int, np.integer)) or not -n <= index < n:
+    if isinstance(index, (bool, np.bool_)) or not isinstance(index, (int, np.integer)) \
+            or not -n <= index < n:
         raise ValueError(f"`index` must be a key index in [0, {n - 1}]; got {index!r}")
     return int(index) % n
 
@@ -42,6 +55,7 @@ def insert_key(keys: Keys, t: float, value: npt.ArrayLike) -> Keys:
     value : float or array-like, shape (d,)
         Value of the new key (use ``track(t)`` to insert a key on the curve).
     """
+    keys = _check_keys(keys)
     t = float(as_finite_array("t", t, ndim=0))
     value = as_finite_array("value", value, ndim=keys.values.ndim - 1)
     if value.shape != keys.values.shape[1:]:
@@ -62,6 +76,7 @@ def move_key(keys: Keys, index: int, t: float | None = None, value: npt.ArrayLik
     A new time is clamped between the neighbouring keys (keeping a small gap), so a
     drag can never reorder keys. Returns new keys; the input is not changed.
     """
+    keys = _check_keys(keys)
     index = _check_index(keys, index)
     times, values = keys.times.copy(), keys.values.copy()
     if t is not None:
@@ -71,12 +86,15 @@ def move_key(keys: Keys, index: int, t: float | None = None, value: npt.ArrayLik
         times[index] = min(max(t, low), high)
     if value is not None:
         value = as_finite_array("value", value, ndim=values.ndim - 1)
+        if value.shape != values.shape[1:]:
+            raise ValueError(f"`value` must have shape {values.shape[1:]}; got {value.shape}")
         values[index] = value
     return Keys(times, values, *(p.copy() for p in keys[2:]))
 
 
 def delete_key(keys: Keys, index: int) -> Keys:
     """Remove key ``index``; a track keeps at least two keys."""
+    keys = _check_keys(keys)
     index = _check_index(keys, index)
     if keys.times.shape[0] <= 2:
         raise ValueError("a track needs at least 2 keys; cannot delete one of the last 2")
@@ -88,12 +106,42 @@ def nearest_key(keys: Keys, t: float, value: float, t_scale: float = 1.0, value_
     """Index of the key closest to the point (t, value) and its distance, with each axis
     divided by its scale (so a distance in screen units can be used).
 
-    ``component`` picks the coordinate of a vector track.
+    ``component`` picks the coordinate of a vector track (required there; None for a
+    scalar track). ``t_scale`` and ``value_scale`` are positive.
+
+    Raises ValueError for keys that are not a track's :class:`Keys`, non-finite points,
+    non-positive scales, a missing or out-of-range ``component``, or scales so small that
+    the distance overflows.
+
+    Examples
+    --------
+    >>> keys = Track([0.0, 1.0, 2.0], [0.0, 1.0, 0.0]).keys
+    >>> nearest_key(keys, 1.5, 1.0, value_scale=0.5)  # key 1: 0.5 s away at the same value
+    (1, 0.5)
     """
-    vals = keys.values if component is None else keys.values[:, component]
-    d = np.hypot((keys.times - t) / t_scale, (vals - value) / value_scale)
-    i = int(np.argmin(d))
-    return i, float(d[i])
+    keys = _check_keys(keys)
+    t = float(as_finite_array("t", t, ndim=0))
+    value = float(as_finite_array("value", value, ndim=0))
+    t_scale = check_positive("t_scale", t_scale)
+    value_scale = check_positive("value_scale", value_scale)
+    if keys.values.ndim == 1:
+        if component is not None:
+            raise ValueError(f"`component` must be None for a scalar track; got {component!r}")
+        vals = keys.values
+    else:
+        d = keys.values.shape[1]
+        if component is None:
+            raise ValueError(f"`component` must pick a coordinate of this {d}-vector track, "
+                             f"an integer in [0, {d - 1}]; got None")
+        vals = keys.values[:, check_int("component", component, low=0, high=d - 1,
+                                        hint=" (the last coordinate)")]
+    with np.errstate(over="ignore"):
+        dist = np.hypot((keys.times - t) / t_scale, (vals - value) / value_scale)
+    i = int(np.argmin(dist))
+    if not np.isfinite(dist[i]):
+        raise ValueError(f"`t_scale` = {t_scale:g} and `value_scale` = {value_scale:g} are too "
+                         "small: every scaled distance overflows")
+    return i, float(dist[i])
 
 
 class Animation:

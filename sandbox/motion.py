@@ -31,8 +31,8 @@ import numpy.typing as npt
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
-from ._validation import (as_finite_array, check_choice, check_in_range, check_positive,
-                          check_strictly_increasing)
+from ._validation import (as_finite_array, check_choice, check_in_range, check_int,
+                          check_positive, check_strictly_increasing)
 from .arclength import ArcLengthTable
 
 __all__ = [
@@ -69,7 +69,7 @@ class DistanceTime:
     def derivative(self, t: npt.ArrayLike, order: int = 1) -> np.ndarray:
         """Speed ds/dt (order 1) or acceleration (order 2) at ``t``; 0 outside [start, end]."""
         t = as_finite_array("t", t)
-        check_choice("order", order, (1, 2))
+        order = check_choice("order", check_int("order", order), (1, 2))
         inside = (t >= self.start) & (t <= self.end)
         return np.where(inside, self._eval(np.clip(t, self.start, self.end), order), 0.0)
 
@@ -85,7 +85,23 @@ class DistanceTime:
 def _check_time_span(duration: float, start: float) -> tuple[float, float]:
     duration = check_positive("duration", duration)
     start = float(as_finite_array("start", start, ndim=0))
-    return start, start + duration
+    end = start + duration
+    if not (np.isfinite(end) and end - start > 0.5 * duration):
+        raise ValueError(f"`duration` = {duration:g} s is lost in rounding next to `start` = "
+                         f"{start:g} s (or the end overflows); move `start` nearer 0")
+    return start, end
+
+
+def _check_finite(names: str, *values: float) -> None:
+    """Refuse a motion whose distances or speeds overflowed although its inputs were finite."""
+    if not np.isfinite(values).all():
+        raise ValueError(f"{names} are too large: the motion's distance, speed or acceleration "
+                         "overflows the floating-point range")
+
+
+def _shown(value: object) -> object:
+    """A choice argument as check_choice can compare it (an array by its repr)."""
+    return value if isinstance(value, (str, int, float, type(None))) else repr(value)
 
 
 class ConstantAcceleration(DistanceTime):
@@ -121,6 +137,11 @@ class ConstantAcceleration(DistanceTime):
         self.acceleration = float(as_finite_array("acceleration", acceleration, ndim=0))
         self.s0 = float(as_finite_array("s0", s0, ndim=0))
         self.start, self.end = _check_time_span(duration, start)
+        T, a = self.end - self.start, self.acceleration
+        with np.errstate(over="ignore", invalid="ignore"):
+            reach = (self.v0 + abs(a) * T, self.s0 + self.v0 * T + 0.5 * abs(a) * T * T,
+                     self.s0 - 0.5 * abs(a) * T * T)
+        _check_finite("`v0`, `acceleration`, `s0` and `duration`", *reach)
         if self.v0 + self.acceleration * self.duration < 0:
             turn = self.start - self.v0 / self.acceleration
             raise ValueError(
@@ -202,16 +223,25 @@ class EaseInOut(DistanceTime):
                  start: float = 0.0) -> None:
         self.total = check_positive("distance", distance, strict=False)
         self.start, self.end = _check_time_span(duration, start)
-        fa = float(check_in_range("accel_fraction", accel_fraction, 0.0, 1.0))
-        fd = float(check_in_range("decel_fraction", decel_fraction, 0.0, 1.0))
+        fa, fd = (float(check_in_range(name, as_finite_array(name, value, ndim=0), 0.0, 1.0))
+                  for name, value in (("accel_fraction", accel_fraction),
+                                      ("decel_fraction", decel_fraction)))
         if fa + fd > 1.0:
             raise ValueError("`accel_fraction` + `decel_fraction` must be <= 1; got "
                              f"{fa:g} + {fd:g} = {fa + fd:g}")
-        self.profile = check_choice("profile", profile, PROFILES)
+        self.profile = check_choice("profile", _shown(profile), PROFILES)
         self.s0 = float(as_finite_array("s0", s0, ndim=0))
         self.accel_fraction, self.decel_fraction = fa, fd
         self.t_accel, self.t_decel = fa * self.duration, fd * self.duration
-        self.peak_speed = self.total / (self.duration * (1 - fa / 2 - fd / 2))
+        with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+            self.peak_speed = self.total / (self.duration * (1 - fa / 2 - fd / 2))
+            # the largest acceleration: v_max / t_a (trapezoid) or pi v_max / (2 t_a) (sine)
+            ramps = [span for span in (self.t_accel, self.t_decel) if span > 0]
+            steepest = max((np.pi * max(self.peak_speed, 1.0) / span for span in ramps),
+                           default=0.0)
+            far = self.s0 + self.total
+        _check_finite("`distance` and `s0` (for this `duration` and these fractions)",
+                      self.peak_speed, steepest, far)
 
     def _eval(self, t: np.ndarray, which: int) -> np.ndarray:
         """which = 0, 1, 2 for s, v, a; the ramp time r runs from 0 at rest."""
@@ -278,7 +308,8 @@ class DistanceCurve(DistanceTime):
         if times.shape[0] < 2 or distances.shape != times.shape:
             raise ValueError(f"`times` and `distances` must have the same length >= 2; got "
                              f"{times.shape[0]} and {distances.shape[0]}")
-        check_strictly_increasing("times", times)
+        with np.errstate(over="ignore"):  # a difference of huge times is +inf: still increasing
+            check_strictly_increasing("times", times)
         bad = np.flatnonzero(np.diff(distances) < 0)
         if bad.size:
             i = int(bad[0]) + 1
@@ -287,9 +318,19 @@ class DistanceCurve(DistanceTime):
                              f"(t = {times[i]:g} s)")
         self._times, self._distances = times, distances
         self.start, self.end = float(times[0]), float(times[-1])
-        with np.errstate(over="ignore", divide="ignore"):  # tiny slopes: PCHIP takes 1/slope
-            spline = PchipInterpolator(times, distances)
-        self._splines = (spline, spline.derivative(1), spline.derivative(2))
+        try:
+            with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+                # tiny slopes: PCHIP takes 1/slope
+                spline = PchipInterpolator(times, distances)
+                splines = (spline, spline.derivative(1), spline.derivative(2))
+            finite = all(np.isfinite(sp.c).all() for sp in splines)
+        except ValueError:  # scipy refuses slopes that overflowed
+            finite = False
+        if not finite:
+            raise ValueError("`times` and `distances` give a curve that floating point cannot "
+                             "represent: keys too close together for their distances (the "
+                             "slopes overflow), or distances too large")
+        self._splines = splines
 
     @property
     def keys(self) -> tuple[np.ndarray, np.ndarray]:
@@ -301,7 +342,10 @@ class DistanceCurve(DistanceTime):
 
 
 def _call_scalar_fn(fn: Callable, name: str, t: np.ndarray) -> np.ndarray:
-    out = np.asarray(fn(t), dtype=float)
+    raw = np.asarray(fn(t))
+    if raw.dtype.kind not in "fiub":
+        raise ValueError(f"`{name}` must return real numbers; got values of type {raw.dtype}")
+    out = raw.astype(float)
     out = np.broadcast_to(out, t.shape) if out.ndim == 0 else out
     if out.shape != t.shape:
         raise ValueError(f"`{name}` must return one value per time, shape {t.shape}; "
@@ -395,7 +439,8 @@ def _integrated(kind: str, control: Any, times: npt.ArrayLike, v0: float, s0: fl
     times = as_finite_array("times", times, ndim=1)
     if times.shape[0] < 2:
         raise ValueError(f"`times` must hold at least 2 values; got {times.shape[0]}")
-    check_strictly_increasing("times", times)
+    with np.errstate(over="ignore"):  # a difference of huge times is +inf: still increasing
+        check_strictly_increasing("times", times)
     if not callable(control):
         control = as_finite_array(kind, control, ndim=1)
         if control.shape != times.shape:
@@ -406,11 +451,13 @@ def _integrated(kind: str, control: Any, times: npt.ArrayLike, v0: float, s0: fl
             raise ValueError(f"`velocity` samples must be >= 0 so that s(t) is non-decreasing; "
                              f"got {control[k]:g} at index {k} (t = {times[k]:g} s)")
         control = _PiecewiseLinear(times, control)
-    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or not 1 <= order <= 64:
-        raise ValueError(f"`order` must be an integer in [1, 64]; got {order!r}")
+    order = check_int("order", order, low=1, high=64, hint=" (Gauss-Legendre points)")
     v0 = check_positive("v0", v0, strict=False)
     s0 = float(as_finite_array("s0", s0, ndim=0))
-    return IntegratedDistance(kind, control, times, v0, s0, int(order))
+    with np.errstate(over="ignore", invalid="ignore"):
+        motion = IntegratedDistance(kind, control, times, v0, s0, order)
+    _check_finite(f"`{kind}` and `s0` (over these `times`)", *motion._S, *motion._V)
+    return motion
 
 
 def from_velocity(velocity: Callable | npt.ArrayLike, times: npt.ArrayLike, *, s0: float = 0.0,
@@ -473,6 +520,20 @@ def from_acceleration(acceleration: Callable | npt.ArrayLike, times: npt.ArrayLi
     return _integrated("acceleration", acceleration, times, v0, s0, order)
 
 
+def _real(values: Any, name: str, shape: tuple[int, ...] | None = None) -> np.ndarray:
+    """What a user's callable returned, as a float array (of ``shape`` when given)."""
+    arr = np.asarray(values)
+    if arr.dtype.kind not in "fiub":
+        raise ValueError(f"`{name}` must return real numbers; got values of type {arr.dtype}")
+    arr = arr.astype(float)
+    if shape is not None:
+        if arr.size != int(np.prod(shape)):
+            raise ValueError(f"`{name}` must return one value per time, shape {shape}; got "
+                             f"shape {arr.shape}")
+        arr = arr.reshape(shape)
+    return arr
+
+
 class Reparameterized:
     """The path ``curve`` on the timing ``s_of_t``, p(t) = p(u(s(t))), by :func:`reparameterize`.
 
@@ -486,19 +547,20 @@ class Reparameterized:
     def _u(self, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         t = as_finite_array("t", t)
         flat = t.ravel()
-        s = np.asarray(self.s_of_t(flat), dtype=float).reshape(flat.shape)
+        s = _real(self.s_of_t(flat), "s_of_t", flat.shape)
         length = self.table.length
         slack = 1e-9 * length  # rounding between a quadrature length and the table's
         bad = np.flatnonzero(~np.isfinite(s) | (s < -slack) | (s > length + slack))
         if bad.size:
             k = int(bad[0])
-            raise ValueError(f"s(t) = {s[k]:.10g} at t = {flat[k]:g} s lies outside the path "
-                             f"[0, {length:.10g}] (beyond the curve's length)")
+            raise ValueError(f"`s_of_t` leaves the path: s(t) = {s[k]:.10g} at t = {flat[k]:g} s "
+                             f"lies outside the path [0, {length:.10g}] (beyond the curve's "
+                             "length)")
         return t, self.table.u(np.clip(s, 0.0, length), newton=self.newton)
 
     def __call__(self, t: npt.ArrayLike) -> np.ndarray:
         t, u = self._u(t)
-        out = np.asarray(self.curve(u), dtype=float)
+        out = _real(self.curve(u), "curve")
         return out.reshape(t.shape + out.shape[1:])
 
     def u(self, t: npt.ArrayLike) -> np.ndarray:
@@ -516,13 +578,13 @@ class Reparameterized:
             raise TypeError("`s_of_t` has no derivative(t); give a DistanceTime object or a "
                             "callable with a derivative method")
         t, u = self._u(t)
-        dp = np.asarray(self.curve.derivative(u), dtype=float)
-        norm = np.linalg.norm(dp.reshape(dp.shape[0], -1), axis=1)
+        dp = _real(self.curve.derivative(u), "curve.derivative")
+        norm = np.linalg.norm(dp.reshape(dp.shape[0], dp[0].size if dp.shape[0] else 1), axis=1)
         if (norm == 0).any():
             warnings.warn("the path is stationary (|dp/du| = 0) at u = "
                           f"{u[np.argmax(norm == 0)]:g}; velocity set to 0 there",
                           RuntimeWarning, stacklevel=2)
-        ds = np.asarray(self.s_of_t.derivative(t.ravel()), dtype=float).reshape(u.shape)
+        ds = _real(self.s_of_t.derivative(t.ravel()), "s_of_t.derivative", u.shape)
         scale = np.divide(ds, norm, out=np.zeros_like(norm), where=norm > 0)
         out = dp * (scale[:, None] if dp.ndim == 2 else scale)
         return out.reshape(t.shape + out.shape[1:])
@@ -593,6 +655,8 @@ def reparameterize(
         raise ValueError("`table` was built for another curve; pass the same `curve` object")
     if not callable(s_of_t):
         raise TypeError(f"`s_of_t` must be callable as s_of_t(t); got {type(s_of_t).__name__}")
+    if not isinstance(newton, (bool, np.bool_)):
+        raise ValueError(f"`newton` must be True or False; got {newton!r}")
     result = Reparameterized(curve, s_of_t, table, bool(newton))
     if hasattr(s_of_t, "start") and hasattr(s_of_t, "end"):
         grid = np.linspace(float(s_of_t.start), float(s_of_t.end), 257)

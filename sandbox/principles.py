@@ -24,8 +24,10 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_choice, check_in_range, check_positive
+from ._validation import (as_finite_array, check_choice, check_in_range, check_int,
+                          check_positive)
 from .easing import EASINGS
+from .quaternion import check_quat
 
 __all__ = [
     "MAX_FRAMES", "BallTrajectory", "StabilityWarning", "ThreePhaseMotion", "bouncing_ball",
@@ -41,10 +43,41 @@ class StabilityWarning(UserWarning):
     """A time step close to the stability limit of an explicit integrator (chapter 01)."""
 
 
-def _check_frames(count: int, what: str) -> None:
-    if count > MAX_FRAMES:
-        raise ValueError(f"{what} would produce {count:,} frames, more than the limit "
-                         f"{MAX_FRAMES:,}; use a larger `dt` or raise sandbox.principles.MAX_FRAMES")
+def _check_frames(count: float, what: str, advice: str = "use a larger `dt`") -> None:
+    count = float(count)
+    if not count <= MAX_FRAMES:  # also refuses a count that overflowed to inf
+        shown = (f"{count:,.0f}" if count < 1e15 else f"about {count:.3g}" if np.isfinite(count)
+                 else "more than can be counted")
+        raise ValueError(f"{what} would produce {shown} frames, more than the limit "
+                         f"{MAX_FRAMES:,}; {advice} or raise sandbox.principles.MAX_FRAMES")
+
+
+def _check_flag(name: str, value: object) -> bool:
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"`{name}` must be True or False; got {value!r}")
+
+
+def _finite(result: np.ndarray, names: str, what: str) -> np.ndarray:
+    """Return ``result``, or raise if it overflowed although the inputs were finite."""
+    if not np.isfinite(result).all():
+        raise ValueError(f"{names} must be smaller: {what} overflows the floating-point range")
+    return result
+
+
+def _direction(a: np.ndarray) -> np.ndarray:
+    """a / |a| along the last axis for non-zero rows, without squaring huge or tiny values."""
+    m = np.max(np.abs(a), axis=-1, keepdims=True)
+    scaled = a / np.where(m > 0, m, 1.0)
+    return scaled / np.linalg.norm(scaled, axis=-1, keepdims=True)
+
+
+def _length(a: np.ndarray) -> np.ndarray:
+    """|a| along the last axis without overflow in the squares (inf only beyond the range)."""
+    m = np.max(np.abs(a), axis=-1)
+    safe = np.where(m > 0, m, 1.0)
+    with np.errstate(over="ignore"):
+        return m * np.linalg.norm(a / safe[..., None], axis=-1)
 
 
 def quat_aligning_y(direction: npt.ArrayLike) -> np.ndarray:
@@ -84,22 +117,39 @@ def quat_aligning_y(direction: npt.ArrayLike) -> np.ndarray:
     Taught in: chapters/01_principles.ipynb
     """
     a = as_finite_array("direction", direction, last_axis=3)
-    norm = np.linalg.norm(a, axis=-1, keepdims=True)
-    if (norm == 0).any():
+    zero = ~np.any(a != 0, axis=-1)
+    if zero.any():
         raise ValueError("`direction` must be non-zero; got a zero vector at index "
-                         f"{np.argwhere(norm[..., 0] == 0)[0].tolist()}")
-    a = a / norm
+                         f"{np.argwhere(zero)[0].tolist()}")
+    a = _direction(a)  # scaled before squaring: huge and tiny directions stay exact
     ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
     side = np.hypot(ax, az)  # sin(theta)
     cos_half = np.sqrt(np.clip((1 + ay) / 2, 0, 1))
     sin_half = np.sqrt(np.clip((1 - ay) / 2, 0, 1))
     upper = ay >= 0  # use whichever half-angle is >= 1/sqrt(2) and derive the other from it
     w = np.where(upper, cos_half, side / (2 * np.maximum(sin_half, 0.5)))
-    scale = np.where(upper, 1 / (2 * np.maximum(cos_half, 0.5)),
-                     sin_half / np.where(side > 0, side, 1.0))
-    x = np.where(upper | (side > 0), scale * az, 1.0)  # for a = -y: the half turn about x
-    q = np.stack([w, x, np.zeros_like(ax), -scale * ax], axis=-1)
+    # Near -y the axis (a_z, 0, -a_x) / side is taken from the horizontal part scaled to
+    # its largest component, so a subnormal a_x or a_z does not overflow the division.
+    flat = np.stack([az, -ax], axis=-1)
+    has_axis = side > 0
+    axis = _direction(np.where(has_axis[..., None], flat, [1.0, 0.0]))  # a = -y: about x
+    scale = 1 / (2 * np.maximum(cos_half, 0.5))
+    x = np.where(upper, scale * az, sin_half * axis[..., 0])
+    z = np.where(upper, -scale * ax, sin_half * axis[..., 1])
+    q = np.stack([w, x, np.zeros_like(ax), z], axis=-1)
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def _check_contact(contact: object, shape: tuple[int, ...]) -> np.ndarray:
+    """``contact`` as a bool array of the batch shape of ``v``."""
+    arr = np.asarray(contact) if not isinstance(contact, (str, bytes)) else np.asarray(None)
+    if arr.dtype != bool:
+        raise ValueError(f"`contact` must be True, False or an array of bools; got {contact!r}")
+    try:
+        return np.broadcast_to(arr, shape)
+    except ValueError:
+        raise ValueError(f"`contact` must have the batch shape of `v` {shape}; got shape "
+                         f"{arr.shape}") from None
 
 
 def _matrix_from_quat(Q: np.ndarray) -> np.ndarray:
@@ -176,15 +226,21 @@ def squash_stretch(
     Taught in: chapters/01_principles.ipynb
     """
     v = as_finite_array("v", v, last_axis=3)
-    contact = np.broadcast_to(np.asarray(contact, dtype=bool), v.shape[:-1])
+    contact = _check_contact(contact, v.shape[:-1])
     gain = check_positive("gain", gain, strict=False)
-    max_stretch = float(check_in_range("max_stretch", max_stretch, 1.0, np.inf))
+    max_stretch = float(check_in_range("max_stretch", as_finite_array(
+        "max_stretch", max_stretch, ndim=0), 1.0, np.inf))
     normal = as_finite_array("normal", normal, ndim=1, last_axis=3)
-    if not np.linalg.norm(normal) > 0:
+    if not np.any(normal != 0):
         raise ValueError(f"`normal` must be non-zero; got {normal.tolist()}")
-    speed = np.linalg.norm(v, axis=-1)
+    rigid = _check_flag("rigid", rigid)
+    speed = _length(v)  # may be inf beyond the float range: the stretch then saturates
     room = max_stretch - 1.0
-    k = 1.0 + room * np.tanh(gain * speed / room) if room > 0 else np.ones_like(speed)
+    if room > 0 and gain > 0:
+        with np.errstate(over="ignore"):  # an overflowing rate saturates: tanh(inf) = 1
+            k = 1.0 + room * np.tanh(np.where(speed > 0, gain * speed / room, 0.0))
+    else:
+        k = np.ones_like(speed)
     axis = np.where(((speed > 0) & ~contact)[..., None], v, normal)
     Q = quat_aligning_y(axis)
     sy = np.where(contact, 1.0 / k, k)
@@ -208,6 +264,12 @@ def deformation_matrix(scales: npt.ArrayLike, Q: npt.ArrayLike) -> np.ndarray:
     ndarray, shape (..., 3, 3)
         Symmetric matrices to apply to an object's points about its centre.
 
+    Raises
+    ------
+    ValueError
+        Wrong shapes, NaN or infinity, a zero quaternion, or scales so large that the
+        matrix overflows.
+
     Examples
     --------
     >>> M = deformation_matrix(*squash_stretch([3.0, 0.0, 0.0]))
@@ -217,9 +279,16 @@ def deformation_matrix(scales: npt.ArrayLike, Q: npt.ArrayLike) -> np.ndarray:
     Taught in: chapters/01_principles.ipynb
     """
     scales = as_finite_array("scales", scales, last_axis=3)
-    Q = as_finite_array("Q", Q, last_axis=4)
-    R = _matrix_from_quat(Q / np.linalg.norm(Q, axis=-1, keepdims=True))
-    return (R * scales[..., None, :]) @ np.swapaxes(R, -1, -2)
+    Q = check_quat("Q", Q, normalize=True)  # refuses a zero quaternion; huge ones are exact
+    try:
+        np.broadcast_shapes(scales.shape[:-1], Q.shape[:-1])
+    except ValueError:
+        raise ValueError(f"`scales` {scales.shape} and `Q` {Q.shape} must have batch shapes "
+                         "that broadcast together") from None
+    R = _matrix_from_quat(Q)
+    with np.errstate(over="ignore", invalid="ignore"):
+        M = (R * scales[..., None, :]) @ np.swapaxes(R, -1, -2)
+    return _finite(M, "`scales`", "the deformation matrix")
 
 
 class BallTrajectory(NamedTuple):
@@ -293,17 +362,29 @@ def bouncing_ball(
     h = check_positive("height", height)
     duration = check_positive("duration", duration)
     dt = check_positive("dt", dt)
-    e = float(check_in_range("restitution", restitution, 0.0, 1.0))
+    e = float(check_in_range("restitution", as_finite_array("restitution", restitution, ndim=0),
+                             0.0, 1.0))
     g = check_positive("gravity", gravity)
     radius = check_positive("radius", radius, strict=False)
     vx = float(as_finite_array("horizontal_speed", horizontal_speed, ndim=0))
     rest_speed = check_positive("rest_speed", rest_speed)
-    count = int(np.floor(duration / dt + 1e-9)) + 1
-    _check_frames(count, "bouncing_ball")
+    with np.errstate(over="ignore"):
+        steps = np.floor(duration / dt + 1e-9)
+    _check_frames(steps + 1, "bouncing_ball", "use a larger `dt` or a shorter `duration`")
+    count = int(steps) + 1
     t = np.arange(count) * dt
+    with np.errstate(over="ignore"):
+        first_impact, first_speed = np.sqrt(2 * h / g), np.sqrt(2 * g * h)
+    if not (np.isfinite(first_impact) and np.isfinite(first_speed)):
+        raise ValueError(f"`height` = {h:g} and `gravity` = {g:g} are too far apart: the fall "
+                         "time or the impact speed overflows")
 
-    impacts, speeds = [np.sqrt(2 * h / g)], [np.sqrt(2 * g * h)]
-    while impacts[-1] <= duration and e * speeds[-1] >= rest_speed and len(impacts) < MAX_FRAMES:
+    impacts, speeds = [first_impact], [first_speed]
+    while impacts[-1] <= duration and e * speeds[-1] >= rest_speed:
+        if len(impacts) > MAX_FRAMES:  # e.g. restitution 1 with a tiny bounce height
+            raise ValueError(f"bouncing_ball would compute more than {MAX_FRAMES:,} bounces; "
+                             "raise `rest_speed`, lower `restitution` or raise "
+                             "sandbox.principles.MAX_FRAMES")
         w = e * speeds[-1]  # rebound speed, also the speed of the next impact
         impacts.append(impacts[-1] + 2 * w / g)
         speeds.append(w)
@@ -313,20 +394,26 @@ def bouncing_ball(
     k = np.searchsorted(impacts, t, side="right") - 1  # last impact before t, -1 for the drop
     tau = t - np.where(k >= 0, impacts[np.maximum(k, 0)], 0.0)
     w = np.where(k >= 0, launch[np.maximum(k, 0)], 0.0)
-    y = np.where(k >= 0, w * tau - 0.5 * g * tau**2, h - 0.5 * g * t**2)
-    vy = np.where(k >= 0, w - g * tau, -g * t)
+    # Each branch is evaluated everywhere and overflows where it is not used (a long rest
+    # after the last impact): only the chosen values must be finite.
+    with np.errstate(over="ignore", invalid="ignore"):
+        y = np.where(k >= 0, w * tau - 0.5 * g * tau**2, h - 0.5 * g * t**2)
+        vy = np.where(k >= 0, w - g * tau, -g * t)
     resting = k == impacts.shape[0] - 1  # after the last impact the ball lies still
     y, vy = np.where(resting, 0.0, y), np.where(resting, 0.0, vy)
 
     contact = np.zeros(count, dtype=bool)
-    frame = np.rint(impacts / dt).astype(int)
-    seen = frame < count  # impacts whose nearest frame lies in the clip
-    contact[frame[seen]] = True
+    nearest = np.rint(impacts / dt)  # float: an impact far beyond the clip cannot be an int
+    seen = nearest < count  # impacts whose nearest frame lies in the clip
+    frame = nearest[seen].astype(int)
+    contact[frame] = True
     # The first impact of a frame is the one shown (the largest, since speeds fall).
-    first = np.unique(frame[seen], return_index=True)[1]
-    y[frame[seen][first]] = 0.0
-    vy[frame[seen][first]] = -speeds[seen][first]
-    p = np.stack([vx * t, radius + y, np.zeros(count)], axis=-1)
+    first = np.unique(frame, return_index=True)[1]
+    y[frame[first]] = 0.0
+    vy[frame[first]] = -speeds[seen][first]
+    with np.errstate(over="ignore"):
+        p = np.stack([vx * t, radius + y, np.zeros(count)], axis=-1)
+    p = _finite(p, "`horizontal_speed`, `duration`, `height` and `radius`", "a position")
     v = np.stack([np.full(count, vx), vy, np.zeros(count)], axis=-1)
     return BallTrajectory(t, p, v, contact, impacts[seen], speeds[seen])
 
@@ -366,15 +453,18 @@ def spring_chain_max_dt(n_masses: int, stiffness: float, damping: float, mass: f
 
     Taught in: chapters/01_principles.ipynb
     """
-    if isinstance(n_masses, bool) or not isinstance(n_masses, (int, np.integer)) or n_masses < 1:
-        raise ValueError(f"`n_masses` must be an integer >= 1; got {n_masses!r}")
+    n_masses = check_int("n_masses", n_masses, low=1)
     k = check_positive("stiffness", stiffness)
     c = check_positive("damping", damping, strict=False)
     m = check_positive("mass", mass)
     cd = check_positive("drag", drag, strict=False)
     lam = 4 * np.sin((2 * n_masses - 1) * np.pi / (2 * (2 * n_masses + 1))) ** 2
-    omega2, gamma = lam * k / m, (lam * c + cd) / m
-    return float(4.0 / (gamma + np.sqrt(gamma * gamma + 4 * omega2)))
+    # 4 / (gamma + sqrt(gamma^2 + 4 omega^2)) written with hypot and sqrt(k / m), so that
+    # extreme values give 0 (no stable step) instead of overflowing in the squares
+    with np.errstate(over="ignore"):
+        omega = np.sqrt(lam) * (np.sqrt(k) / np.sqrt(m))
+        gamma = (lam * c + cd) / m
+        return float(4.0 / (gamma + np.hypot(gamma, 2 * omega)))
 
 
 def spring_chain(
@@ -464,8 +554,9 @@ def spring_chain(
     cd = check_positive("drag", drag, strict=False)
     g = as_finite_array("gravity", gravity, ndim=1, last_axis=3)
     direction = as_finite_array("direction", direction, ndim=1, last_axis=3)
-    if not np.linalg.norm(direction) > 0:
+    if not np.any(direction != 0):
         raise ValueError(f"`direction` must be non-zero; got {direction.tolist()}")
+    check_stability = _check_flag("check_stability", check_stability)
     limit = spring_chain_max_dt(n_masses, k, c, m, cd)
     if check_stability and dt >= limit:
         raise ValueError(f"`dt` = {dt:g} s is too large: semi-implicit Euler is unstable for this "
@@ -475,14 +566,31 @@ def spring_chain(
         warnings.warn(f"`dt` = {dt:g} s is above 80 % of the stability limit {limit:.4g} s; "
                       "large stretches may still diverge", StabilityWarning, stacklevel=2)
     n = lead.shape[0]
-    _check_frames(n * (n_masses + 1), "spring_chain (steps x points)")
+    _check_frames(n * (n_masses + 1), "spring_chain (steps x points)",
+                  "use fewer `lead` positions or fewer `n_masses`")
+    # Huge values, or a diverging chain when the stability check is off, overflow: the
+    # motion is computed quietly and refused at the end if it left the floating-point range.
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _integrate_chain(lead, dt, n_masses, L, k, c, m, cd, g, _direction(direction))
+    if not np.isfinite(out).all():
+        step = int(np.argwhere(~np.isfinite(out))[0][0])
+        raise ValueError(f"the chain's motion overflows the floating-point range at step {step}: "
+                         "it diverges (`dt` at or above the stability limit "
+                         f"{limit:.4g} s) or `lead`, `rest_length`, `mass` or `gravity` is too "
+                         "large for `stiffness`")
+    return out
+
+
+def _integrate_chain(lead, dt, n_masses, L, k, c, m, cd, g, unit) -> np.ndarray:
+    """The semi-implicit Euler loop of :func:`spring_chain` on checked arguments."""
+    n = lead.shape[0]
     lead_v = np.gradient(lead, dt, axis=0)
     out = np.empty((n, n_masses + 1, 3))
     out[:, 0] = lead
-    unit = direction / np.linalg.norm(direction)
     spacing = np.full(n_masses, L)
-    if np.linalg.norm(g) > 0 and np.isclose(unit @ g, np.linalg.norm(g), rtol=1e-12, atol=0):
-        spacing += mass * np.linalg.norm(g) * np.arange(n_masses, 0, -1) / k  # the static sag
+    weight = _length(g)
+    if weight > 0 and np.isclose(unit @ g, weight, rtol=1e-12, atol=0):
+        spacing += m * weight * np.arange(n_masses, 0, -1) / k  # the static sag
     p = lead[0] + np.cumsum(spacing)[:, None] * unit
     v = np.zeros_like(p)
     out[0, 1:] = p
@@ -490,7 +598,7 @@ def spring_chain(
         prev_p = np.concatenate([lead[i][None], p[:-1]])
         prev_v = np.concatenate([lead_v[i][None], v[:-1]])
         d = p - prev_p
-        length = np.linalg.norm(d, axis=1, keepdims=True)
+        length = np.linalg.norm(d, axis=1, keepdims=True)  # NaN once diverged: refused after
         unit = d / np.where(length > 0, length, 1.0)
         along = np.sum((v - prev_v) * unit, axis=1, keepdims=True)
         f = -(k * (length - L) + c * along) * unit  # on mass j from spring j
@@ -564,17 +672,27 @@ def three_phase_motion(
         ("settle_time", settle_time))])
     a = check_positive("anticipation", anticipation, strict=False)
     o = check_positive("overshoot", overshoot, strict=False)
-    ease = EASINGS[check_choice("easing", easing, tuple(EASINGS))]
-    D = target - start
-    poses = np.array([start, start - a * D, target + o * D, target])
-    ends = np.cumsum(spans)
+    name = easing if isinstance(easing, str) else repr(easing)
+    ease = EASINGS[check_choice("easing", name, tuple(EASINGS))]
+    with np.errstate(over="ignore", invalid="ignore"):
+        D = target - start
+        poses = np.array([start, start - a * D, target + o * D, target])
+        ends = np.cumsum(spans)
+        rates = np.diff(poses) / spans  # the average speed of each phase
+    if not (np.isfinite(poses).all() and np.isfinite(ends[-1]) and np.isfinite(rates).all()):
+        raise ValueError("`start`, `target`, `anticipation` and `overshoot` are too large for "
+                         "the phase durations (`anticipation_time`, `action_time`, "
+                         "`settle_time`): the poses or speeds overflow the floating-point range")
     phase = np.minimum(np.searchsorted(ends, t, side="right"), 2)
     begin = np.where(phase > 0, ends[np.maximum(phase - 1, 0)], 0.0)
     x = (np.clip(t, 0.0, ends[-1]) - begin) / spans[phase]
     jump = poses[phase + 1] - poses[phase]
     value = poses[phase] + jump * ease(x)
     inside = (t >= 0) & (t <= ends[-1])
-    velocity = np.where(inside, jump / spans[phase] * ease.derivative(x), 0.0)
+    with np.errstate(over="ignore"):  # the peak speed is a few times the average one
+        velocity = np.where(inside, jump / spans[phase] * ease.derivative(x), 0.0)
+    velocity = _finite(velocity, "`start` and `target` (for these phase durations)",
+                       "the velocity")
     return ThreePhaseMotion(value, velocity, phase)
 
 
@@ -583,6 +701,7 @@ def exaggerate(x: npt.ArrayLike, reference: npt.ArrayLike, gain: float) -> np.nd
 
     Parameters: ``x`` (..., d) the motion; ``reference`` broadcastable to it (a rest pose or
     a smoothed motion); ``gain`` >= 0 (1 leaves the motion, above 1 exaggerates it).
+    Raises ValueError for shapes that do not broadcast or a result beyond the float range.
 
     Examples
     --------
@@ -594,4 +713,11 @@ def exaggerate(x: npt.ArrayLike, reference: npt.ArrayLike, gain: float) -> np.nd
     x = as_finite_array("x", x)
     reference = as_finite_array("reference", reference)
     gain = check_positive("gain", gain, strict=False)
-    return reference + gain * (x - reference)
+    try:
+        np.broadcast_shapes(x.shape, reference.shape)
+    except ValueError:
+        raise ValueError(f"`reference` {reference.shape} must broadcast to the shape of `x` "
+                         f"{x.shape}") from None
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = reference + gain * (x - reference)
+    return _finite(out, "`x`, `reference` and `gain`", "the exaggerated motion")

@@ -18,10 +18,11 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array
+from ._validation import as_finite_array, check_int, check_rng
 
 __all__ = [
-    "ZERO_NORM", "axis_angle_from_quat", "check_quat", "quat_angle_between", "quat_canonical",
+    "MAX_BATCH", "ZERO_NORM", "axis_angle_from_quat", "check_quat", "quat_angle_between",
+    "quat_canonical",
     "quat_conjugate", "quat_distance", "quat_exp", "quat_from_axis_angle", "quat_identity",
     "quat_inverse", "quat_log", "quat_multiply", "quat_norm", "quat_normalize", "quat_rotate",
     "random_quat",
@@ -30,19 +31,109 @@ __all__ = [
 #: Quaternions (and axes) with a norm below this are refused as "zero": they have no direction.
 ZERO_NORM = 1e-12
 
+MAX_BATCH = 50_000_000
+"""Most quaternions :func:`quat_identity` and :func:`random_quat` make in one call; raise it
+(``sandbox.quaternion.MAX_BATCH = ...``) on purpose."""
+
+# Squared norms in this range are summed directly; outside it (where the squares of the
+# components overflow or lose their digits to underflow) the rows are scaled first.
+_SQUARES_LOW, _SQUARES_HIGH = 1e-290, 1e290
+
+
+def _where(index: tuple[int, ...]) -> str:
+    return "" if not index else f" at index {index[0] if len(index) == 1 else index}"
+
+
+def _scaled(arr: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(m, scaled, r) with m = max |component| per row (1 for a zero row), scaled = arr / m
+    and r = |scaled|, so that |arr| = m r without squaring a huge or tiny number."""
+    m = np.max(np.abs(arr), axis=-1)
+    m = np.where(m > 0, m, 1.0)
+    scaled = arr / m[..., None]
+    return m, scaled, np.sqrt(np.einsum("...i,...i->...", scaled, scaled))
+
+
+def _squares_safe(squares: np.ndarray) -> bool:
+    """Whether a squared norm of every row is accurate (no overflow, no underflow)."""
+    return not squares.size or (squares.min() >= _SQUARES_LOW and squares.max() <= _SQUARES_HIGH)
+
+
+def _norm(arr: np.ndarray) -> np.ndarray:
+    """|arr| along the last axis, accurate for huge and tiny components (inf only when the
+    norm itself exceeds the largest float)."""
+    squares = np.einsum("...i,...i->...", arr, arr)  # 3x faster than np.linalg.norm
+    if _squares_safe(squares):
+        return np.sqrt(squares)
+    m, _, r = _scaled(arr)
+    with np.errstate(over="ignore"):
+        return m * r
+
 
 def _unit(name: str, arr: np.ndarray, what: str) -> np.ndarray:
-    """arr / |arr| along the last axis, refusing (near-)zero rows with a message."""
-    norm = np.sqrt(np.einsum("...i,...i->...", arr, arr))  # 3x faster than np.linalg.norm
+    """arr / |arr| along the last axis, refusing (near-)zero rows with a message.
+
+    Rows whose squared norm would overflow (components above about 1e154) are divided by
+    their largest component first, so they are normalised exactly as their scaled copies.
+    """
+    squares = np.einsum("...i,...i->...", arr, arr)
+    safe = _squares_safe(squares)
+    if safe:
+        norm = np.sqrt(squares)
+    else:
+        m, scaled, r = _scaled(arr)
+        with np.errstate(over="ignore"):
+            norm = m * r
     bad = norm < ZERO_NORM
     if bad.any():
         index = tuple(int(i) for i in np.argwhere(bad)[0])
-        where = "" if not index else f" at index {index[0] if len(index) == 1 else index}"
         raise ValueError(
-            f"`{name}` must be {what}; got norm {float(norm[bad].ravel()[0]):g}{where}"
+            f"`{name}` must be {what}; got norm {float(norm[bad].ravel()[0]):g}{_where(index)}"
         )
+    if not safe:
+        return scaled / r[..., None]
     arr /= norm[..., None]  # in place: every caller passes a fresh array
     return arr
+
+
+def _direction(arr: np.ndarray) -> np.ndarray:
+    """arr / |arr| for rows known to be non-zero, however small or large their components."""
+    _, scaled, r = _scaled(arr)
+    return scaled / r[..., None]
+
+
+def _finite(result: np.ndarray, names: str, what: str) -> np.ndarray:
+    """Return ``result``, or raise if it overflowed although the inputs were finite."""
+    if not np.isfinite(result).all():
+        raise ValueError(f"{names} must be smaller: {what} overflows the floating-point range")
+    return result
+
+
+def _broadcast(**shapes: tuple[int, ...]) -> tuple[int, ...]:
+    """Broadcast batch shapes, naming the parameters when they do not fit together."""
+    try:
+        return np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        listed = ", ".join(f"`{k}` {v}" for k, v in shapes.items())
+        raise ValueError(f"the batch shapes must broadcast together; got {listed}") from None
+
+
+def _check_flag(name: str, value: object) -> bool:
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"`{name}` must be True or False; got {value!r}")
+
+
+def _check_batch(name: str, shape: object) -> tuple[int, ...]:
+    """A batch shape: an int or a tuple of ints >= 0, with at most MAX_BATCH entries."""
+    dims = (shape,) if isinstance(shape, (int, np.integer, bool, np.bool_)) else shape
+    if not isinstance(dims, (tuple, list)):
+        raise ValueError(f"`{name}` must be an integer or a tuple of integers; got {shape!r}")
+    dims = tuple(check_int(name, d, low=0) for d in dims)
+    count = int(np.prod(dims, dtype=object)) if dims else 1
+    if count > MAX_BATCH:
+        raise ValueError(f"`{name}` = {shape!r} asks for {count:,} quaternions, more than the "
+                         f"limit {MAX_BATCH:,}; raise sandbox.quaternion.MAX_BATCH to allow more")
+    return dims
 
 
 def check_quat(name: str, q: npt.ArrayLike, normalize: bool = False) -> np.ndarray:
@@ -68,8 +159,10 @@ def check_quat(name: str, q: npt.ArrayLike, normalize: bool = False) -> np.ndarr
     >>> check_quat("q", [2.0, 0, 0, 0], normalize=True)
     array([1., 0., 0., 0.])
     """
+    if not isinstance(name, str):
+        raise ValueError(f"`name` must be the parameter's name, a str; got {name!r}")
     arr = as_finite_array(name, q, last_axis=4)
-    if not normalize:
+    if not _check_flag("normalize", normalize):
         return arr
     return _unit(name, arr, "a non-zero quaternion (a zero one gives no rotation)")
 
@@ -94,7 +187,7 @@ def quat_identity(shape: int | tuple[int, ...] = ()) -> np.ndarray:
 
     Taught in: chapters/04_rotations.ipynb
     """
-    shape = (shape,) if isinstance(shape, (int, np.integer)) else tuple(shape)
+    shape = _check_batch("shape", shape)
     return np.concatenate([np.ones(shape + (1,)), np.zeros(shape + (3,))], axis=-1)
 
 
@@ -122,7 +215,8 @@ def quat_multiply(q1: npt.ArrayLike, q2: npt.ArrayLike) -> np.ndarray:
     Raises
     ------
     ValueError
-        Wrong last axis, NaN or infinite entries.
+        Wrong last axis, NaN or infinite entries, batch shapes that do not broadcast, or
+        a product too large for floating point.
 
     References
     ----------
@@ -136,12 +230,16 @@ def quat_multiply(q1: npt.ArrayLike, q2: npt.ArrayLike) -> np.ndarray:
 
     Taught in: chapters/04_rotations.ipynb
     """
-    s1, x1, y1, z1 = np.moveaxis(check_quat("q1", q1), -1, 0)
-    s2, x2, y2, z2 = np.moveaxis(check_quat("q2", q2), -1, 0)
-    return np.stack([s1 * s2 - x1 * x2 - y1 * y2 - z1 * z2,
-                     s1 * x2 + x1 * s2 + y1 * z2 - z1 * y2,
-                     s1 * y2 - x1 * z2 + y1 * s2 + z1 * x2,
-                     s1 * z2 + x1 * y2 - y1 * x2 + z1 * s2], axis=-1)
+    a, b = check_quat("q1", q1), check_quat("q2", q2)
+    _broadcast(q1=a.shape[:-1], q2=b.shape[:-1])
+    s1, x1, y1, z1 = np.moveaxis(a, -1, 0)
+    s2, x2, y2, z2 = np.moveaxis(b, -1, 0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = np.stack([s1 * s2 - x1 * x2 - y1 * y2 - z1 * z2,
+                        s1 * x2 + x1 * s2 + y1 * z2 - z1 * y2,
+                        s1 * y2 - x1 * z2 + y1 * s2 + z1 * x2,
+                        s1 * z2 + x1 * y2 - y1 * x2 + z1 * s2], axis=-1)
+    return _finite(out, "`q1` and `q2`", "their product")
 
 
 def quat_conjugate(q: npt.ArrayLike) -> np.ndarray:
@@ -176,9 +274,17 @@ def quat_norm(q: npt.ArrayLike) -> np.ndarray:
     q : array-like, shape (..., 4)
         Quaternions [s, x, y, z].
 
+    Computed without overflow or underflow: rows with huge or tiny components are divided
+    by their largest component before squaring.
+
     Returns
     -------
     ndarray, shape (...)
+
+    Raises
+    ------
+    ValueError
+        A wrong shape, NaN or infinity, or a norm above the largest float.
 
     Examples
     --------
@@ -187,7 +293,7 @@ def quat_norm(q: npt.ArrayLike) -> np.ndarray:
 
     Taught in: chapters/04_rotations.ipynb
     """
-    return np.linalg.norm(check_quat("q", q), axis=-1)
+    return _finite(_norm(check_quat("q", q)), "`q`", "its norm")
 
 
 def quat_normalize(q: npt.ArrayLike) -> np.ndarray:
@@ -197,6 +303,9 @@ def quat_normalize(q: npt.ArrayLike) -> np.ndarray:
     ----------
     q : array-like, shape (..., 4)
         Non-zero quaternions [s, x, y, z].
+
+    Rows with huge components (whose squares would overflow) are divided by their largest
+    component first, so any finite non-zero quaternion is normalised to rounding.
 
     Returns
     -------
@@ -244,7 +353,9 @@ def quat_inverse(q: npt.ArrayLike) -> np.ndarray:
     Taught in: chapters/04_rotations.ipynb
     """
     arr = check_quat("q", q)
-    out = check_quat("q", arr, normalize=True) / np.linalg.norm(arr, axis=-1, keepdims=True)
+    unit = _unit("q", arr.copy(), "a non-zero quaternion (a zero one has no inverse)")
+    m, _, r = _scaled(arr)  # 1/|q| = (1/m) / r without forming |q|, which may overflow
+    out = unit / m[..., None] / r[..., None]
     out[..., 1:] = 0.0 - out[..., 1:]
     return out
 
@@ -274,7 +385,8 @@ def quat_rotate(q: npt.ArrayLike, p: npt.ArrayLike) -> np.ndarray:
     Raises
     ------
     ValueError
-        A zero quaternion or wrong shapes.
+        A zero quaternion, wrong shapes, batch shapes that do not broadcast, or points
+        too large for floating point.
 
     Examples
     --------
@@ -286,10 +398,13 @@ def quat_rotate(q: npt.ArrayLike, p: npt.ArrayLike) -> np.ndarray:
     """
     unit = check_quat("q", q, normalize=True)
     points = as_finite_array("p", p, last_axis=3)
+    _broadcast(q=unit.shape[:-1], p=points.shape[:-1])
     s, v = unit[..., :1], unit[..., 1:]
     v, points = np.broadcast_arrays(v, points)
-    w = 2.0 * np.cross(v, points)
-    return points + s * w + np.cross(v, w)
+    with np.errstate(over="ignore", invalid="ignore"):
+        w = 2.0 * np.cross(v, points)
+        out = points + s * w + np.cross(v, w)
+    return _finite(out, "`p`", "the rotated point")
 
 
 def quat_from_axis_angle(
@@ -329,7 +444,8 @@ def quat_from_axis_angle(
     """
     n = _unit("axis", as_finite_array("axis", axis, last_axis=3), "a non-zero vector")
     phi = as_finite_array("angle", angle)
-    if degrees:
+    _broadcast(axis=n.shape[:-1], angle=phi.shape)
+    if _check_flag("degrees", degrees):
         phi = np.deg2rad(phi)
     v = np.sin(0.5 * phi)[..., None] * n
     s = np.broadcast_to(np.cos(0.5 * phi), v.shape[:-1])
@@ -374,12 +490,14 @@ def axis_angle_from_quat(q: npt.ArrayLike, degrees: bool = False) -> tuple[np.nd
 
     Taught in: chapters/04_rotations.ipynb
     """
+    degrees = _check_flag("degrees", degrees)
     unit = quat_canonical(check_quat("q", q, normalize=True))
     v = unit[..., 1:]
-    sin_half = np.linalg.norm(v, axis=-1)
+    sin_half = _norm(v)  # a vector part below about 1e-154 would square to a subnormal
     angle = 2.0 * np.arctan2(sin_half, unit[..., 0])
     safe = sin_half > 0
-    axis = np.where(safe[..., None], v / np.where(safe, sin_half, 1.0)[..., None], [1.0, 0.0, 0.0])
+    axis = np.where(safe[..., None], _direction(np.where(safe[..., None], v, 1.0)),
+                    [1.0, 0.0, 0.0])
     return axis, (np.rad2deg(angle) if degrees else angle)
 
 
@@ -447,8 +565,11 @@ def quat_angle_between(q0: npt.ArrayLike, q1: npt.ArrayLike, degrees: bool = Fal
 
     Taught in: chapters/04_rotations.ipynb
     """
-    r = quat_multiply(quat_conjugate(check_quat("q0", q0, True)), check_quat("q1", q1, True))
-    angle = 2.0 * np.arctan2(np.linalg.norm(r[..., 1:], axis=-1), np.abs(r[..., 0]))
+    degrees = _check_flag("degrees", degrees)
+    a, b = check_quat("q0", q0, normalize=True), check_quat("q1", q1, normalize=True)
+    _broadcast(q0=a.shape[:-1], q1=b.shape[:-1])
+    r = quat_multiply(quat_conjugate(a), b)
+    angle = 2.0 * np.arctan2(_norm(r[..., 1:]), np.abs(r[..., 0]))
     return np.rad2deg(angle) if degrees else angle
 
 
@@ -481,6 +602,7 @@ def quat_distance(q0: npt.ArrayLike, q1: npt.ArrayLike) -> np.ndarray:
     """
     a = check_quat("q0", q0, normalize=True)
     b = check_quat("q1", q1, normalize=True)
+    _broadcast(q0=a.shape[:-1], q1=b.shape[:-1])
     return np.minimum(np.linalg.norm(a - b, axis=-1), np.linalg.norm(a + b, axis=-1))
 
 
@@ -499,6 +621,11 @@ def quat_exp(w: npt.ArrayLike) -> np.ndarray:
     -------
     ndarray, shape (..., 4)
 
+    Raises
+    ------
+    ValueError
+        A wrong shape, NaN or infinity, or a scalar part so large that e^a overflows.
+
     Examples
     --------
     >>> np.round(quat_exp([0.0, 0.0, 0.0, np.pi / 4]), 6)
@@ -507,11 +634,13 @@ def quat_exp(w: npt.ArrayLike) -> np.ndarray:
     Taught in: chapters/04_rotations.ipynb
     """
     arr = check_quat("w", w)
-    length = np.linalg.norm(arr[..., 1:], axis=-1)
-    scale = np.exp(arr[..., 0])
-    sinc = np.sinc(length / np.pi)  # sin(x)/x without 0/0: np.sinc(y) = sin(πy)/(πy)
-    return np.concatenate([(scale * np.cos(length))[..., None],
-                           (scale * sinc)[..., None] * arr[..., 1:]], axis=-1)
+    length = _finite(_norm(arr[..., 1:]), "the vector parts of `w`", "their length")
+    with np.errstate(over="ignore", invalid="ignore"):
+        scale = np.exp(arr[..., 0])
+        sinc = np.sinc(length / np.pi)  # sin(x)/x without 0/0: np.sinc(y) = sin(πy)/(πy)
+        out = np.concatenate([(scale * np.cos(length))[..., None],
+                              (scale * sinc)[..., None] * arr[..., 1:]], axis=-1)
+    return _finite(out, "the scalar parts of `w`", "e^a")
 
 
 def quat_log(q: npt.ArrayLike) -> np.ndarray:
@@ -545,15 +674,18 @@ def quat_log(q: npt.ArrayLike) -> np.ndarray:
     Taught in: chapters/04_rotations.ipynb
     """
     arr = check_quat("q", q)
-    check_quat("q", arr, normalize=True)  # refuses zeros with the message
-    norm = np.linalg.norm(arr, axis=-1)
-    v = arr[..., 1:]
-    sin_part = np.linalg.norm(v, axis=-1)
-    theta = np.arctan2(sin_part, arr[..., 0])
+    unit = _unit("q", arr.copy(), "a non-zero quaternion (a zero one has no logarithm)")
+    m, _, r = _scaled(arr)
+    log_norm = np.log(m) + np.log(r)  # ln|q| without forming |q|, which may overflow
+    # the angle and the axis depend on the direction of q only: read them off the unit one
+    v = unit[..., 1:]
+    sin_part = _norm(v)
+    theta = np.arctan2(sin_part, unit[..., 0])
     safe = sin_part > 0
-    vector = np.where(safe, theta / np.where(safe, sin_part, 1.0), 0.0)[..., None] * v
+    axis = np.where(safe[..., None], _direction(np.where(safe[..., None], v, 1.0)), 0.0)
+    vector = theta[..., None] * axis
     vector[..., 0] += np.where(~safe & (arr[..., 0] < 0), np.pi, 0.0)  # log(-1) = [0; π, 0, 0]
-    return np.concatenate([np.log(norm)[..., None], vector], axis=-1)
+    return np.concatenate([log_norm[..., None], vector], axis=-1)
 
 
 def random_quat(
@@ -577,7 +709,8 @@ def random_quat(
     Raises
     ------
     ValueError
-        ``rng`` is None or not a generator or integer seed.
+        ``rng`` is None or not a generator or non-negative integer seed; ``size`` not a
+        batch shape, or more than :data:`MAX_BATCH` quaternions.
 
     References
     ----------
@@ -591,10 +724,7 @@ def random_quat(
 
     Taught in: chapters/04_rotations.ipynb
     """
-    if not isinstance(rng, (np.random.Generator, int, np.integer)) or isinstance(rng, bool):
-        raise ValueError("`rng` must be a numpy Generator or an integer seed, for example "
-                         f"np.random.default_rng(0); got {rng!r}")
-    generator = np.random.default_rng(rng)
-    shape = (size,) if isinstance(size, (int, np.integer)) else tuple(size or ())
+    generator = check_rng("rng", rng)
+    shape = () if size is None else _check_batch("size", size)
     sample = generator.standard_normal(shape + (4,))  # an all-zero draw has probability 0
     return sample / np.linalg.norm(sample, axis=-1, keepdims=True)

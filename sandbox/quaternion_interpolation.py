@@ -34,34 +34,59 @@ _BLOCK = 8192  # rows per block in quat_slerp's fast path: its temporaries stay 
 _FEW = 256  # fewer quaternions than this take the checked path (less overhead per call)
 _HUGE_NORM2 = 1e150  # squared norms above this take the checked path (products would overflow)
 _UNIT_TOL = 2.0**-48  # squared norms this close to 1 are taken as unit by quat_slerp's fast path
+_FAR_BLEND = 1e300  # blends beyond this take the checked path (t θ may overflow there)
 
 
-def _check_pair(q0: npt.ArrayLike, q1: npt.ArrayLike, shortest: bool):
-    """Unit q0, q1, their dot product, and the sign (+-1) to apply to q1 for ``shortest``."""
+def _check_flag(name: str, value: object) -> bool:
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"`{name}` must be True or False; got {value!r}")
+
+
+def _check_shapes(**shapes: tuple[int, ...]) -> tuple[int, ...]:
+    """Broadcast batch shapes, naming the parameters when they do not fit together."""
+    try:
+        return np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        listed = ", ".join(f"`{k}` {v}" for k, v in shapes.items())
+        raise ValueError(f"the batch shapes must broadcast together; got {listed}") from None
+
+
+def _check_pair(q0: npt.ArrayLike, q1: npt.ArrayLike, shortest: object, t: npt.ArrayLike):
+    """Unit q0, q1, the blend parameters t, q0 . q1 (made >= 0 for ``shortest``) and the
+    sign (+-1) to apply to q1."""
+    shortest = _check_flag("shortest", shortest)
     a = check_quat("q0", q0, normalize=True)
     b = check_quat("q1", q1, normalize=True)
+    u = as_finite_array("t", t)
+    _check_shapes(q0=a.shape[:-1], q1=b.shape[:-1], t=u.shape)
     cos = np.einsum("...i,...i->...", a, b)
     if shortest:
-        return a, b, np.abs(cos), np.where(cos < 0, -1.0, 1.0)
+        return a, b, u, np.abs(cos), np.where(cos < 0, -1.0, 1.0)
     if np.any(cos < -1 + 1e-12):
         index = tuple(int(i) for i in np.argwhere(cos < -1 + 1e-12)[0])
         where = f" at index {index[0] if len(index) == 1 else index}" if index else ""
         raise ValueError("`q1` must not be the exact opposite of `q0` when shortest=False "
                          "(q1 = -q0 is the same rotation, joined by no unique great arc); "
                          f"got q1 = -q0{where}")
-    return a, b, cos, 1.0
+    return a, b, u, cos, 1.0
 
 
 def _slerp_weights(cos: np.ndarray, u: np.ndarray):
     """sin((1-u)θ)/sin θ and sin(uθ)/sin θ with θ = arccos(cos) (θ = 0 gives 1 - u, u).
 
     Uses sin((1-u)θ) = sin θ cos(uθ) - cos θ sin(uθ): three transcendentals, not four.
-    The ratios stay accurate as θ -> 0; only θ = 0 itself needs its limit.
+    The ratios stay accurate as θ -> 0; only θ = 0 itself needs its limit, and there a
+    blend far outside [0, 1] gives (1, 0): the keys coincide, and 1 - u and u would cancel.
     """
     cos = np.clip(cos, -1.0, 1.0)
-    sin, angle = np.sqrt((1.0 - cos) * (1.0 + cos)), u * np.arccos(cos)  # sin = sin(arccos)
+    with np.errstate(over="ignore"):
+        sin, angle = np.sqrt((1.0 - cos) * (1.0 + cos)), u * np.arccos(cos)  # sin = sin(arccos)
+    if not np.isfinite(angle).all():
+        raise ValueError("`t` is too far outside [0, 1]: the angle t θ of the blend overflows "
+                         "the floating-point range")
     zero = sin == 0
-    w1 = np.where(zero, u, np.sin(angle) / np.where(zero, 1.0, sin))
+    w1 = np.where(zero, np.where(np.abs(u) <= 1, u, 0.0), np.sin(angle) / np.where(zero, 1.0, sin))
     return np.cos(angle) - cos * w1, w1
 
 
@@ -115,8 +140,8 @@ def quat_slerp(
         return fast
     # Anything unusual (bad input, zero or huge norms, q1 = -q0 without shortest): the
     # checked path, which raises the message or handles the edge case.
-    a, b, cos, sign = _check_pair(q0, q1, shortest)
-    w0, w1 = _slerp_weights(cos, as_finite_array("t", t))
+    a, b, u, cos, sign = _check_pair(q0, q1, shortest, t)
+    w0, w1 = _slerp_weights(cos, u)
     out = w0[..., None] * a
     out += (sign * w1)[..., None] * b  # "+=": one large temporary fewer
     return out
@@ -125,9 +150,12 @@ def quat_slerp(
 def _as_float_array(x) -> np.ndarray | None:
     """``x`` as a float array, without a copy when it is one already; None if not numeric."""
     try:
-        return np.asarray(x, dtype=float)
+        arr = np.asarray(x)
     except (TypeError, ValueError):
         return None
+    if arr.dtype.kind not in "fiu":  # complex, text, objects: the checked path explains
+        return None
+    return arr.astype(float, copy=False)
 
 
 def _slerp_fast(q0, q1, t, shortest: bool) -> np.ndarray | None:
@@ -149,6 +177,8 @@ def _slerp_fast(q0, q1, t, shortest: bool) -> np.ndarray | None:
     norm NaN or infinite, so the min and max of the squared norms in each block catch it
     together with zero quaternions (as ``Track._locate`` checks ``t`` by its min and max).
     """
+    if not isinstance(shortest, (bool, np.bool_)):
+        return None
     a, b, u = _as_float_array(q0), _as_float_array(q1), _as_float_array(t)
     if a is None or b is None or u is None or a.shape[-1:] != (4,) or b.shape[-1:] != (4,):
         return None
@@ -159,7 +189,7 @@ def _slerp_fast(q0, q1, t, shortest: bool) -> np.ndarray | None:
     except ValueError:
         return None
     count = int(np.prod(lead, dtype=np.int64))
-    if count == 0 or not (np.isfinite(u.min()) and np.isfinite(u.max())):
+    if count == 0 or not (-_FAR_BLEND <= u.min() and u.max() <= _FAR_BLEND):  # NaN too
         return None
     a = np.broadcast_to(a, lead + (4,)).reshape(-1, 4)  # views unless broadcasting copies
     b = np.broadcast_to(b, lead + (4,)).reshape(-1, 4)
@@ -216,9 +246,10 @@ def _slerp_fast(q0, q1, t, shortest: bool) -> np.ndarray | None:
         g -= 1.0  # cos(uθ)
         if sin.min() > 0:
             w1 /= sin
-        else:  # θ = 0 somewhere: the limit of sin(uθ)/sin θ is u
+        else:  # θ = 0 somewhere: the limit of sin(uθ)/sin θ is u (0 far outside [0, 1])
             zero = sin == 0
-            w1[...] = np.where(zero, h, w1 / np.where(zero, 1.0, sin))
+            w1[...] = np.where(zero, np.where(np.abs(h) <= 1, h, 0.0),
+                               w1 / np.where(zero, 1.0, sin))
         np.multiply(cos, w1, out=cos)
         g -= cos  # w0 = cos(uθ) - cos θ sin(uθ)/sin θ = sin((1-u)θ)/sin θ
         if unit:
@@ -275,10 +306,16 @@ def quat_nlerp(
 
     Taught in: chapters/04_rotations.ipynb
     """
-    a, b, _, sign = _check_pair(q0, q1, shortest)
-    u = as_finite_array("t", t)
-    p = (1.0 - u)[..., None] * a
-    p += (sign * u)[..., None] * b
+    a, b, u, _, sign = _check_pair(q0, q1, shortest, t)
+    w = u[..., None]
+    far = np.abs(w) > 1
+    with np.errstate(over="ignore", invalid="ignore"):  # rows far outside [0, 1] are redone
+        p = (1.0 - w) * a
+        p += (sign * u)[..., None] * b
+    if far.any():  # there p / t has the direction of p, and neither overflows nor cancels
+        inverse = np.divide(1.0, w, out=np.zeros_like(w), where=far)
+        p = np.where(far, np.sign(w) * (inverse * a + (np.asarray(sign)[..., None] * b - a)), p)
+        p /= np.max(np.abs(p), axis=-1, keepdims=True)
     return p / np.sqrt(np.einsum("...i,...i->...", p, p))[..., None]
 
 
@@ -360,7 +397,7 @@ def quat_de_casteljau(
         raise ValueError(
             f"`control_points` must have shape (m + 1, 4) with m >= 1; got shape {points.shape}"
         )
-    points = align_keys(points) if shortest else points
+    points = align_keys(points) if _check_flag("shortest", shortest) else points
     u = check_in_range("t", t, 0.0, 1.0)
     level = np.broadcast_to(points, u.shape + points.shape)
     w = u[..., None]
@@ -481,9 +518,10 @@ def quat_squad_segment(
 
     Taught in: chapters/04_rotations.ipynb
     """
-    check_quat("a0", a0, normalize=True)
-    check_quat("a1", a1, normalize=True)
+    shapes = {name: check_quat(name, q, normalize=True).shape[:-1]
+              for name, q in (("q0", q0), ("q1", q1), ("a0", a0), ("a1", a1))}
     h = check_in_range("u", u, 0.0, 1.0)
+    _check_shapes(**shapes, u=h.shape)
     chord = quat_slerp(q0, q1, h, shortest=False)
     inner = quat_slerp(a0, a1, h, shortest=False)
     return quat_slerp(chord, inner, 2 * h * (1 - h), shortest=False)

@@ -53,6 +53,26 @@ def _slerp_and_derivative(a, da, b, db, w, dw):
     return f, df
 
 
+def _shown(value: object) -> object:
+    """A choice argument as check_choice can compare it (an array by its repr)."""
+    return value if isinstance(value, (str, int, float, type(None))) else repr(value)
+
+
+def _check_spacing(times: np.ndarray) -> None:
+    """Refuse key times whose spans overflow, or so close that dq/dt would (|dq/dt| is at
+    most a few times pi over the key spacing)."""
+    with np.errstate(over="ignore", divide="ignore"):
+        span = times[-1] - times[0]
+        rate = 16.0 / np.diff(times)
+    if not np.isfinite(span):
+        raise ValueError(f"`times` must span a finite duration; got {times[0]:g} to "
+                         f"{times[-1]:g} s, whose difference overflows")
+    if not np.isfinite(rate).all():
+        k = int(np.argmax(~np.isfinite(rate)))
+        raise ValueError("`times` must be far enough apart for the angular velocity to stay "
+                         f"finite; got keys {times[k + 1] - times[k]:g} s apart at index {k + 1}")
+
+
 class QuaternionKeys(NamedTuple):
     """The keys of a quaternion track: times (n,) and unit quaternions Q (n, 4) as given."""
 
@@ -101,6 +121,7 @@ class QuaternionTrack(KeyedSpan):
     ) -> None:
         times = as_finite_array("times", times, ndim=1)
         keys = check_quat("Q", Q, normalize=True)
+
         if keys.ndim != 2:
             raise ValueError(f"`Q` must have shape (n, 4); got shape {keys.shape}")
         if times.shape[0] < 2:
@@ -110,9 +131,11 @@ class QuaternionTrack(KeyedSpan):
                 f"`Q` must have one quaternion per key time ({times.shape[0]}); "
                 f"got {keys.shape[0]}"
             )
-        check_strictly_increasing("times", times)
-        self.interpolation = check_choice("interpolation", interpolation, INTERPOLATIONS)
-        self.extrapolation = check_choice("extrapolation", extrapolation, EXTRAPOLATIONS)
+        with np.errstate(over="ignore"):  # a difference of huge times is +inf: still increasing
+            check_strictly_increasing("times", times)
+        _check_spacing(times)
+        self.interpolation = check_choice("interpolation", _shown(interpolation), INTERPOLATIONS)
+        self.extrapolation = check_choice("extrapolation", _shown(extrapolation), EXTRAPOLATIONS)
         self._keys = QuaternionKeys(times, keys)
         self._aligned = align_keys(keys)
         if self.interpolation == "squad":

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array
+from ._validation import as_finite_array, check_int, check_positive
 from .quaternion import ZERO_NORM, check_quat
 
 __all__ = ["check_rotation_matrix", "matrix_from_quat", "matrix_lerp", "quat_from_matrix"]
@@ -47,7 +47,7 @@ def check_rotation_matrix(
     ------
     ValueError
         Wrong shape, NaN or infinity, columns not orthonormal (the error and where),
-        or a reflection (det = -1).
+        a reflection (det = -1), or a ``tol`` that is negative or not finite.
 
     Examples
     --------
@@ -56,13 +56,23 @@ def check_rotation_matrix(
     ...
     ValueError: `R` must be a rotation matrix; got a reflection: det = -1
     """
+    if not isinstance(name, str):
+        raise ValueError(f"`name` must be the parameter's name, a str; got {name!r}")
+    tol = check_positive("tol", tol, strict=False)  # NaN would switch the check off
+    sizes = (dims,) if isinstance(dims, (int, np.integer, bool, np.bool_)) else dims
+    if not isinstance(sizes, (tuple, list)) or not sizes:
+        raise ValueError(f"`dims` must be a tuple of matrix sizes such as (2, 3); got {dims!r}")
+    dims = tuple(check_int("dims", d, low=1) for d in sizes)
     arr = as_finite_array(name, R)
     if arr.ndim < 2 or arr.shape[-1] != arr.shape[-2] or arr.shape[-1] not in dims:
         want = " or ".join(f"(..., {d}, {d})" for d in dims)
         raise ValueError(f"`{name}` must have shape {want}; got shape {arr.shape}")
-    gram = np.swapaxes(arr, -1, -2) @ arr
+    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: an infinite error
+        gram = np.swapaxes(arr, -1, -2) @ arr
+        gram = np.where(np.isfinite(gram), gram, np.inf)
     error = np.abs(gram - np.eye(arr.shape[-1])).max(axis=(-1, -2))
-    det = np.linalg.det(arr)
+    with np.errstate(over="ignore", invalid="ignore"):
+        det = np.linalg.det(arr)
     tolerance = f" (tolerance {tol:g})"
     checks = ((error, error > tol, "columns not orthonormal: max error {:.3g}{}" + tolerance),
               (det, det < 0, "a reflection: det = {:.3g}{}"))
@@ -143,9 +153,12 @@ def _matrix_from_quat_fast(q: npt.ArrayLike) -> np.ndarray | None:
     validate the input at no extra pass.
     """
     try:
-        arr = np.asarray(q, dtype=float)
+        arr = np.asarray(q)
     except (TypeError, ValueError):
         return None
+    if arr.dtype.kind not in "fiu":  # complex, text, objects: the checked path explains
+        return None
+    arr = arr.astype(float, copy=False)
     if arr.shape[-1:] != (4,) or arr.size < 4 * _FEW:
         return None  # bad input, or a few quaternions: the checked path has less overhead
     flat = arr.reshape(-1, 4)
@@ -205,7 +218,7 @@ def quat_from_matrix(R: npt.ArrayLike, tol: float = 1e-6) -> np.ndarray:
     R : array-like, shape (..., 3, 3)
         Rotation matrices acting on column vectors.
     tol : float
-        Largest accepted entry of |R^T R - I|.
+        Largest accepted entry of |R^T R - I|, finite and >= 0.
 
     Returns
     -------
@@ -215,7 +228,8 @@ def quat_from_matrix(R: npt.ArrayLike, tol: float = 1e-6) -> np.ndarray:
     Raises
     ------
     ValueError
-        Wrong shape, NaN or infinity, columns not orthonormal, or a reflection (det = -1).
+        Wrong shape, NaN or infinity, columns not orthonormal, a reflection (det = -1),
+        or a negative or non-finite ``tol``.
 
     References
     ----------
@@ -284,5 +298,19 @@ def matrix_lerp(R0: npt.ArrayLike, R1: npt.ArrayLike, t: npt.ArrayLike) -> np.nd
             f"`R1` must be the same size as `R0` ({a.shape[-1]}x{a.shape[-1]}); "
             f"got shape {b.shape}"
         )
-    u = as_finite_array("t", t)[..., None, None]
-    return (1.0 - u) * a + u * b
+    u = as_finite_array("t", t)
+    try:
+        np.broadcast_shapes(a.shape[:-2], b.shape[:-2], u.shape)
+    except ValueError:
+        raise ValueError(f"the batch shapes must broadcast together; got `R0` {a.shape[:-2]}, "
+                         f"`R1` {b.shape[:-2]}, `t` {u.shape}") from None
+    u = u[..., None, None]
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = (1.0 - u) * a + u * b
+        far = np.abs(u) > 1  # there R0 + t (R1 - R0), where the two terms do not cancel
+        if far.any():
+            out = np.where(far, a + u * (b - a), out)
+    if not np.isfinite(out).all():
+        raise ValueError("`t` is too far outside [0, 1]: the blend overflows the floating-point "
+                         "range")
+    return out

@@ -1,10 +1,16 @@
-"""The result every exercise checker returns, and the comparison they share."""
+"""The result every exercise checker returns, and the checks and comparison they share."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+from .._validation import check_int, check_rng
+
+MAX_CASES = 10_000
+"""Most cases a checker runs in one call; raise it (``sandbox.exercises.checking.MAX_CASES``)
+on purpose."""
 
 
 @dataclass(frozen=True)
@@ -25,10 +31,34 @@ class CheckResult:
 
 
 
+def check_function(name: str, fn: object) -> None:
+    """Refuse a student's "function" that cannot be called (a number, say)."""
+    if not callable(fn):
+        raise TypeError(f"`{name}` must be your function (callable); got {type(fn).__name__}")
+
+
+def check_cases(name: str, cases: object, low: int = 1) -> int:
+    """The number of cases to run: an integer >= ``low`` (a checker that compares nothing
+    must not pass) and at most :data:`MAX_CASES`."""
+    return check_int(name, cases, low=low, high=MAX_CASES,
+                     hint="; raise sandbox.exercises.checking.MAX_CASES to allow more")
+
+
+def check_arguments(fn: object, cases: object, seed: object, low: int = 1,
+                    fn_name: str = "fn", cases_name: str = "cases"):
+    """The shared entry checks of a checker: (cases, a Generator from ``seed``)."""
+    check_function(fn_name, fn)
+    return check_cases(cases_name, cases, low), check_rng("seed", seed)
+
+
 def call_student(fn, *args):
     """Call the student's function; turn an exception into a readable failure."""
     try:
-        return np.asarray(fn(*args), dtype=float), None
+        raw = np.asarray(fn(*args))
+        if raw.dtype.kind == "c":
+            return None, CheckResult(False, "your function returned complex numbers; the answer "
+                                            "is real")
+        return raw.astype(float), None
     except Exception as exc:  # a student's bug must not end the lesson
         return None, CheckResult(False, f"your function raised {type(exc).__name__}: {exc}")
 

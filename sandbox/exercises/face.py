@@ -11,7 +11,7 @@ import numpy as np
 
 from ..face import generic_face
 from ..facs import action_unit_displacements, blend
-from .checking import CheckResult, call_student, first_difference
+from .checking import CheckResult, call_student, check_arguments, first_difference
 
 __all__ = ["check_blend"]
 
@@ -25,10 +25,10 @@ def check_blend(fn: Callable, cases: int = 8, seed: int = 0, density: float = 0.
     ``neutral + sum_k weights[k] * fields[k]``. The first case is the neutral face (no
     weights), the second one AU, the rest random mixes.
     """
+    cases, rng = check_arguments(fn, cases, seed)
     face = generic_face(density)
     fields = action_unit_displacements(face)
     names = sorted(fields)
-    rng = np.random.default_rng(seed)
     for case in range(cases):
         if case == 0:
             weights = {}

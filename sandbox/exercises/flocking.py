@@ -10,7 +10,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..boids import allocate_acceleration, average_urges, find_neighbours, separation_velocity
-from .checking import CheckResult, call_student, first_difference
+from .checking import CheckResult, call_student, check_arguments, first_difference
 
 __all__ = ["check_allocation", "check_separation"]
 
@@ -22,7 +22,7 @@ def check_separation(fn: Callable, cases: int = 12, seed: int = 0) -> CheckResul
     Each mate j closer than r_s pushes boid i along the unit vector from j to i with
     strength ``speed (1 - d / r_s)``; the desired velocity is v plus the pushes.
     """
-    rng = np.random.default_rng(seed)
+    cases, rng = check_arguments(fn, cases, seed)
     for case in range(cases):
         n = int(rng.integers(2, 9))
         p = rng.uniform(-1.5, 1.5, (n, 3))
@@ -58,7 +58,7 @@ def check_allocation(fn: Callable, cases: int = 20, seed: int = 0) -> CheckResul
     (row 0 first) until the budget of acceleration magnitude runs out, the one that
     exhausts it in part, the rest not at all.
     """
-    rng = np.random.default_rng(seed)
+    cases, rng = check_arguments(fn, cases, seed)
     for case in range(cases):
         u, n = int(rng.integers(1, 5)), int(rng.integers(1, 6))
         requests = rng.normal(scale=3.0, size=(u, n, 3))

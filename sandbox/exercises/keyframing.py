@@ -10,7 +10,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..keyframes import hermite_segment, printed_tcb_tangents, tcb_tangents
-from .checking import CheckResult, call_student, first_difference
+from .checking import CheckResult, call_student, check_arguments, first_difference
 
 __all__ = ["check_hermite_segment", "check_tcb_tangents"]
 
@@ -35,7 +35,7 @@ def check_tcb_tangents(fn: Callable, cases: int = 25, seed: int = 0) -> CheckRes
     only entries 1 .. n-2 are compared (the end keys depend on an end condition).
     The first cases have uniformly spaced keys, the later ones uneven spacing.
     """
-    rng = np.random.default_rng(seed)
+    cases, rng = check_arguments(fn, cases, seed)
     for case, times, values, (t, c, b) in _random_cases(rng, cases):
         got, failure = call_student(fn, times, values, t, c, b)
         if failure is not None:
@@ -69,7 +69,7 @@ def check_hermite_segment(fn: Callable, cases: int = 25, seed: int = 0) -> Check
     ``p0, p1`` are end values, ``m0, m1`` end tangents per unit of the segment parameter,
     ``x`` an array of shape (m,) in [0, 1]; the result has shape (m,).
     """
-    rng = np.random.default_rng(seed)
+    cases, rng = check_arguments(fn, cases, seed)
     x = np.linspace(0.0, 1.0, 11)
     for case in range(cases):
         p0, p1, m0, m1 = rng.normal(size=4)

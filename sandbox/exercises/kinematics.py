@@ -19,7 +19,7 @@ from ..quaternion import random_quat
 from ..rotation_conversions import matrix_from_quat
 from ..skeleton_examples import planar_chain, serial_chain
 from ..skinning import linear_blend_skin
-from .checking import CheckResult, call_student
+from .checking import CheckResult, call_student, check_arguments
 
 __all__ = ["check_blend_vertex", "check_fk_two_link", "check_jacobian_column"]
 
@@ -51,9 +51,9 @@ def check_fk_two_link(fn: Callable, cases: int = 30, seed: int = 0) -> CheckResu
     (l1 cos θ1 + l2 cos(θ1 + θ2), l1 sin θ1 + l2 sin(θ1 + θ2)). Hand-picked poses come first
     (straight, a right-angled elbow, folded back), then seeded random ones.
     """
+    cases, rng = check_arguments(fn, cases, seed)
     fixed = [(0.0, 0.0, 1.0, 1.0), (np.pi / 2, -np.pi / 2, 1.0, 1.0), (0.3, np.pi / 2, 1.0, 0.5),
              (np.pi / 3, np.pi, 1.0, 0.6)]
-    rng = np.random.default_rng(seed)
     for case in range(len(fixed) + cases):
         if case < len(fixed):
             t1, t2, l1, l2 = fixed[case]
@@ -85,8 +85,8 @@ def check_jacobian_column(fn: Callable, cases: int = 25, seed: int = 0) -> Check
     :func:`sandbox.kinematics.jacobian` for that joint. The cases are the joints of seeded
     random poses of a 4-joint chain that leaves the plane, so every column is a real one.
     """
+    cases, rng = check_arguments(fn, cases, seed)
     chain = serial_chain([0.6, 0.5, 0.4, 0.3], axes="alternate")
-    rng = np.random.default_rng(seed)
     tip = chain.index("tip")
     checked = 0
     for case in range(cases):
@@ -137,7 +137,7 @@ def check_blend_vertex(fn: Callable, cases: int = 25, seed: int = 0) -> CheckRes
     joints. The answer is sum_i w_i (M_i [v, 1])[:3], as
     :func:`sandbox.skinning.linear_blend_skin` computes it.
     """
-    rng = np.random.default_rng(seed)
+    cases, rng = check_arguments(fn, cases, seed)
     for case in range(cases):
         k = 3 if case % 5 == 4 else 1 + case % 4
         v = rng.uniform(-1.0, 1.0, 3)

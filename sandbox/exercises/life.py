@@ -10,7 +10,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..life import Rule, neighbour_counts, parse_rule
-from .checking import CheckResult, call_student
+from .checking import CheckResult, call_student, check_arguments, check_function
 
 __all__ = ["check_cell_rule", "check_neighbour_counts"]
 
@@ -20,6 +20,7 @@ def check_cell_rule(fn: Callable, rule: str | Rule = "B3/S23") -> CheckResult:
 
     ``alive`` is a bool, ``neighbours`` an int from 0 to 8; all 18 cases are tried.
     """
+    check_function("fn", fn)
     r = parse_rule(rule)
     for alive in (False, True):
         for n in range(9):
@@ -48,7 +49,7 @@ def check_neighbour_counts(fn: Callable, cases: int = 20, seed: int = 0) -> Chec
     ``board`` is a boolean array (h, w); the result must have the same shape, each entry
     the number of live cells among the 8 around it.
     """
-    rng = np.random.default_rng(seed)
+    cases, rng = check_arguments(fn, cases, seed)
     for case in range(cases):
         shape = (int(rng.integers(3, 12)), int(rng.integers(3, 12)))
         board = rng.random(shape) < 0.45

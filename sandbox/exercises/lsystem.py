@@ -11,7 +11,7 @@ import numpy as np
 
 from ..lsystem import LSystem
 from ..turtle import turtle
-from .checking import CheckResult
+from .checking import CheckResult, check_arguments
 
 __all__ = ["check_rewrite", "check_turtle_end"]
 
@@ -35,7 +35,7 @@ def check_rewrite(fn: Callable, cases: int = 30, seed: int = 0) -> CheckResult:
     ``rules`` is a dict {symbol: successor string} (deterministic, context-free); symbols
     without a rule are copied.
     """
-    rng = np.random.default_rng(seed)
+    cases, rng = check_arguments(fn, cases, seed)
     fixed = [("A", {"A": "AB", "B": "A"}), ("F+F", {"F": "F-F"}), ("AB", {"A": "B", "B": "A"})]
     for case in range(cases):
         if case < len(fixed):
@@ -66,7 +66,7 @@ def check_turtle_end(fn: Callable, cases: int = 25, seed: int = 0) -> CheckResul
     The strings use ``F`` (forward one unit), ``+`` (turn left), ``-`` (turn right),
     ``[`` and ``]``; the turtle starts at (0, 0) heading along +y.
     """
-    rng = np.random.default_rng(seed)
+    cases, rng = check_arguments(fn, cases, seed)
     fixed = [("F", 90.0), ("F+F", 90.0), ("F-F", 90.0), ("F[+F]F", 45.0)]
     for case in range(cases):
         if case < len(fixed):

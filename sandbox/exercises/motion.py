@@ -11,7 +11,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..arclength import ArcLengthTable
-from .checking import CheckResult, call_student, first_difference
+from .checking import CheckResult, call_student, check_arguments, first_difference
 
 __all__ = ["check_chord_table", "check_u_of_s"]
 
@@ -31,8 +31,7 @@ class _Polynomial:
         return self.c[1] + u * (2 * self.c[2] + 3 * u * self.c[3])
 
 
-def _tables(seed: int, cases: int):
-    rng = np.random.default_rng(seed)
+def _tables(rng: np.random.Generator, cases: int):
     for case in range(cases):
         curve = _Polynomial(rng, dim=int(rng.integers(2, 4)))
         n = int(rng.integers(2, 40)) if case else 2  # the first case: a single chord
@@ -46,7 +45,8 @@ def check_chord_table(fn: Callable, cases: int = 20, seed: int = 0) -> CheckResu
     shape (n,), the length of the polyline from the first point to each point, starting
     at 0. Compared with ``ArcLengthTable(..., method="chord").s_nodes`` on random cubics.
     """
-    for case, _rng, table in _tables(seed, cases):
+    cases, rng = check_arguments(fn, cases, seed)
+    for case, _rng, table in _tables(rng, cases):
         points = np.asarray(table.curve(table.u_nodes))
         got, failure = call_student(fn, points)
         if failure is not None:
@@ -73,7 +73,8 @@ def check_u_of_s(fn: Callable, cases: int = 20, seed: int = 0) -> CheckResult:
     total length and the nodes themselves, where off-by-one searches go wrong.
     Compared with :meth:`sandbox.arclength.ArcLengthTable.u` (no Newton refinement).
     """
-    for case, rng, table in _tables(seed, cases):
+    cases, rng = check_arguments(fn, cases, seed)
+    for case, rng, table in _tables(rng, cases):
         u_nodes, s_nodes = np.array(table.u_nodes), np.array(table.s_nodes)
         s = np.concatenate([[0.0, table.length], s_nodes[1:-1],
                             rng.uniform(0.0, table.length, 25)])

@@ -11,7 +11,8 @@ from collections.abc import Callable
 import numpy as np
 
 from ..easing import EASINGS
-from .checking import CheckResult, call_student, first_difference
+from .checking import (CheckResult, call_student, check_arguments, check_function,
+                       first_difference)
 
 __all__ = ["check_smoothstep", "check_squash_scales"]
 
@@ -23,8 +24,11 @@ def check_smoothstep(value: Callable, derivative: Callable, samples: int = 101,
     ``x`` is an array of shape (m,) in [0, 1] (the ends included, the rest seeded random);
     each function returns shape (m,). The verdict names the first x that differs and says
     whether the ends are right (f(0) = 0, f(1) = 1, f'(0) = f'(1) = 0: slow in, slow out).
+    ``samples`` >= 3: the two ends and the middle come first.
     """
-    rng = np.random.default_rng(seed)
+    check_function("derivative", derivative)
+    samples, rng = check_arguments(value, samples, seed, low=3, fn_name="value",
+                                   cases_name="samples")
     x = np.concatenate([[0.0, 1.0, 0.5], rng.random(samples - 3)])
     reference = EASINGS["smoothstep"]
     for label, fn, expected in (("value", value, reference(x)),
@@ -55,9 +59,10 @@ def check_squash_scales(fn: Callable, cases: int = 200, seed: int = 0) -> CheckR
     ``k`` has shape (m,), values in (0, 3] (k < 1 is a squash); ``fn`` returns shape (m, 3)
     with s_y = k, s_x = s_z and s_x s_y s_z = 1 to 1e-12: the scales
     :func:`sandbox.principles.squash_stretch` gives for a stretch (or squash) k along y.
+    ``cases`` >= 1 stretch factors: 1, 2 and 0.5 first, then seeded random ones.
     """
-    rng = np.random.default_rng(seed)
-    k = np.concatenate([[1.0, 2.0, 0.5], rng.uniform(0.2, 3.0, cases - 3)])
+    cases, rng = check_arguments(fn, cases, seed)
+    k = np.concatenate([[1.0, 2.0, 0.5], rng.uniform(0.2, 3.0, max(cases - 3, 0))])[:cases]
     got, failure = call_student(fn, k)
     if failure is not None:
         return failure

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..quaternion import quat_from_axis_angle, quat_multiply, random_quat
 from ..quaternion_interpolation import quat_nlerp, quat_slerp
-from .checking import CheckResult, call_student
+from .checking import CheckResult, call_student, check_arguments
 
 __all__ = ["check_quat_multiply", "check_slerp"]
 
@@ -60,8 +60,8 @@ def check_quat_multiply(fn: Callable, cases: int = 25, seed: int = 0) -> CheckRe
     products (i j = k, j i = -k, i i = -1 ...) come first, then random quaternions that are
     not unit length (the product is defined for any quaternions).
     """
+    cases, rng = check_arguments(fn, cases, seed)
     basis_cases = [(a, b) for a in "ijk" for b in "ijk"] + [("1", "i"), ("k", "1")]
-    rng = np.random.default_rng(seed)
     for case in range(len(basis_cases) + cases):
         if case < len(basis_cases):
             names = basis_cases[case]
@@ -108,7 +108,7 @@ def check_slerp(fn: Callable, cases: int = 20, seed: int = 0) -> CheckResult:
     nearly equal keys (sin θ close to 0). Answers equal up to the sign count as right:
     q and -q are the same rotation.
     """
-    rng = np.random.default_rng(seed)
+    cases, rng = check_arguments(fn, cases, seed)
     t_values = (0.0, 0.25, 0.5, 0.8, 1.0)
     identity = np.array([1.0, 0.0, 0.0, 0.0])
     pairs = [(identity, quat_from_axis_angle([0, 0, 1], 120, degrees=True), "axis")]
