@@ -44,10 +44,12 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_in_range, check_positive
+from ._validation import as_finite_array, check_in_range, check_int, check_positive, check_rng
 
 __all__ = [
     "MAX_VOXELS",
+    "MAX_VOXEL_UPDATES",
+    "STEP_COST",
     "cloud_run",
     "cloud_step",
     "diffuse",
@@ -58,32 +60,109 @@ __all__ = [
 
 MAX_VOXELS = 4_000_000
 """Largest grid accepted (for example 160^3); raise ``sandbox.automata3d.MAX_VOXELS`` on purpose."""
+MAX_VOXEL_UPDATES = 10**8
+"""Largest number of voxel updates one :func:`cloud_run` (``steps`` times the voxels) or one
+:func:`random_vapour` (``smoothing`` times the voxels) does, a step counting at least
+:data:`STEP_COST` voxels, so that a typo cannot hang the lesson. Pass ``max_updates=`` to
+:func:`cloud_run`, or raise ``sandbox.automata3d.MAX_VOXEL_UPDATES`` on purpose."""
+STEP_COST = 4096
+"""Voxel updates charged for one step at the least: the fixed cost of the numpy calls."""
+_SCALE_ABOVE = 2.0**1000  # amounts larger than this are scaled down (exactly) before a step
 
 
-def _check_grid(name: str, grid: npt.ArrayLike) -> np.ndarray:
-    arr = as_finite_array(name, grid, ndim=3)
-    if min(arr.shape) < 1:
-        raise ValueError(f"`{name}` must have at least one voxel along each axis; got shape {arr.shape}")
-    if arr.size > MAX_VOXELS:
+def _finite(name: str, values: object, ndim: int | None = None) -> np.ndarray:
+    """``as_finite_array`` for amounts: also refuses ragged nested lists and booleans."""
+    try:
+        raw = np.asarray(values)
+    except ValueError:
+        raise ValueError(f"`{name}` must be a rectangular array of numbers; got rows of different "
+                         "lengths") from None
+    if raw.dtype == bool or raw.dtype.kind in "US":
+        raise ValueError(f"`{name}` must hold numbers; got {values!r}")
+    return as_finite_array(name, raw, ndim=ndim)
+
+
+def _check_size(name: str, shape: tuple[int, ...]) -> None:
+    if min(shape) < 1:
+        raise ValueError(f"`{name}` must have at least one voxel along each axis; got shape {shape}")
+    size = int(np.prod(shape, dtype=object))
+    if size > MAX_VOXELS:
         raise ValueError(
-            f"`{name}` has {arr.size:,} voxels, more than MAX_VOXELS = {MAX_VOXELS:,}; set "
+            f"`{name}` has {size:,} voxels, more than MAX_VOXELS = {MAX_VOXELS:,}; set "
             "sandbox.automata3d.MAX_VOXELS higher on purpose"
         )
-    if (arr < 0).any():
+
+
+def _check_work(name: str, steps: int, voxels: int, limit: float, hint: str) -> None:
+    work = float(steps) * max(voxels, STEP_COST)
+    if work > limit:
+        raise ValueError(
+            f"`{name}` = {steps:,} steps of {voxels:,} voxels are {work:.3g} voxel updates (a step "
+            f"counts at least {STEP_COST:,}), more than the limit {limit:.3g}; {hint}"
+        )
+
+
+def _check_grid(name: str, grid: npt.ArrayLike, negative: bool = False) -> np.ndarray:
+    arr = _finite(name, grid, ndim=3)
+    _check_size(name, arr.shape)
+    if not negative and (arr < 0).any():
         where = tuple(int(i) for i in np.argwhere(arr < 0)[0])
         raise ValueError(f"`{name}` must be >= 0 (an amount of water); got {arr[where]:g} at index {where}")
     return arr
 
 
+def _real(name: str, value: object) -> float:
+    """A real scalar (not a bool, not complex, not an array), finite."""
+    if isinstance(value, (float, np.floating)) and not np.isfinite(value):
+        raise ValueError(f"`{name}` must be a finite number; got {value!r}")
+    return float(_finite(name, value, ndim=0))
+
+
 def _fraction(name: str, value: float) -> float:
-    return float(check_in_range(name, value, 0.0, 1.0))
+    return float(check_in_range(name, _real(name, value), 0.0, 1.0))
 
 
-def diffuse(grid: np.ndarray, rate: float) -> np.ndarray:
+def _scale_for(*arrays: np.ndarray) -> float:
+    """A power of two that brings the largest magnitude below 1, or 1 for ordinary values.
+
+    The rules are linear (diffusion, buoyancy) or homogeneous of degree one (the phase
+    change), so a step of scaled amounts, scaled back, is the step itself; a power of two
+    scales exactly. Only amounts near the top of the floating-point range need it, where
+    sums of six neighbours would overflow.
+    """
+    largest = max(float(np.max(np.abs(a))) for a in arrays)
+    if largest <= _SCALE_ABOVE:
+        return 1.0
+    return 2.0 ** -(np.frexp(largest)[1])
+
+
+def diffuse(grid: npt.ArrayLike, rate: float) -> np.ndarray:
     """``grid + rate * (mean of the 6 face neighbours - grid)``; x, z periodic, y closed.
 
     A closed face counts the voxel itself as its neighbour there, so nothing flows out.
+
+    Parameters
+    ----------
+    grid : array-like, shape (nx, ny, nz)
+        Finite values (any sign), axis 1 the height; at most :data:`MAX_VOXELS`. Not modified.
+    rate : float in [0, 1]
+        How far each voxel moves toward its neighbours' mean.
+
+    Examples
+    --------
+    >>> g = np.zeros((3, 1, 1)); g[1] = 6.0   # one row along x; y and z: the voxel itself
+    >>> diffuse(g, 0.5).ravel().tolist()          # middle: 6 + 0.5 (24 / 6 - 6)
+    [0.5, 5.0, 0.5]
     """
+    g = _check_grid("grid", grid, negative=True)
+    rate = _fraction("rate", rate)
+    scale = _scale_for(g)
+    if scale == 1.0:
+        return _diffuse(g, rate)
+    return _diffuse(g * scale, rate) / scale  # a convex combination: it cannot overflow
+
+
+def _diffuse(grid: np.ndarray, rate: float) -> np.ndarray:
     if rate == 0.0:
         return grid.copy()
     up = np.concatenate([grid[:, 1:], grid[:, -1:]], axis=1)
@@ -116,14 +195,18 @@ def saturation_profile(
     >>> saturation_profile(5, 1.0, 0.2, inversion=0.5, top=0.6).ravel().round(3).tolist()
     [1.0, 0.6, 0.2, 0.4, 0.6]
     """
-    ny = int(check_positive("ny", ny))
+    ny = check_int("ny", ny, low=1, high=MAX_VOXELS,
+                   hint="; a grid has at most MAX_VOXELS voxels (sandbox.automata3d.MAX_VOXELS)")
     ground = check_positive("ground", ground, strict=False)
     coldest = check_positive("coldest", coldest, strict=False)
     top = check_positive("top", top, strict=False)
     inversion = _fraction("inversion", inversion)
     y = np.linspace(0.0, 1.0, ny)
-    low = ground + (coldest - ground) * y / max(inversion, 1e-12)
-    high = coldest + (top - coldest) * (y - inversion) / max(1.0 - inversion, 1e-12)
+    # each branch sees only heights on its side of the inversion, so that the branch
+    # np.where does not use cannot overflow either
+    below, above = np.minimum(y, inversion), np.maximum(y, inversion)
+    low = ground + (coldest - ground) * below / max(inversion, 1e-12)
+    high = coldest + (top - coldest) * (above - inversion) / max(1.0 - inversion, 1e-12)
     return np.where(y <= inversion, low, high).reshape(1, ny, 1)
 
 
@@ -163,6 +246,14 @@ def cloud_step(
     vapour, cloud : ndarray, shape (nx, ny, nz)
         New grids, >= 0.
 
+    Raises
+    ------
+    ValueError
+        Grids that are not 3-D, not finite, negative, of different shapes or larger than
+        :data:`MAX_VOXELS`; a saturation or source that does not broadcast to the grid or is
+        negative; a rate outside [0, 1]; amounts so large that the result leaves the
+        floating-point range.
+
     Examples
     --------
     >>> v = np.full((4, 3, 4), 0.5); c = np.zeros((4, 3, 4))
@@ -176,18 +267,60 @@ def cloud_step(
     c = _check_grid("cloud", cloud)
     if v.shape != c.shape:
         raise ValueError(f"`vapour` and `cloud` must have the same shape; got {v.shape} and {c.shape}")
-    s = as_finite_array("saturation", saturation)
-    try:
-        s = np.broadcast_to(s, v.shape)
-    except ValueError:
-        raise ValueError(f"`saturation` must broadcast to the grid {v.shape}; got shape {s.shape}") from None
-    if (s < 0).any():
-        raise ValueError(f"`saturation` must be >= 0; got minimum {s.min():g}")
-    dv, dc = _fraction("vapour_diffusion", vapour_diffusion), _fraction("cloud_diffusion", cloud_diffusion)
-    b = _fraction("buoyancy", buoyancy)
-    kc, ke = _fraction("condensation", condensation), _fraction("evaporation", evaporation)
+    s, add = _check_fields(v.shape, saturation, source)
+    rates = _check_rates(vapour_diffusion, cloud_diffusion, buoyancy, condensation, evaporation)
+    return _step(v, c, s, add, rates)
 
-    v, c = diffuse(v, dv), diffuse(c, dc)
+
+def _check_fields(shape: tuple, saturation: npt.ArrayLike,
+                  source: npt.ArrayLike | None) -> tuple[np.ndarray, np.ndarray | None]:
+    """The saturation level and the source, checked and broadcast to the grid."""
+    out = []
+    for name, value, meaning in (("saturation", saturation, "vapour a voxel holds"),
+                                 ("source", source, "vapour added per step")):
+        if value is None and name == "source":
+            out.append(None)
+            continue
+        arr = _finite(name, value)
+        try:
+            arr = np.broadcast_to(arr, shape)
+        except ValueError:
+            raise ValueError(f"`{name}` must broadcast to the grid {shape}; got shape {arr.shape}") from None
+        if (arr < 0).any():
+            raise ValueError(f"`{name}` must be >= 0 ({meaning}); got minimum {arr.min():g}")
+        out.append(arr)
+    return out[0], out[1]
+
+
+def _check_rates(vapour_diffusion: float, cloud_diffusion: float, buoyancy: float,
+                 condensation: float, evaporation: float) -> tuple[float, ...]:
+    return (_fraction("vapour_diffusion", vapour_diffusion), _fraction("cloud_diffusion", cloud_diffusion),
+            _fraction("buoyancy", buoyancy), _fraction("condensation", condensation),
+            _fraction("evaporation", evaporation))
+
+
+def _step(v: np.ndarray, c: np.ndarray, s: np.ndarray, add: np.ndarray | None,
+          rates: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """One step of checked grids; amounts near the float limit are scaled by a power of two."""
+    scale = _scale_for(v, c, *(() if add is None else (add,)))  # s never overflows a sum
+    if scale != 1.0:
+        v, c, s = v * scale, c * scale, s * scale
+        add = None if add is None else add * scale
+    v, c = _rules(v, c, s, add, *rates)
+    if scale != 1.0:
+        with np.errstate(over="ignore"):
+            v, c = v / scale, c / scale
+        if not (np.isfinite(v).all() and np.isfinite(c).all()):
+            raise ValueError(
+                "the water after this step exceeds the floating-point range (about 1.8e308): "
+                "`vapour`, `cloud`, `saturation` and `source` are too large; scale them down"
+            )
+    return v, c
+
+
+def _rules(v: np.ndarray, c: np.ndarray, s: np.ndarray, add: np.ndarray | None, dv: float,
+           dc: float, b: float, kc: float, ke: float) -> tuple[np.ndarray, np.ndarray]:
+    v, c = _diffuse(v, dv), _diffuse(c, dc)
     if b and v.shape[1] > 1:
         layer = v[:, :-1].mean(axis=(0, 2), keepdims=True)
         colder_above = s[:, 1:] <= s[:, :-1]  # rising stops at the inversion
@@ -198,14 +331,8 @@ def cloud_step(
     delta = kc * np.maximum(excess, 0.0) - np.minimum(c, ke * np.maximum(-excess, 0.0))
     v = np.maximum(v - delta, 0.0)  # guards -0.0 and rounding below zero
     c = np.maximum(c + delta, 0.0)
-    if source is not None:
-        add = as_finite_array("source", source)
-        if (add < 0).any():
-            raise ValueError(f"`source` must be >= 0 (vapour added per step); got minimum {add.min():g}")
-        try:
-            v = v + np.broadcast_to(add, v.shape)
-        except ValueError:
-            raise ValueError(f"`source` must broadcast to the grid {v.shape}; got shape {add.shape}") from None
+    if add is not None:
+        v = v + add
     return v, c
 
 
@@ -215,9 +342,26 @@ def cloud_run(
     saturation: npt.ArrayLike,
     steps: int,
     every: int = 1,
+    *,
+    max_updates: float | None = None,
+    source: npt.ArrayLike | None = None,
     **rates: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Run :func:`cloud_step` ``steps`` times; keep the cloud grid every ``every`` steps.
+
+    Parameters
+    ----------
+    vapour, cloud, saturation, source
+        As for :func:`cloud_step`.
+    steps : int
+        Number of steps, >= 0.
+    every : int, optional
+        Keep the cloud grid every ``every`` steps, >= 1.
+    max_updates : float, optional
+        Largest ``steps * voxels`` allowed, a step counting at least :data:`STEP_COST`
+        (default :data:`MAX_VOXEL_UPDATES`); a finite number.
+    **rates
+        The rates of :func:`cloud_step` (``buoyancy=``, ...).
 
     Returns
     -------
@@ -225,12 +369,29 @@ def cloud_run(
         Cloud density at steps 0, every, 2 every, ...
     vapour : ndarray, shape (nx, ny, nz)
         The vapour grid after the last step.
+
+    Raises
+    ------
+    ValueError
+        As for :func:`cloud_step` (checked before the first step, even for ``steps=0``);
+        more work than ``max_updates``; more than ``4 * MAX_VOXELS`` values kept.
     """
-    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 0:
-        raise ValueError(f"`steps` must be a whole number >= 0; got {steps!r}")
-    if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
-        raise ValueError(f"`every` must be a whole number >= 1; got {every!r}")
+    steps = check_int("steps", steps, low=0)
+    every = check_int("every", every, low=1)
     v, c = _check_grid("vapour", vapour), _check_grid("cloud", cloud)
+    if v.shape != c.shape:
+        raise ValueError(f"`vapour` and `cloud` must have the same shape; got {v.shape} and {c.shape}")
+    s, add = _check_fields(v.shape, saturation, source)
+    unknown = set(rates) - {"vapour_diffusion", "cloud_diffusion", "buoyancy", "condensation", "evaporation"}
+    if unknown:
+        raise ValueError(f"unknown rate(s) {', '.join(sorted(unknown))}; cloud_step takes vapour_diffusion, "
+                         "cloud_diffusion, buoyancy, condensation and evaporation")
+    defaults = {k: v for k, v in cloud_step.__kwdefaults__.items() if k != "source"}
+    checked = _check_rates(**{**defaults, **rates})
+    limit = MAX_VOXEL_UPDATES if max_updates is None else check_positive("max_updates", max_updates,
+                                                                         strict=False)
+    _check_work("steps", steps, c.size, limit, f"pass max_updates={float(steps) * max(c.size, STEP_COST):.3g} "
+                "to run it anyway")
     kept = steps // every + 1
     if kept * c.size > 4 * MAX_VOXELS:
         raise ValueError(f"keeping {kept} frames of {c.size:,} voxels is more than {4 * MAX_VOXELS:,} "
@@ -238,7 +399,7 @@ def cloud_run(
     frames = np.empty((kept,) + c.shape)
     frames[0] = c
     for i in range(1, steps + 1):
-        v, c = cloud_step(v, c, saturation, **rates)
+        v, c = _step(v, c, s, add, checked)
         if i % every == 0:
             frames[i // every] = c
     return frames, v
@@ -253,19 +414,48 @@ def random_vapour(
     """Lumpy vapour: uniform noise smoothed by ``smoothing`` diffusion steps, scaled to ``mean``.
 
     The moist lumps sit near the ground: the amount falls off with height as ``1 - y / ny``.
+
+    Parameters
+    ----------
+    shape : (int, int, int)
+        Grid size (nx, ny, nz), at most :data:`MAX_VOXELS` voxels (checked before allocating).
+    rng : numpy.random.Generator or int
+        The random generator, or a seed (a non-negative integer).
+    mean : float, optional
+        Mean amount of vapour, >= 0.
+    smoothing : int, optional
+        Diffusion steps, >= 0; ``smoothing`` times the voxels is limited to
+        :data:`MAX_VOXEL_UPDATES`.
+
+    Examples
+    --------
+    >>> v = random_vapour((8, 4, 8), rng=0, mean=0.5)
+    >>> v.shape, round(float(v.mean()), 12), bool(v.min() >= 0)
+    ((8, 4, 8), 0.5, True)
     """
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError(f"`rng` must be a numpy Generator (np.random.default_rng(seed)); got {rng!r}")
-    shape = tuple(int(s) for s in shape)
-    if len(shape) != 3 or min(shape) < 1:
-        raise ValueError(f"`shape` must be (nx, ny, nz) with every side >= 1; got {shape}")
+    rng = check_rng("rng", rng)
+    if isinstance(shape, (str, bytes)) or not isinstance(shape, (tuple, list, np.ndarray)) or len(shape) != 3:
+        raise ValueError(f"`shape` must be (nx, ny, nz), three integers; got {shape!r}")
+    shape = tuple(check_int(f"shape[{i}]", s, low=1) for i, s in enumerate(shape))
+    _check_size("shape", shape)
+    mean = check_positive("mean", mean, strict=False)
+    smoothing = check_int("smoothing", smoothing, low=0)
+    voxels = shape[0] * shape[1] * shape[2]
+    _check_work("smoothing", smoothing, voxels, MAX_VOXEL_UPDATES,
+                "smooth less, or set sandbox.automata3d.MAX_VOXEL_UPDATES higher on purpose")
     noise = rng.random(shape)
-    for _ in range(int(smoothing)):
-        noise = diffuse(noise, 1.0)
-    noise = (noise - noise.min()) / max(float(np.ptp(noise)), 1e-12)
+    for _ in range(smoothing):
+        noise = _diffuse(noise, 1.0)
+    spread = float(np.ptp(noise))
+    noise = (noise - noise.min()) / spread if spread > 0 else np.ones(shape)  # a one-voxel grid is even
     height = 1.0 - np.arange(shape[1]) / shape[1]
     field = noise ** 2 * height.reshape(1, -1, 1)
-    return field * (check_positive("mean", mean, strict=False) / max(float(field.mean()), 1e-12))
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = field * (mean / float(field.mean()))
+    if not np.isfinite(out).all():
+        raise ValueError(f"`mean` = {mean:g} makes the densest voxels exceed the floating-point range; "
+                         "choose a smaller mean")
+    return out
 
 
 def voxel_points(
@@ -282,10 +472,23 @@ def voxel_points(
     -------
     p : ndarray, shape (n, 3)
     values : ndarray, shape (n,)
+
+    Examples
+    --------
+    >>> g = np.zeros((3, 2, 3)); g[1, 1, 2] = 0.8
+    >>> p, values = voxel_points(g, 0.5)
+    >>> p.tolist(), values.tolist()
+    ([[0.0, 1.5, 1.0]], [0.8])
     """
-    g = as_finite_array("grid", grid, ndim=3)
+    g = _check_grid("grid", grid, negative=True)
+    threshold = _real("threshold", threshold)
     spacing = check_positive("spacing", spacing)
-    index = np.argwhere(g > threshold)
+    keep = g > threshold
+    index = np.argwhere(keep)
     nx, _, nz = g.shape
-    p = (index + np.array([-(nx - 1) / 2, 0.5, -(nz - 1) / 2])) * spacing
-    return p, g[g > threshold]
+    with np.errstate(over="ignore"):
+        p = (index + np.array([-(nx - 1) / 2, 0.5, -(nz - 1) / 2])) * spacing
+    if not np.isfinite(p).all():
+        raise ValueError(f"`spacing` = {spacing:g} puts voxel centres beyond the floating-point range; "
+                         "choose a smaller spacing")
+    return p, g[keep]

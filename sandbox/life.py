@@ -43,8 +43,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import check_choice
-from .life_bitpacked import PackedLife
+from . import life_bitpacked
+from ._validation import as_finite_array, check_choice, check_int
+from .life_bitpacked import PackedLife, check_counts, check_updates, pack_board
 
 __all__ = [
     "BOUNDARIES",
@@ -70,9 +71,11 @@ BOUNDARIES = ("dead", "torus")
 MAX_CELLS = 1 << 26
 """Largest board accepted (67,108,864 cells, 8192 x 8192); raise ``sandbox.life.MAX_CELLS``
 on purpose if you have the memory (about 10 bytes per cell while stepping)."""
-MAX_UPDATES = 5 * 10**10
-"""Largest ``generations * cells`` one :func:`run` accepts (roughly ten seconds of work);
-pass ``max_updates=`` to :func:`run` to go further."""
+MAX_UPDATES = life_bitpacked.MAX_UPDATES
+"""Largest amount of work one :func:`run`, :func:`history` or :func:`period` accepts, in
+cell updates: ``generations * cells``, a generation counting at least
+:data:`~sandbox.life_bitpacked.GENERATION_COST` (5e10 by default); pass
+``max_updates=`` to go further."""
 MAX_HISTORY_CELLS = 10**8
 """Largest ``(generations + 1) * cells`` :func:`history` stores (one byte each)."""
 
@@ -111,6 +114,11 @@ class Rule:
     birth: frozenset
     survival: frozenset
 
+    def __post_init__(self) -> None:
+        # any collection of counts 0-8 is accepted and stored as a frozenset
+        object.__setattr__(self, "birth", check_counts("birth", self.birth))
+        object.__setattr__(self, "survival", check_counts("survival", self.survival))
+
     def __str__(self) -> str:
         return "B" + "".join(map(str, sorted(self.birth))) + "/S" + "".join(map(str, sorted(self.survival)))
 
@@ -120,13 +128,25 @@ class Rule:
         return str(self)
 
     def next_state(self, alive: npt.ArrayLike, neighbours: npt.ArrayLike) -> np.ndarray:
-        """The rule applied to states and counts of any shape (boolean result)."""
-        alive = np.asarray(alive, dtype=bool)
-        neighbours = np.asarray(neighbours)
-        if neighbours.size and (neighbours.min() < 0 or neighbours.max() > 8):
-            raise ValueError(f"`neighbours` must be counts from 0 to 8; got {neighbours.min()} "
-                             f"to {neighbours.max()}")
-        born = np.zeros(np.broadcast_shapes(alive.shape, neighbours.shape), dtype=bool)
+        """The rule applied to states and counts of any shape (boolean result).
+
+        ``alive`` holds booleans or 0/1, ``neighbours`` whole numbers from 0 to 8; the two
+        broadcast against each other.
+        """
+        alive = _as_cells("alive", alive)
+        neighbours = _as_array("neighbours", neighbours)
+        if neighbours.dtype.kind not in "biuf" or neighbours.dtype == bool:
+            raise ValueError(f"`neighbours` must hold whole numbers from 0 to 8; got dtype {neighbours.dtype}")
+        bad = ~np.isin(neighbours, np.arange(9))
+        if bad.any():
+            raise ValueError(f"`neighbours` must be whole numbers from 0 to 8; got "
+                             f"{neighbours[bad].ravel()[0]!r}")
+        try:
+            shape = np.broadcast_shapes(alive.shape, neighbours.shape)
+        except ValueError:
+            raise ValueError(f"`alive` {alive.shape} and `neighbours` {neighbours.shape} must have "
+                             "shapes that broadcast together") from None
+        born = np.zeros(shape, dtype=bool)
         stays = born.copy()
         for count in self.birth:
             born |= neighbours == count
@@ -229,7 +249,7 @@ def check_board(board: npt.ArrayLike, name: str = "board") -> np.ndarray:
     Accepts booleans or the numbers 0 and 1; refuses other values, other dimensions, empty
     boards and boards larger than :data:`MAX_CELLS`.
     """
-    arr = np.asarray(board)
+    arr = _as_array(name, board)
     if arr.ndim != 2:
         raise ValueError(f"`{name}` must be a 2-D array (rows, columns); got shape {arr.shape}")
     if arr.shape[0] == 0 or arr.shape[1] == 0:
@@ -240,8 +260,21 @@ def check_board(board: npt.ArrayLike, name: str = "board") -> np.ndarray:
             f"limit MAX_CELLS = {MAX_CELLS:,}; set sandbox.life.MAX_CELLS higher on purpose "
             "if you have the memory (about 10 bytes per cell)"
         )
+    return _as_cells(name, arr).copy()
+
+
+def _as_array(name: str, values: Any) -> np.ndarray:
+    try:
+        return np.asarray(values)
+    except ValueError:  # ragged nested lists
+        raise ValueError(f"`{name}` must be a rectangular array; got rows of different lengths") from None
+
+
+def _as_cells(name: str, values: Any) -> np.ndarray:
+    """Booleans or the numbers 0 and 1 (any shape), as a boolean array."""
+    arr = _as_array(name, values)
     if arr.dtype == bool:
-        return arr.copy()
+        return arr
     if arr.dtype.kind not in "biuf":
         raise ValueError(f"`{name}` must hold booleans or 0/1; got dtype {arr.dtype}")
     bad = (arr != 0) & (arr != 1)
@@ -249,6 +282,12 @@ def check_board(board: npt.ArrayLike, name: str = "board") -> np.ndarray:
         where = tuple(int(i) for i in np.argwhere(bad)[0])
         raise ValueError(f"`{name}` must hold booleans or 0/1; got {arr[where].item()!r} at index {where}")
     return arr.astype(bool)
+
+
+def _check_boundary(boundary: Any) -> str:
+    if not isinstance(boundary, str):
+        raise ValueError(f"`boundary` must be one of {', '.join(map(repr, BOUNDARIES))}; got {boundary!r}")
+    return check_choice("boundary", boundary, BOUNDARIES)
 
 
 def neighbour_counts(board: npt.ArrayLike, boundary: str = "dead") -> np.ndarray:
@@ -267,7 +306,7 @@ def neighbour_counts(board: npt.ArrayLike, boundary: str = "dead") -> np.ndarray
     [[2, 2], [3, 2]]
     """
     b = check_board(board)
-    check_choice("boundary", boundary, BOUNDARIES)
+    _check_boundary(boundary)
     if boundary == "dead":
         b = np.pad(b, 1)
     b = b.astype(np.uint8)
@@ -351,8 +390,9 @@ def run(
     population : bool, optional
         Also return the number of live cells of every generation.
     max_updates : float, optional
-        Largest ``generations * h * w`` allowed (default :data:`MAX_UPDATES`, about ten
-        seconds of work), so that a typo cannot hang the lesson.
+        Largest ``generations * h * w`` allowed, a generation counting at least
+        :data:`~sandbox.life_bitpacked.GENERATION_COST` (default :data:`MAX_UPDATES`), so
+        that a typo cannot hang the lesson. A finite number: NaN and infinity are refused.
 
     Returns
     -------
@@ -364,8 +404,9 @@ def run(
     Raises
     ------
     ValueError
-        As for :func:`step`; a negative or non-integer ``generations``; more work than
-        ``max_updates`` (the message gives the amount and how to allow it).
+        As for :func:`step`; a negative or non-integer ``generations``; a ``max_updates``
+        that is not a finite number >= 0; more work than ``max_updates`` (the message gives
+        the amount and how to allow it).
 
     Examples
     --------
@@ -380,23 +421,19 @@ def run(
     """
     b = check_board(board)
     r = parse_rule(rule)
-    check_choice("boundary", boundary, BOUNDARIES)
+    _check_boundary(boundary)
     generations = _check_generations(generations)
-    limit = MAX_UPDATES if max_updates is None else float(max_updates)
-    work = float(generations) * b.size
-    if work > limit:
-        raise ValueError(
-            f"{generations:,} generations of a {b.shape[0]} x {b.shape[1]} board are {work:.3g} "
-            f"cell updates, more than the limit {limit:.3g}; pass max_updates={work:.3g} to run "
-            "it anyway (about 2e8 updates per second on a slow machine)"
-        )
+    if not isinstance(population, (bool, np.bool_)):
+        raise ValueError(f"`population` must be True or False; got {population!r}")
+    limit = MAX_UPDATES if max_updates is None else max_updates
+    check_updates(generations, b.shape, limit)
     engine = PackedLife(b, r.birth, r.survival, boundary)
     if not population:
-        engine.step(generations)
+        engine.step(generations, max_updates=limit)
         return engine.board
     counts = np.empty(generations + 1, dtype=np.int64)
     counts[0] = engine.population
-    engine.step(generations, counts[1:])
+    engine.step(generations, counts[1:], max_updates=limit)
     return engine.board, counts
 
 
@@ -409,7 +446,7 @@ def history(
     """Every generation from 0 to ``generations``, stacked: shape (generations + 1, h, w).
 
     For playing a run back frame by frame. At most :data:`MAX_HISTORY_CELLS` cells are
-    stored.
+    stored, and at most :data:`MAX_UPDATES` cell updates done (as :func:`run` counts them).
 
     Examples
     --------
@@ -420,8 +457,10 @@ def history(
     """
     b = check_board(board)
     r = parse_rule(rule)
-    check_choice("boundary", boundary, BOUNDARIES)
+    _check_boundary(boundary)
     generations = _check_generations(generations)
+    check_updates(generations, b.shape, MAX_UPDATES,
+                  hint="store fewer generations, or set sandbox.life.MAX_UPDATES higher on purpose")
     total = (generations + 1) * b.size
     if total > MAX_HISTORY_CELLS:
         raise ValueError(
@@ -439,12 +478,22 @@ def history(
 
 
 def period(board: npt.ArrayLike, rule: str | Rule = "B3/S23", boundary: str = "dead",
-           max_period: int = 100) -> int | None:
+           max_period: int = 100, *, max_updates: float | None = None) -> int | None:
     """Smallest p <= ``max_period`` with step^p(board) == board (an oscillator's period;
     1 for a still life), or None.
 
     With a dead boundary the board must have room around the pattern (a pattern touching
     the edge loses cells that would grow outside).
+
+    Parameters
+    ----------
+    board, rule, boundary
+        As for :func:`step`.
+    max_period : int, optional
+        Largest period looked for, >= 1.
+    max_updates : float, optional
+        As for :func:`run`: ``max_period`` generations of the board must stay within it
+        (default :data:`MAX_UPDATES`).
 
     Examples
     --------
@@ -453,10 +502,17 @@ def period(board: npt.ArrayLike, rule: str | Rule = "B3/S23", boundary: str = "d
     2
     """
     start = check_board(board)
-    current = start
-    for p in range(1, int(max_period) + 1):
-        current = step(current, rule, boundary)
-        if np.array_equal(current, start):
+    r = parse_rule(rule)
+    _check_boundary(boundary)
+    max_period = check_int("max_period", max_period, low=1)
+    limit = MAX_UPDATES if max_updates is None else max_updates
+    check_updates(max_period, start.shape, limit,
+                  hint="give a smaller `max_period`, or pass max_updates= to look anyway")
+    engine = PackedLife(start, r.birth, r.survival, boundary)
+    packed = pack_board(start)
+    for p in range(1, max_period + 1):
+        engine.step(1, max_updates=limit)
+        if np.array_equal(engine.words, packed):
             return p
     return None
 
@@ -472,16 +528,31 @@ def settled_at(population: npt.ArrayLike, max_period: int = 30, repeats: int = 4
     It looks at counts only, so it is a heuristic: run well past the expected end and check
     the tail is long (``repeats``); a glider hitting a dead boundary changes the count.
 
+    The work, ``max_period * len(population)`` comparisons, is limited to
+    :data:`MAX_UPDATES`.
+
     Examples
     --------
     >>> settled_at([5, 9, 7, 6, 4, 4, 4, 4, 4, 4])
     4
     """
-    pop = np.asarray(population)
-    if pop.ndim != 1 or pop.size == 0:
-        raise ValueError(f"`population` must be a 1-D sequence of counts; got shape {pop.shape}")
+    raw = _as_array("population", population)
+    if raw.dtype.kind in "USb":
+        raise ValueError(f"`population` must be a 1-D sequence of counts; got dtype {raw.dtype}")
+    pop = as_finite_array("population", raw, ndim=1)
+    if pop.size == 0:
+        raise ValueError("`population` must be a 1-D sequence of counts; got an empty one")
+    max_period = check_int("max_period", max_period, low=1)
+    repeats = check_int("repeats", repeats, low=0)
+    longest = min(max_period, pop.size // (repeats + 1))
+    if float(longest) * pop.size > MAX_UPDATES:
+        raise ValueError(
+            f"looking for periods up to {longest:,} in {pop.size:,} counts takes "
+            f"{float(longest) * pop.size:.3g} comparisons, more than MAX_UPDATES = {MAX_UPDATES:.3g}; "
+            "give a smaller `max_period`, or set sandbox.life.MAX_UPDATES higher on purpose"
+        )
     best = None
-    for p in range(1, max_period + 1):
+    for p in range(1, longest + 1):
         if pop.size < (repeats + 1) * p:
             break
         same = pop[p:] == pop[:-p]

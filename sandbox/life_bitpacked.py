@@ -34,22 +34,148 @@ Taught in: chapters/12_cellular_automata.ipynb
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from itertools import permutations
 
 import numpy as np
 
-__all__ = ["PackedLife", "compile_rule", "pack_board", "popcount", "unpack_board"]
+from ._validation import check_int
+
+__all__ = [
+    "GENERATION_COST",
+    "MAX_UPDATES",
+    "PackedLife",
+    "check_counts",
+    "check_updates",
+    "compile_rule",
+    "pack_board",
+    "popcount",
+    "unpack_board",
+]
+
+MAX_UPDATES = 5 * 10**10
+"""Default largest amount of work (cell updates, see :func:`check_updates`) one call of
+:meth:`PackedLife.step` may do; :func:`sandbox.life.run` passes its own ``max_updates``."""
+GENERATION_COST = 10_000
+"""Cell updates charged for a generation at the least: stepping any board, however small,
+costs a fixed run of numpy calls, about as long as updating a 100 x 100 board."""
 
 _U = np.uint64
 _ONE, _63 = _U(1), _U(63)
 _BLOCK_WORDS = 8192  # words per row block: about ten 64 KiB temporaries stay in cache
 
 
+def check_updates(generations: int, shape: tuple[int, int], max_updates: float | None = None,
+                  hint: str = "") -> float:
+    """Refuse more than ``max_updates`` cell updates of work; return the amount.
+
+    .. math::
+
+        \\text{work} = \\text{generations} \\times \\max(h w, \\text{generation cost})
+
+    Parameters
+    ----------
+    generations : int
+        Number of steps, >= 0.
+    shape : (int, int)
+        Board size (h, w).
+    max_updates : float, optional
+        The limit, a finite number >= 0 (default :data:`MAX_UPDATES`). NaN and infinity are
+        refused, so that a limit cannot be switched off by accident.
+    hint : str, optional
+        Appended to the message: how to allow more.
+
+    Raises
+    ------
+    ValueError
+        Naming ``max_updates`` when it is not a finite number >= 0, or giving the amount of
+        work and the limit when the work is larger.
+
+    Examples
+    --------
+    >>> check_updates(100, (200, 300))
+    6000000.0
+    """
+    limit = MAX_UPDATES if max_updates is None else _check_limit("max_updates", max_updates)
+    h, w = shape
+    work = float(generations) * max(h * w, GENERATION_COST)
+    if work > limit:
+        note = f" (a generation counts as at least {GENERATION_COST:,})" if h * w < GENERATION_COST else ""
+        raise ValueError(
+            f"{generations:,} generations of a {h} x {w} board are {work:.3g} cell updates{note}, "
+            f"more than the limit {limit:.3g}; {hint or f'pass max_updates={work:.3g} to run it anyway'}"
+        )
+    return work
+
+
+def _check_limit(name: str, value: object) -> float:
+    """A work limit: a finite real number >= 0 (not a bool, not NaN, not infinite)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"`{name}` must be a finite number >= 0; got {value!r}")
+    try:
+        number = float(value)
+    except OverflowError:
+        number = float("inf")
+    if not np.isfinite(number) or number < 0:
+        raise ValueError(f"`{name}` must be a finite number >= 0; got {value!r}")
+    return number
+
+
+def check_counts(name: str, counts: object) -> frozenset:
+    """Neighbour counts of a rule: a collection of integers from 0 to 8, as a frozenset."""
+    if isinstance(counts, (str, bytes)) or not isinstance(counts, Iterable):
+        raise ValueError(f"`{name}` must be a collection of neighbour counts 0-8 such as {{2, 3}}; "
+                         f"got {counts!r}")
+    if isinstance(counts, np.ndarray) and counts.ndim != 1:
+        raise ValueError(f"`{name}` must be a flat collection of neighbour counts; got shape {counts.shape}")
+    out = set()
+    for c in counts:
+        if isinstance(c, (bool, np.bool_)) or not isinstance(c, (int, np.integer)) or not 0 <= c <= 8:
+            raise ValueError(f"`{name}` must hold neighbour counts, integers from 0 to 8; got {c!r}")
+        out.add(int(c))
+    return frozenset(out)
+
+
+def _check_cells(name: str, board: object) -> np.ndarray:
+    """A 2-D array of booleans (or the numbers 0 and 1), as a boolean array."""
+    try:
+        arr = np.asarray(board)
+    except ValueError:
+        raise ValueError(f"`{name}` must be a 2-D array of booleans; got rows of different "
+                         "lengths") from None
+    if arr.ndim != 2 or 0 in arr.shape:
+        raise ValueError(f"`{name}` must be a non-empty 2-D array (rows, columns); got shape {arr.shape}")
+    if arr.dtype == bool:
+        return arr
+    if arr.dtype.kind not in "biuf" or ((arr != 0) & (arr != 1)).any():
+        raise ValueError(f"`{name}` must hold booleans or 0/1; got dtype {arr.dtype}")
+    return arr.astype(bool)
+
+
+def _check_words(name: str, words: object) -> np.ndarray:
+    try:
+        arr = np.asarray(words)
+    except ValueError:
+        raise ValueError(f"`{name}` must be a rectangular array of words; got rows of different "
+                         "lengths") from None
+    if arr.dtype.kind not in "iu":
+        raise ValueError(f"`{name}` must be an array of unsigned 64-bit words; got dtype {arr.dtype}")
+    if arr.dtype.kind == "i" and arr.size and arr.min() < 0:
+        raise ValueError(f"`{name}` must hold unsigned words (>= 0); got {arr.min()}")
+    return arr
+
+
 def pack_board(board: np.ndarray) -> np.ndarray:
     """Pack a boolean board (h, w) into words (h, ceil(w / 64)), bit j of word k = column 64k+j.
 
     Bits beyond column ``w - 1`` in the last word are zero.
+
+    Examples
+    --------
+    >>> pack_board([[True, False, True]]).tolist()
+    [[5]]
     """
+    board = _check_cells("board", board)
     h, w = board.shape
     nw = max((w + 63) // 64, 1)
     if w == nw * 64:
@@ -61,14 +187,34 @@ def pack_board(board: np.ndarray) -> np.ndarray:
 
 
 def unpack_board(words: np.ndarray, width: int) -> np.ndarray:
-    """Inverse of :func:`pack_board`: words (h, nw) to a boolean board (h, width)."""
+    """Inverse of :func:`pack_board`: words (h, nw) to a boolean board (h, width).
+
+    Examples
+    --------
+    >>> unpack_board(np.array([[5]], np.uint64), 3).tolist()
+    [[True, False, True]]
+    """
+    words = _check_words("words", words)
+    if words.ndim != 2:
+        raise ValueError(f"`words` must be a 2-D array (rows, words per row); got shape {words.shape}")
+    width = check_int("width", width, low=0, high=64 * words.shape[1],
+                      hint=f" (64 bits in each of the {words.shape[1]} words of a row)")
     as_bytes = np.ascontiguousarray(words, dtype="<u8").view(np.uint8)
     bits = np.unpackbits(as_bytes, axis=1, bitorder="little")
     return np.ascontiguousarray(bits[:, :width]).view(bool)
 
 
 def popcount(words: np.ndarray) -> int:
-    """Number of set bits in a word array."""
+    """Number of set bits in a word array.
+
+    Examples
+    --------
+    >>> popcount(np.array([7, 1], np.uint64))
+    4
+    """
+    words = _check_words("words", words)
+    if words.dtype.itemsize != 8 or words.dtype.kind != "u":
+        words = words.astype(_U)
     if hasattr(np, "bitwise_count"):  # numpy >= 2.0
         return int(np.bitwise_count(words).sum(dtype=np.int64))
     return int(np.unpackbits(np.ascontiguousarray(words).view(np.uint8)).sum(dtype=np.int64))
@@ -148,7 +294,14 @@ def compile_rule(birth: frozenset, survival: frozenset) -> tuple[tuple, list]:
     Returns ``(expression, program)``: the simplified boolean expression over the variables
     ``n0, n1, n2, n3, alive``, and its operations in evaluation order, each
     ``(node, op, operands)``. The shortest program over all orders of ``n2, n1, n0`` wins.
+
+    Examples
+    --------
+    >>> expression, program = compile_rule({3}, {2, 3})   # ~n2 & n1 & (n0 | alive)
+    >>> [node[0] for node in program]
+    ['or', 'and', 'not', 'and']
     """
+    birth, survival = check_counts("birth", birth), check_counts("survival", survival)
     leaves = [_leaf(c, birth, survival) for c in range(8)]
     leaf8 = _leaf(8, birth, survival)
     best = None
@@ -188,6 +341,10 @@ class PackedLife:
 
     def __init__(self, board: np.ndarray, birth: frozenset, survival: frozenset,
                  boundary: str) -> None:
+        board = _check_cells("board", board)
+        birth, survival = check_counts("birth", birth), check_counts("survival", survival)
+        if not isinstance(boundary, str) or boundary not in ("dead", "torus"):
+            raise ValueError(f"`boundary` must be one of 'dead', 'torus'; got {boundary!r}")
         self.height, self.width = board.shape
         self.torus = boundary == "torus"
         words = pack_board(board)
@@ -217,13 +374,32 @@ class PackedLife:
         return unpack_board(self._grid[1:-1, 1:-1], self.width)
 
     @property
+    def words(self) -> np.ndarray:
+        """The current board in packed form (a new array, as :func:`pack_board` gives it)."""
+        return self._grid[1:-1, 1:-1].copy()
+
+    @property
     def population(self) -> int:
         """Number of live cells."""
         return popcount(self._grid[1:-1, 1:-1])
 
-    def step(self, generations: int = 1, population: np.ndarray | None = None) -> None:
+    def step(self, generations: int = 1, population: np.ndarray | None = None, *,
+             max_updates: float | None = None) -> None:
         """Advance ``generations`` steps; if given, write the population after each step into
-        ``population`` (shape (generations,))."""
+        ``population`` (shape (generations,)).
+
+        At most ``max_updates`` cell updates (default :data:`MAX_UPDATES`, counted as in
+        :func:`check_updates`) are done in one call; more is refused before the first step.
+        """
+        generations = check_int("generations", generations, low=0)
+        check_updates(generations, (self.height, self.width), max_updates,
+                      hint="pass max_updates= to step further in one call")
+        if population is not None and (not isinstance(population, np.ndarray)
+                                       or population.shape != (generations,)
+                                       or population.dtype.kind not in "iuf"):
+            shown = getattr(population, "shape", type(population).__name__)
+            raise ValueError(f"`population` must be a numeric array of shape ({generations},), one "
+                             f"count per generation; got {shown}")
         h = self.height
         for g in range(generations):
             grid, nxt = self._grid, self._next

@@ -28,6 +28,8 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
+from . import life
+from ._validation import check_int
 from .life import check_board
 from .life_rle import parse_rle
 
@@ -93,7 +95,9 @@ def pattern(name: str) -> np.ndarray:
     >>> pattern("glider").astype(int).tolist()
     [[0, 1, 0], [0, 0, 1], [1, 1, 1]]
     """
-    key = str(name).strip().lower()
+    if not isinstance(name, str):
+        raise ValueError(f"`name` must be a pattern name such as 'glider'; got {name!r}")
+    key = name.strip().lower()
     if key not in PATTERNS:
         known = ", ".join(repr(k) for k in PATTERNS)
         raise ValueError(f"`name` must be one of {known}; got {name!r}")
@@ -122,7 +126,9 @@ def place(
     Raises
     ------
     ValueError
-        If the pattern does not fit at ``at``, or neither/both of ``shape`` and ``board``.
+        If the pattern does not fit at ``at``, or neither/both of ``shape`` and ``board``;
+        a ``shape`` or ``at`` that is not two integers; a new board larger than
+        :data:`sandbox.life.MAX_CELLS` (refused before it is allocated).
 
     Examples
     --------
@@ -133,16 +139,19 @@ def place(
     if (shape is None) == (board is None):
         raise ValueError("give exactly one of `shape` (a new board) and `board` (one to draw on)")
     if board is None:
-        if len(shape) != 2 or min(int(s) for s in shape) < 1:
-            raise ValueError(f"`shape` must be (rows, columns) >= 1; got {tuple(shape)}")
-        out = check_board(np.zeros(tuple(int(s) for s in shape), dtype=bool))
+        rows, columns = _pair("shape", shape, low=1)
+        if rows * columns > life.MAX_CELLS:
+            raise ValueError(
+                f"`shape` {rows} x {columns} has {rows * columns:,} cells, more than the limit "
+                f"MAX_CELLS = {life.MAX_CELLS:,}; set sandbox.life.MAX_CELLS higher on purpose "
+                "if you have the memory (about 10 bytes per cell)"
+            )
+        out = np.zeros((rows, columns), dtype=bool)
     else:
         out = check_board(board)
     h, w = out.shape
     m, n = p.shape
-    if at is None:
-        at = ((h - m) // 2, (w - n) // 2)
-    r, c = (int(v) for v in at)
+    r, c = ((h - m) // 2, (w - n) // 2) if at is None else _pair("at", at)
     if r < 0 or c < 0 or r + m > h or c + n > w:
         raise ValueError(
             f"a {m} x {n} pattern at row {r}, column {c} does not fit a {h} x {w} board; "
@@ -150,3 +159,10 @@ def place(
         )
     out[r:r + m, c:c + n] |= p
     return out
+
+
+def _pair(name: str, value: object, low: int | None = None) -> tuple[int, int]:
+    """Two integers (rows, columns), from a tuple, list or array."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, (Sequence, np.ndarray)) or len(value) != 2:
+        raise ValueError(f"`{name}` must be two integers (row, column); got {value!r}")
+    return tuple(check_int(f"{name}[{i}]", v, low=low) for i, v in enumerate(value))

@@ -40,7 +40,9 @@ starts such a block (:func:`parse_stages`).
 
 Growth is exponential, so every derivation stops with a ValueError before a string would
 exceed ``max_length`` symbols (default :data:`MAX_LENGTH`, 10^7), naming the length it
-would have reached.
+would have reached. The time is bounded too: at most :data:`MAX_STEPS` steps, and at most
+:data:`MAX_WORK` symbols rewritten in one call, counted before each step (a grammar that
+does not grow can otherwise run for ever on a long string).
 
 Taught in: chapters/13_lsystems.ipynb
 """
@@ -53,12 +55,23 @@ from typing import Any
 
 import numpy as np
 
+from ._validation import check_int, check_rng
 from .lsystem_notation import Production, format_modules, parse_modules, parse_production
 
-__all__ = ["MAX_LENGTH", "LSystem", "Production", "parse_productions", "parse_stages"]
+__all__ = ["MAX_LENGTH", "MAX_STEPS", "MAX_WORK", "LSystem", "Production", "parse_productions",
+           "parse_stages"]
 
 MAX_LENGTH = 10_000_000
 """Default largest string a derivation may produce (symbols); raise with ``max_length=``."""
+MAX_STEPS = 10_000
+"""Largest number of steps one derivation may take (``n`` and ``max_steps``); raise
+``sandbox.lsystem.MAX_STEPS`` on purpose."""
+MAX_WORK = 200_000_000
+"""Largest number of symbols one call may rewrite, summed over its steps and counted before
+each step, so that a typo cannot hang the lesson. A symbol of a deterministic context-free grammar counts
+1 (plain string replacement); with alternatives to choose from it counts 50, and a module
+of a parametric, context-sensitive or conditional grammar 1000, as those paths are slower
+by about that much. Raise ``sandbox.lsystem.MAX_WORK`` on purpose."""
 _SUM_TOLERANCE = 1e-9
 
 
@@ -72,6 +85,9 @@ def parse_productions(productions: Any) -> tuple[Production, ...]:
     if isinstance(productions, Mapping):
         out = []
         for key, value in productions.items():
+            if not isinstance(key, str):
+                raise ValueError(f"`productions` keys must be predecessor strings such as 'A' or 'A(x)'; "
+                                 f"got {key!r}")
             if isinstance(value, str):
                 out.append(parse_production(f"{key} -> {value}"))
                 continue
@@ -172,6 +188,8 @@ class _Plan:
         self.simple = not self.parametric and not self.contextual and not any(
             p.condition for p in productions)
         self.deterministic = all(len(g) == 1 for opts in self.by_symbol.values() for g in opts)
+        # symbols of work per symbol read (see MAX_WORK)
+        self.cost = 1000 if not self.simple else (1 if self.deterministic else 50)
         if self.simple:
             self.successors = {sym: ["".join(s for s, _ in p.successor) for p in opts[0]]
                                for sym, opts in self.by_symbol.items()}
@@ -218,6 +236,8 @@ class LSystem:
         self.max_length = _check_limit(max_length)
         self.productions = parse_productions(productions)
         stage_map = {0: self.productions}
+        if stages is not None and not isinstance(stages, Mapping):
+            raise ValueError(f"`stages` must be a dict {{step: productions}}; got {type(stages).__name__}")
         for step, prods in (stages or {}).items():
             if isinstance(step, bool) or not isinstance(step, (int, np.integer)) or step < 1:
                 raise ValueError(f"`stages` keys must be derivation steps >= 1; got {step!r}")
@@ -227,19 +247,20 @@ class LSystem:
         self.parametric = any(p.parametric for p in self._plans) or "(" in self.axiom
         modules = parse_modules(self.axiom, "`axiom`")
         if self.parametric:
-            try:
-                self._axiom_modules = [(s, tuple(float(a) for a in args)) for s, args in modules]
-            except ValueError:
-                raise ValueError(f"`axiom` parameters must be numbers; got {self.axiom!r}") from None
+            self._axiom_modules = _numeric(modules, "axiom", self.axiom)
         self.nonterminals = frozenset(s for plan in self._plans for s in plan.by_symbol)
 
     # -- public ------------------------------------------------------------------------------
     def productions_at(self, step: int) -> tuple[Production, ...]:
         """The productions that rewrite string ``step`` into string ``step + 1``."""
-        return self._plan(step).productions
+        return self._plan(check_int("step", step, low=0)).productions
 
     def is_terminal(self, string: str, step: int | None = None) -> bool:
         """True when no symbol of ``string`` has a production (at ``step``, or at any stage)."""
+        if not isinstance(string, str):
+            raise ValueError(f"`string` must be a str; got {type(string).__name__}")
+        if step is not None:
+            step = check_int("step", step, low=0)
         symbols = {s for s, _ in parse_modules(string)} if self.parametric else set(string)
         pool = self._plan(step).by_symbol if step is not None else self.nonterminals
         return not (symbols & set(pool))
@@ -251,10 +272,10 @@ class LSystem:
         Parameters
         ----------
         n : int, optional
-            Number of parallel rewriting steps.
-        rng : numpy.random.Generator, optional
-            Needed when a symbol has alternatives (stochastic systems): the same seed gives
-            the same plant.
+            Number of parallel rewriting steps, 0 to :data:`MAX_STEPS`.
+        rng : numpy.random.Generator or int, optional
+            Needed when a symbol has alternatives (stochastic systems): a Generator or a
+            seed (a non-negative integer); the same seed gives the same plant.
         choices : list of list of int, optional
             Instead of ``rng``: for each step, the index of the alternative to use at each
             occurrence that has alternatives, left to right.
@@ -265,7 +286,8 @@ class LSystem:
         ------
         ValueError
             A string would exceed ``max_length`` (the message gives the length it would
-            reach); alternatives without ``rng`` or ``choices``; wrong ``choices``.
+            reach); more than :data:`MAX_STEPS` steps or :data:`MAX_WORK` work;
+            alternatives without ``rng`` or ``choices``; wrong ``choices``.
         """
         last = self.axiom
         for last in self._iterate(n, rng, choices, max_length, 1000):
@@ -278,35 +300,42 @@ class LSystem:
         """Every string from the axiom to step ``n`` (``n + 1`` strings); arguments as :meth:`derive`.
 
         With ``n=None`` the derivation runs until only terminals remain (at most
-        ``max_steps`` steps).
+        ``max_steps`` steps, itself at most :data:`MAX_STEPS`).
         """
         return list(self._iterate(n, rng, choices, max_length, max_steps))
 
     def _iterate(self, n, rng, choices, max_length, max_steps):
         """Yield the axiom, then the string after each step (see :meth:`derivation`)."""
-        if n is not None and (isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0):
-            raise ValueError(f"`n` must be a whole number of steps >= 0; got {n!r}")
-        if rng is not None and not isinstance(rng, np.random.Generator):
-            raise ValueError(f"`rng` must be a numpy Generator (np.random.default_rng(seed)); got {rng!r}")
+        hint = "; set sandbox.lsystem.MAX_STEPS higher on purpose"
+        if n is not None:
+            if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 0:
+                raise ValueError(f"`n` must be a whole number of steps >= 0; got {n!r}")
+            n = check_int("n", n, low=0, high=MAX_STEPS, hint=hint)
+        max_steps = check_int("max_steps", max_steps, low=0, high=MAX_STEPS, hint=hint)
         if rng is not None and choices is not None:
             raise ValueError("give `rng` (random choices) or `choices` (explicit ones), not both")
+        rng = None if rng is None else check_rng("rng", rng)
+        choices = None if choices is None else _check_choices(choices)
         limit = self.max_length if max_length is None else _check_limit(max_length)
         state: Any = self._axiom_modules if self.parametric else self.axiom
         text = self.axiom
         yield text
         step = 0
+        work = 0
         while n is None or step < n:
             if n is None:
                 if self.is_terminal(text, step):
                     return
                 if step >= max_steps:
-                    raise ValueError(f"still non-terminal symbols after {max_steps} steps; give `n` "
-                                     "for a grammar that never ends (such as F -> F+F)")
+                    raise ValueError(f"still non-terminal symbols after {max_steps} steps; "
+                                     "give `n` for a grammar that never ends (such as F -> F+F), or "
+                                     "a larger `max_steps`")
             picks = None
             if choices is not None:
                 if step >= len(choices):
                     raise ValueError(f"`choices` covers {len(choices)} step(s); step {step} needs one more")
-                picks = [int(c) for c in choices[step]]
+                picks = choices[step]
+            work = self._charge(work, len(state), step)
             state = self._rewrite(state, step, rng, picks, limit)
             text = format_modules(state) if self.parametric else state
             yield text
@@ -314,12 +343,24 @@ class LSystem:
 
     def rewrite(self, string: str, step: int = 0, rng: np.random.Generator | None = None,
                 choices: Sequence[int] | None = None, max_length: int | None = None) -> str:
-        """One parallel rewriting step of any ``string`` with the productions of ``step``."""
+        """One parallel rewriting step of any ``string`` with the productions of ``step``.
+
+        ``choices`` is one list (the index of the alternative at each occurrence that has
+        some); the other arguments are as for :meth:`derive`.
+        """
+        if not isinstance(string, str):
+            raise ValueError(f"`string` must be a str; got {type(string).__name__}")
+        step = check_int("step", step, low=0)
+        if rng is not None and choices is not None:
+            raise ValueError("give `rng` (random choices) or `choices` (explicit ones), not both")
+        rng = None if rng is None else check_rng("rng", rng)
+        picks = None if choices is None else _check_picks("choices", choices)
         limit = self.max_length if max_length is None else _check_limit(max_length)
         state: Any = string
         if self.parametric:
-            state = [(s, tuple(float(a) for a in args)) for s, args in parse_modules(string)]
-        state = self._rewrite(state, step, rng, None if choices is None else list(choices), limit)
+            state = _numeric(parse_modules(string, "`string`"), "string", string)
+        self._charge(0, len(state), step)
+        state = self._rewrite(state, step, rng, picks, limit)
         return format_modules(state) if self.parametric else state
 
     def __repr__(self) -> str:
@@ -327,6 +368,18 @@ class LSystem:
         return f"LSystem(axiom={self.axiom!r}, productions=[{rules}])"
 
     # -- rewriting ------------------------------------------------------------------------------
+    def _charge(self, work: int, length: int, step: int) -> int:
+        """Add the cost of rewriting ``length`` symbols at ``step``; refuse to exceed MAX_WORK."""
+        work += length * self._plan(step).cost
+        if work > MAX_WORK:
+            raise ValueError(
+                f"step {step + 1} would bring this derivation to {work:,} symbols of work, more than "
+                f"MAX_WORK = {MAX_WORK:,} (a string of {length:,} symbols, each counting "
+                f"{self._plan(step).cost}); derive fewer steps, or set sandbox.lsystem.MAX_WORK "
+                "higher on purpose"
+            )
+        return work
+
     def _plan(self, step: int) -> _Plan:
         index = int(np.searchsorted(self._starts, step, side="right")) - 1
         return self._plans[max(index, 0)]
@@ -338,6 +391,35 @@ class LSystem:
         modules = state if self.parametric else [(ch, ()) for ch in state]
         result = _rewrite_general(modules, plan, self.ignore, step, rng, picks, limit)
         return result if self.parametric else "".join(s for s, _ in result)
+
+
+def _numeric(modules: list, name: str, text: str) -> list:
+    """Modules with their parameters read as finite floats."""
+    out = []
+    for sym, args in modules:
+        values = []
+        for a in args:
+            try:
+                number = float(a)
+            except ValueError:
+                raise ValueError(f"`{name}` parameters must be numbers; got {a!r} in {text[:60]!r}") from None
+            if not np.isfinite(number):
+                raise ValueError(f"`{name}` parameters must be finite; got {a!r} in {text[:60]!r}")
+            values.append(number)
+        out.append((sym, tuple(values)))
+    return out
+
+
+def _check_picks(name: str, picks: Any) -> list[int]:
+    if isinstance(picks, (str, bytes)) or not isinstance(picks, (Sequence, np.ndarray)):
+        raise ValueError(f"`{name}` must be a list of alternative indices (integers); got {picks!r}")
+    return [check_int(f"{name}[{i}]", c, low=0) for i, c in enumerate(picks)]
+
+
+def _check_choices(choices: Any) -> list[list[int]]:
+    if isinstance(choices, (str, bytes)) or not isinstance(choices, (Sequence, np.ndarray)):
+        raise ValueError(f"`choices` must be a list with one list of indices per step; got {choices!r}")
+    return [_check_picks(f"choices[{k}]", picks) for k, picks in enumerate(choices)]
 
 
 def _check_limit(value: Any) -> int:

@@ -86,7 +86,7 @@ def example(name: str) -> LSystem:
     >>> example("algae").derive(5)
     'ABAABABAABAAB'
     """
-    if name not in EXAMPLES:
+    if not isinstance(name, str) or name not in EXAMPLES:
         known = ", ".join(repr(k) for k in EXAMPLES)
         raise ValueError(f"`name` must be one of {known}; got {name!r}")
     spec = EXAMPLES[name]

@@ -5,6 +5,13 @@ into :class:`Production` objects and module lists, evaluates the small arithmeti
 expressions of parametric systems without ``eval`` of arbitrary code, and formats modules
 back into text.
 
+Parameters are real numbers and expressions are evaluated in floating point: every number
+written in an expression is read as a float, ``floor`` and ``ceil`` give floats, and ``**``
+raises an error instead of overflowing. So an expression such as ``9**9**9`` fails at once
+(a Python integer power would try to build a number with 370 million digits), and a value
+that is not a finite real number (``(-8)**(1/3)``, ``1e300 * 1e300``) is an error naming
+the production.
+
 Taught in: chapters/13_lsystems.ipynb
 """
 
@@ -23,10 +30,29 @@ Module = tuple[str, tuple]
 
 _RESERVED = set("(),:<>")
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z_0-9]*\Z")
+
+
+def _floor(x: float) -> float:
+    return float(math.floor(x))
+
+
+def _ceil(x: float) -> float:
+    return float(math.ceil(x))
+
+
+def _pow(base: Any, exponent: Any) -> float:
+    """``base ** exponent`` in floating point; an OverflowError when out of range."""
+    result = float(base) ** float(exponent)  # float ** float raises OverflowError, never hangs
+    if isinstance(result, complex):
+        raise ValueError(f"{base:g} ** {exponent:g} is not a real number")
+    return result
+
+
 _FUNCTIONS: dict[str, Any] = {
     "sqrt": math.sqrt, "sin": math.sin, "cos": math.cos, "tan": math.tan, "exp": math.exp,
-    "log": math.log, "abs": abs, "min": min, "max": max, "floor": math.floor, "ceil": math.ceil,
+    "log": math.log, "abs": abs, "min": min, "max": max, "floor": _floor, "ceil": _ceil,
 }
+_POW = "__pow"  # the name ``**`` is compiled to (not a name a formula can spell)
 _CONSTANTS = {"pi": math.pi, "e": math.e}
 _NODES = (
     ast.Expression, ast.BinOp, ast.UnaryOp, ast.BoolOp, ast.Compare, ast.IfExp, ast.Call,
@@ -87,27 +113,88 @@ class Production:
         return bool(_run(self._condition_code, names, self.text))
 
     def expand(self, names: dict) -> list:
-        """The successor's modules with their parameter expressions evaluated."""
+        """The successor's modules with their parameter expressions evaluated.
+
+        Raises ValueError naming the production when a parameter is not a finite real number.
+        """
         if not self.parametric:
             return list(self.successor)
-        return [(sym, tuple(float(_run(code, names, self.text)) for code in params))
+        return [(sym, tuple(_parameter(_run(code, names, self.text), names, self.text) for code in params))
                 for sym, params in self.successor]
+
+
+def _scope(names: dict) -> str:
+    return ", ".join(f"{k}={v:g}" for k, v in names.items())
 
 
 def _run(code: Any, names: dict, text: str) -> Any:
     try:
-        return eval(code, {"__builtins__": {}}, {**_FUNCTIONS, **_CONSTANTS, **names})  # noqa: S307 - checked AST
+        return eval(code, {"__builtins__": {}}, {**_FUNCTIONS, **_CONSTANTS, _POW: _pow, **names})  # noqa: S307 - checked AST
     except (ArithmeticError, ValueError, TypeError) as exc:
-        shown = ", ".join(f"{k}={v:g}" for k, v in names.items())
-        raise ValueError(f"production {text!r} with {shown}: {type(exc).__name__}: {exc}") from None
+        raise ValueError(f"production {text!r} with {_scope(names)}: {type(exc).__name__}: {exc}") from None
+
+
+def _parameter(value: Any, names: dict, text: str) -> float:
+    """A computed parameter as a float; refuses values that are not finite real numbers."""
+    if isinstance(value, complex) or not isinstance(value, (int, float)):
+        raise ValueError(f"production {text!r} with {_scope(names)}: a parameter must be a real "
+                         f"number; got {value!r}")
+    number = float(value)  # ints here are small: constants are floats, and bools are 0 or 1
+    if not math.isfinite(number):
+        raise ValueError(f"production {text!r} with {_scope(names)}: a parameter came out as "
+                         f"{number}; parameters must stay finite")
+    return number
+
+
+class _Floats(ast.NodeTransformer):
+    """Numbers written as floats, and ``a ** b`` as a call of the float power."""
+
+    def __init__(self, where: str) -> None:
+        self.where = where
+
+    def visit_Constant(self, node: ast.Constant) -> ast.AST:
+        if isinstance(node.value, bool) or not isinstance(node.value, int):
+            return node
+        try:
+            value = float(node.value)
+        except OverflowError:
+            raise ValueError(f"{self.where}: the number {str(node.value)[:20]}... is too large "
+                             "(parameters are floats, at most about 1.8e308)") from None
+        return ast.copy_location(ast.Constant(value), node)
+
+    def visit_BinOp(self, node: ast.BinOp) -> ast.AST:
+        self.generic_visit(node)
+        if not isinstance(node.op, ast.Pow):
+            return node
+        call = ast.Call(func=ast.Name(_POW, ast.Load()), args=[node.left, node.right], keywords=[])
+        return ast.copy_location(call, node)
 
 
 def compile_expression(source: str, names: tuple[str, ...], where: str) -> Any:
-    """Compile an arithmetic/boolean expression over ``names``; refuse anything else."""
+    """Compile an arithmetic/boolean expression over ``names``; refuse anything else.
+
+    Numbers are read as floats and ``**`` is the float power (see the module docstring).
+
+    Examples
+    --------
+    >>> code = compile_expression("x ** 2 + 1", ("x",), "example")
+    >>> eval(code, {"__builtins__": {}}, {"__pow": _pow, "x": 3.0})
+    10.0
+    """
+    if not isinstance(source, str):
+        raise ValueError(f"`source` must be an expression string; got {source!r}")
+    if not isinstance(where, str):
+        raise ValueError(f"`where` must be a string (used in messages); got {where!r}")
+    if isinstance(names, str) or not all(isinstance(n, str) for n in _iterable("names", names)):
+        raise ValueError(f"`names` must be a tuple of parameter names; got {names!r}")
     try:
         tree = ast.parse(source.strip(), mode="eval")
     except SyntaxError:
         raise ValueError(f"{where}: cannot read the expression {source.strip()!r}") from None
+    except (RecursionError, MemoryError):
+        raise ValueError(f"{where}: the expression is nested too deeply to read") from None
+    except ValueError as exc:  # an integer literal with too many digits
+        raise ValueError(f"{where}: cannot read the expression: {exc}") from None
     for node in ast.walk(tree):
         if not isinstance(node, _NODES):
             raise ValueError(f"{where}: {type(node).__name__} is not allowed in an expression "
@@ -122,7 +209,18 @@ def compile_expression(source: str, names: tuple[str, ...], where: str) -> Any:
             known = ", ".join(names) if names else "none"
             raise ValueError(f"{where}: {node.id!r} is not a parameter of the predecessor or its "
                              f"context (parameters: {known})")
-    return compile(tree, "<production>", "eval")
+    tree = ast.fix_missing_locations(_Floats(where).visit(tree))
+    try:
+        return compile(tree, "<production>", "eval")
+    except (RecursionError, MemoryError):
+        raise ValueError(f"{where}: the expression is nested too deeply to compile") from None
+
+
+def _iterable(name: str, value: Any) -> Any:
+    try:
+        return iter(value)
+    except TypeError:
+        raise ValueError(f"`{name}` must be a tuple of parameter names; got {value!r}") from None
 
 
 def _split_top(text: str, sep: str) -> list[str]:
@@ -141,7 +239,16 @@ def parse_modules(text: str, where: str = "string") -> list:
     """Read ``"F(1,2)+A"`` into modules ``[("F", ("1", "2")), ("+", ()), ("A", ())]``.
 
     Parameters stay text here; whitespace between modules is ignored.
+
+    Examples
+    --------
+    >>> parse_modules("F(1, 2)+A")
+    [('F', ('1', '2')), ('+', ()), ('A', ())]
     """
+    if not isinstance(text, str):
+        raise ValueError(f"`text` must be a string of modules such as 'F(1)+A'; got {text!r}")
+    if not isinstance(where, str):
+        raise ValueError(f"`where` must be a string (used in messages); got {where!r}")
     modules: list = []
     i, n = 0, len(text)
     while i < n:
@@ -175,10 +282,24 @@ def parse_modules(text: str, where: str = "string") -> list:
 
 
 def parse_production(text: str, probability: float | None = None) -> Production:
-    """Read one production written ``[left <] pred [> right] [: condition] -> succ [: probability]``."""
+    """Read one production written ``[left <] pred [> right] [: condition] -> succ [: probability]``.
+
+    ``probability``, if given, is the chance of this production among its alternatives (a
+    real number in (0, 1]), for a production written without one.
+
+    Examples
+    --------
+    >>> p = parse_production("A(x) : x > 1 -> F(x)A(x / 2)")
+    >>> p.predecessor, p.params, p.condition, p.expand({"x": 3.0})
+    ('A', ('x',), 'x > 1', [('F', (3.0,)), ('A', (1.5,))])
+    """
     if not isinstance(text, str):
-        raise ValueError(f"a production must be a string like 'A -> AB'; got {text!r}")
+        raise ValueError(f"`text`: a production must be a string like 'A -> AB'; got {text!r}")
     where = f"production {text.strip()!r}"
+    if probability is not None:
+        probability = _real_parameter("probability", probability)
+        if not 0.0 < probability <= 1.0:
+            raise ValueError(f"{where}: `probability` must lie in (0, 1]; got {probability:g}")
     if text.count("->") != 1:
         raise ValueError(f"{where}: write exactly one '->' between predecessor and successor")
     head, tail = text.split("->")
@@ -192,7 +313,8 @@ def parse_production(text: str, probability: float | None = None) -> Production:
         except ValueError:
             raise ValueError(f"{where}: the probability after ':' must be a number; got {pieces[1].strip()!r}") from None
         if probability is not None and p != probability:
-            raise ValueError(f"{where}: two probabilities given ({p:g} and {probability:g})")
+            raise ValueError(f"{where}: two probabilities given ({p:g} in the text and "
+                             f"`probability` = {probability:g})")
         probability = p
     if probability is not None and not (0.0 < float(probability) <= 1.0):
         raise ValueError(f"{where}: a probability must lie in (0, 1]; got {probability:g}")
@@ -243,14 +365,50 @@ def parse_production(text: str, probability: float | None = None) -> Production:
 
 
 def format_number(x: float) -> str:
-    """A parameter as short text: ``2`` for 2.0, 12 significant digits otherwise."""
-    x = float(x)
+    """A parameter as short text: ``2`` for 2.0, 12 significant digits otherwise.
+
+    Examples
+    --------
+    >>> format_number(2.0), format_number(1 / 3)
+    ('2', '0.333333333333')
+    """
+    x = _real_parameter("x", x)
     if x.is_integer() and abs(x) < 1e15:
         return str(int(x))
     return format(x, ".12g")
 
 
 def format_modules(modules: list) -> str:
-    """Modules back to text: ``[("F", (1.0,)), ("+", ())]`` -> ``"F(1)+"``."""
-    return "".join(sym + ("(" + ",".join(format_number(p) for p in params) + ")" if params else "")
-                   for sym, params in modules)
+    """Modules back to text: ``[("F", (1.0,)), ("+", ())]`` -> ``"F(1)+"``.
+
+    Examples
+    --------
+    >>> format_modules([("F", (1.0, 2.5)), ("+", ())])
+    'F(1,2.5)+'
+    """
+    if isinstance(modules, (str, bytes)) or not isinstance(modules, (list, tuple)):
+        raise ValueError(f"`modules` must be a list of (symbol, parameters) pairs; got {modules!r}")
+    parts = []
+    for i, module in enumerate(modules):
+        if not (isinstance(module, tuple) and len(module) == 2 and isinstance(module[0], str)
+                and len(module[0]) == 1 and isinstance(module[1], tuple)):
+            raise ValueError(f"`modules[{i}]` must be a pair (one-character symbol, tuple of numbers); "
+                             f"got {module!r}")
+        sym, params = module
+        shown = [format_number(_real_parameter(f"modules[{i}]", p)) for p in params]
+        parts.append(sym + ("(" + ",".join(shown) + ")" if params else ""))
+    return "".join(parts)
+
+
+def _real_parameter(name: str, value: Any) -> float:
+    if isinstance(value, (bool, complex, str, bytes)) or not isinstance(value, (int, float)):
+        if not (hasattr(value, "dtype") and getattr(value, "dtype").kind in "iuf" and getattr(value, "ndim", 1) == 0):
+            raise ValueError(f"`{name}` must be a real number; got {value!r}")
+    try:
+        number = float(value)
+    except OverflowError:
+        raise ValueError(f"`{name}` is too large for a parameter (at most about 1.8e308); got "
+                         f"{str(value)[:20]}...") from None
+    if not math.isfinite(number):
+        raise ValueError(f"`{name}` must be finite; got {number}")
+    return number

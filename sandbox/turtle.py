@@ -38,6 +38,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ._validation import check_int
 from .lsystem_notation import parse_modules
 
 __all__ = ["MAX_SYMBOLS", "TurtleDrawing", "turtle"]
@@ -120,7 +121,8 @@ def turtle(
     ------
     ValueError
         An unmatched ``]``, a 3D turn with ``dims=2``, bad parameters, a string longer
-        than ``max_symbols``.
+        than ``max_symbols``; a drawing whose coordinates leave the floating-point range
+        (a huge ``step`` or move parameter), rather than infinite points.
 
     Examples
     --------
@@ -132,18 +134,20 @@ def turtle(
     """
     if not isinstance(string, str):
         raise ValueError(f"`string` must be a str; got {type(string).__name__}")
-    if dims not in (2, 3) or isinstance(dims, bool):
+    if isinstance(dims, (bool, np.bool_)) or not isinstance(dims, (int, np.integer)) or dims not in (2, 3):
         raise ValueError(f"`dims` must be 2 or 3; got {dims!r}")
-    try:
-        angle = float(angle)
-        step = float(step)
-    except (TypeError, ValueError):
-        raise ValueError(f"`angle` and `step` must be numbers; got {angle!r}, {step!r}") from None
-    if not math.isfinite(angle):
-        raise ValueError(f"`angle` must be finite; got {angle}")
-    if not (math.isfinite(step) and step > 0):
+    dims = int(dims)
+    angle = _real("angle", angle)
+    step = _real("step", step)
+    if not step > 0:
         raise ValueError(f"`step` must be a positive number; got {step}")
-    limit = MAX_SYMBOLS if max_symbols is None else int(max_symbols)
+    for name, flag in (("degrees", degrees), ("marks", marks)):
+        if not isinstance(flag, (bool, np.bool_)):
+            raise ValueError(f"`{name}` must be True or False; got {flag!r}")
+    for name, symbols in (("draw", draw), ("move", move)):
+        if not isinstance(symbols, str):
+            raise ValueError(f"`{name}` must be a string of symbols such as 'Ff'; got {symbols!r}")
+    limit = MAX_SYMBOLS if max_symbols is None else check_int("max_symbols", max_symbols, low=0)
     if len(string) > limit:
         raise ValueError(f"`string` has {len(string):,} symbols, more than max_symbols = {limit:,}; "
                          f"pass max_symbols={len(string)} to draw it anyway")
@@ -212,15 +216,35 @@ def turtle(
     seg = np.array(segments, dtype=float).reshape(-1, 2, 3)[..., :dims]
     leaf = np.array(leaves, dtype=float).reshape(-1, 13)
     frames = leaf[:, 3:12].reshape(-1, 3, 3).transpose(0, 2, 1)  # rows H, L, U -> columns
+    points = np.array(mark_pos, dtype=float).reshape(-1, 3)[:, :dims]
+    if not (np.isfinite(seg).all() and np.isfinite(leaf[:, :3]).all() and np.isfinite(points).all()):
+        raise ValueError(
+            f"the drawing leaves the floating-point range (coordinates beyond about 1.8e308): "
+            f"`step` = {step:g} or the lengths in the string are too large; draw with shorter moves"
+        )
     return TurtleDrawing(
         segments=np.ascontiguousarray(seg),
         depth=np.array(depth, dtype=int),
         leaves=np.ascontiguousarray(leaf[:, :dims]),
         leaf_frames=np.ascontiguousarray(frames),
         leaf_size=leaf[:, 12].copy(),
-        marks=np.array(mark_pos, dtype=float).reshape(-1, 3)[:, :dims],
+        marks=points,
         mark_symbols=tuple(mark_sym),
     )
+
+
+def _real(name: str, value: object) -> float:
+    """A finite real scalar: refuses bools, complex numbers (also numpy's), strings, arrays."""
+    if isinstance(value, (bool, np.bool_, complex, np.complexfloating)) or not isinstance(
+            value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"`{name}` must be a real number; got {value!r}")
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        raise ValueError(f"`{name}` must be finite; got {value!r}")
+    return number
 
 
 def _number(text: str, symbol: str) -> float:

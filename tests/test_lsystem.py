@@ -3,14 +3,21 @@ chapter's derivation, classic string lengths, stochastic, context-sensitive and 
 systems, stages, a slow rewriting oracle, and bad input."""
 
 import math
+import re
+import tracemalloc
+import warnings
 
 import numpy as np
 import pytest
+from hypothesis import example as hypothesis_example
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sandbox.lsystem import MAX_LENGTH, LSystem, parse_productions
+import sandbox.lsystem as lsystem_module
+from sandbox.lsystem import MAX_LENGTH, LSystem, parse_productions, parse_stages
 from sandbox.lsystem_examples import CHAPTER_CHOICES, CHAPTER_PRINTED, EXAMPLES, example
+from sandbox.lsystem_notation import (compile_expression, format_modules, format_number, parse_modules,
+                                      parse_production)
 
 
 # -- slow obvious oracles ---------------------------------------------------------------------------
@@ -333,8 +340,8 @@ def test_alternatives_need_rng_or_choices():
         ls.derive(2, choices=[[], [5]])
     with pytest.raises(ValueError, match="covers 2 step"):
         ls.derive(3, choices=[[], [0]])
-    with pytest.raises(ValueError, match="numpy Generator"):
-        ls.derive(3, rng=42)
+    with pytest.raises(ValueError, match="numpy Generator or a non-negative integer seed"):
+        ls.derive(3, rng=-42)
     with pytest.raises(ValueError, match="`n` must be a whole number"):
         ls.derive(-1)
     with pytest.raises(ValueError, match="`axiom` must be a non-empty string"):
@@ -351,3 +358,204 @@ def test_examples_build_and_are_listed():
         assert isinstance(ls, LSystem) and spec["dims"] in (2, 3) and spec["note"]
     with pytest.raises(ValueError, match="must be one of 'chapter 17.6'"):
         example("tree")
+
+
+# -- parameter expressions evaluated in floating point ----------------------------------------------
+POWER_TOWERS = ["9**9**9", "-(9**9**9)", "floor(9)**floor(9)**floor(9)", "abs(-9)**abs(-9)**abs(-9)",
+                "ceil(x + 8)**99**99", "10**400", "2**10000", "(x + 8)**(x * 9)**9"]
+
+
+@pytest.mark.parametrize("expression", POWER_TOWERS)
+def test_integer_power_towers_fail_at_once(expression):
+    """With Python integers 9**9**9 has 370 million digits and never finishes; as floats it
+    overflows immediately and the production is named."""
+    with pytest.raises(ValueError, match=r"production 'A\(x\) -> F\(.*OverflowError"):
+        LSystem("A(1)", [f"A(x) -> F({expression})"]).derive(1)
+    with pytest.raises(ValueError, match="OverflowError"):
+        LSystem("A(1)", [f"A(x) : {expression} > 0 -> F"]).derive(1)
+    if "x" not in expression:  # a constant expression in a production without parameters
+        with pytest.raises(ValueError, match="OverflowError"):
+            LSystem("F", [f"F -> F({expression})"]).derive(1)
+
+
+@given(a=st.integers(-20, 20), b=st.integers(-4, 12), c=st.integers(0, 4))
+@hypothesis_example(a=9, b=9, c=9 // 9 * 4)
+@hypothesis_example(a=-8, b=1, c=0)
+def test_powers_are_float_powers(a, b, c):
+    """a ** b ** c in a production is the float power (right-associative), or a ValueError
+    when the float power overflows, divides by zero or is not real."""
+    ls = LSystem("A(1)", [f"A(x) -> F(({a}) ** ({b}) ** ({c}))"])
+    try:
+        expected = float(a) ** (float(b) ** float(c))
+        ok = not isinstance(expected, complex) and math.isfinite(expected)
+    except (OverflowError, ZeroDivisionError):
+        ok = False
+    if ok:
+        assert ls.derive(1) == f"F({format_number(expected)})"
+    else:
+        with pytest.raises(ValueError, match="production 'A"):
+            ls.derive(1)
+
+
+def test_numbers_in_expressions_are_floats():
+    assert LSystem("A(7)", ["A(x) -> F(x // 2)F(floor(x / 2))F(ceil(0.5))F(2 ** 3)"]).derive(1) == "F(3)F(3)F(1)F(8)"
+    assert LSystem("A(1)", ["A(x) -> F((x > 0) + (x > 0))"]).derive(1) == "F(2)"
+    with pytest.raises(ValueError, match="not a real number"):
+        LSystem("A(1)", ["A(x) -> F((-8) ** (1 / 3))"]).derive(1)
+    with pytest.raises(ValueError, match="too large"):
+        LSystem("A(1)", ["A(x) -> F(" + "9" * 400 + ")"])
+    with pytest.raises(ValueError, match="nested too deeply"):
+        LSystem("A(1)", ["A(x) -> F(" + "-" * 20000 + "x)"])
+
+
+@pytest.mark.parametrize("production, axiom, words", [
+    ("A(x) -> A(x * x)", "A(2)", "x=1.34078e+154: a parameter came out as inf"),
+    ("A(x) -> F(1e300 * 1e300)", "A(1)", "came out as inf"),
+    ("A(x) -> F(0 * 1e400)", "A(1)", "came out as nan"),
+    ("B(x) < A(y) -> A(x + y)", "B(1e308)A(1e308)", "came out as inf"),
+])
+def test_parameters_that_leave_the_float_range_are_errors(production, axiom, words):
+    with pytest.raises(ValueError, match=re.escape(words)):
+        LSystem(axiom, [production]).derive(12)
+
+
+@pytest.mark.parametrize("axiom", ["A(nan)", "A(inf)", "A(-inf)", "A(1e400)", "A(1j)", "A(0x10)"])
+def test_axiom_parameters_must_be_finite_numbers(axiom):
+    with pytest.raises(ValueError, match="`axiom` parameters must be"):
+        LSystem(axiom, ["A(x) -> A(x)"])
+    with pytest.raises(ValueError, match="`string` parameters must be"):
+        LSystem("A(1)", ["A(x) -> A(x)"]).rewrite(axiom)
+
+
+# -- bounded work -------------------------------------------------------------------------------------
+@pytest.mark.parametrize("call, words", [
+    (lambda ls: ls.derive(10**9), "`n` = 1,000,000,000 exceeds the limit 10,000"),
+    (lambda ls: ls.derivation(10**9), "`n` = 1,000,000,000 exceeds the limit 10,000"),
+    (lambda ls: ls.derivation(max_steps=10**9), "`max_steps` = 1,000,000,000 exceeds the limit"),
+    (lambda ls: ls.derivation(max_steps=float("nan")), "`max_steps` must be an integer"),
+    (lambda ls: ls.derivation(max_steps=float("inf")), "`max_steps` must be an integer"),
+    (lambda ls: ls.derive(5.0), "`n` must be a whole number"),
+    (lambda ls: ls.derive(True), "`n` must be a whole number"),
+])
+def test_step_counts_are_bounded_and_checked(call, words):
+    with pytest.raises(ValueError, match=re.escape(words)):
+        call(LSystem("AB", {"A": "B", "B": "A"}))
+
+
+def test_a_grammar_that_does_not_grow_cannot_run_for_ever_on_a_long_string():
+    ls = LSystem("AB" * 5_000_000, {"A": "B", "B": "A"})  # 10^7 symbols, swapped at every step
+    with pytest.raises(ValueError, match=r"step 21 would bring this derivation to 210,000,000 symbols of work, "
+                                         r"more than MAX_WORK = 200,000,000"):
+        ls.derive(9000)
+    assert lsystem_module.MAX_STEPS == 10_000 and lsystem_module.MAX_WORK == 2 * 10**8
+
+
+@pytest.mark.parametrize("system, cost", [
+    (LSystem("AB", {"A": "B", "B": "A"}), 1),
+    (LSystem("AB", {"A": ["B", "C"], "B": "A", "C": "A"}), 50),
+    (LSystem("AB", ["A : 1 > 0 -> B", "B -> A"]), 1000),
+    (LSystem("A(1)B", ["A(x) -> B", "B -> A(2)"]), 1000),
+    (LSystem("AB", ["B < A -> B", "A > B -> B"]), 1000),
+])
+def test_work_counts_the_slower_paths_heavier(system, cost, monkeypatch):
+    monkeypatch.setattr(lsystem_module, "MAX_WORK", 2 * cost * 3)
+    system.derive(3, rng=0)  # three steps of two symbols
+    with pytest.raises(ValueError, match=f"each counting {cost}\\); derive fewer steps, or set "
+                                         "sandbox.lsystem.MAX_WORK higher"):
+        system.derive(4, rng=0)
+    with pytest.raises(ValueError, match="MAX_WORK"):
+        system.rewrite("AB" * 4 if not system.parametric else "A(1)B" * 4, rng=0)
+
+
+def peak_bytes(fn):
+    tracemalloc.start()
+    try:
+        with pytest.raises(ValueError) as info:
+            fn()
+        return tracemalloc.get_traced_memory()[1], info
+    finally:
+        tracemalloc.stop()
+
+
+@pytest.mark.parametrize("build", [
+    lambda: LSystem("F" * 10_000, {"F": "F" * 10_000}).derive(1),
+    lambda: LSystem("F" * 10_000, {"F": ["F" * 10_000, "FF" * 5_000]}).derive(1, rng=0),
+    lambda: LSystem("A(1)", ["A(x) -> " + "A(x)" * 1000]).derive(2, max_length=10**5),
+    lambda: LSystem("A", ["A : 1 > 0 -> " + "A" * 1000]).derive(2, max_length=10**5),
+])
+def test_growth_is_refused_before_the_string_is_built(build):
+    """Each would make 10^8 or 10^6 symbols; the length is computed first, nothing built."""
+    peak, info = peak_bytes(build)
+    assert "would make a string of" in str(info.value)
+    assert peak < 3_000_000
+
+
+# -- arguments checked at the public entry ---------------------------------------------------------
+CHAPTER = example("chapter 17.6")
+
+
+def test_an_integer_seed_is_a_generator_seed():
+    plant = example("stochastic plant")
+    assert plant.derive(4, rng=5) == plant.derive(4, rng=np.random.default_rng(5))
+    assert plant.rewrite("FF", rng=np.int64(3)) == plant.rewrite("FF", rng=np.random.default_rng(3))
+
+
+@pytest.mark.parametrize("entry, name", [
+    (lambda: CHAPTER.derive(3, rng=-1), "rng"),
+    (lambda: CHAPTER.derive(3, rng=1.5), "rng"),
+    (lambda: CHAPTER.derive(3, rng=True), "rng"),
+    (lambda: CHAPTER.derive(2, choices=5), "choices"),
+    (lambda: CHAPTER.derive(2, choices=[[], 0]), "choices[1]"),
+    (lambda: CHAPTER.derive(2, choices=[[], [0.7]]), "choices[1][0]"),
+    (lambda: CHAPTER.derive(2, choices=[[], [float("nan")]]), "choices[1][0]"),
+    (lambda: CHAPTER.derive(2, choices=[[], [-1]]), "choices[1][0]"),
+    (lambda: CHAPTER.derive(2, max_length=1e6), "max_length"),
+    (lambda: CHAPTER.rewrite(5), "string"),
+    (lambda: CHAPTER.rewrite("A", step=-1, choices=[0]), "step"),
+    (lambda: CHAPTER.rewrite("A", step=float("nan"), choices=[0]), "step"),
+    (lambda: CHAPTER.rewrite("A", choices=[True]), "choices[0]"),
+    (lambda: CHAPTER.rewrite("A", choices="0"), "choices"),
+    (lambda: CHAPTER.productions_at(2.0), "step"),
+    (lambda: CHAPTER.productions_at(1j), "step"),
+    (lambda: CHAPTER.is_terminal(5), "string"),
+    (lambda: CHAPTER.is_terminal("A", step=float("inf")), "step"),
+    (lambda: LSystem("A", {"A": "B"}, stages=[1, 2]), "stages"),
+    (lambda: LSystem("5", {5: "AB"}), "productions"),
+    (lambda: LSystem("A", {"A": "B"}, ignore=5), "ignore"),
+    (lambda: parse_stages(5), "text"),
+    (lambda: parse_modules(5), "text"),
+    (lambda: parse_modules("F", where=5), "where"),
+    (lambda: parse_production(5), "text"),
+    (lambda: parse_production("F -> FF", probability=1j), "probability"),
+    (lambda: parse_production("F -> FF", probability=np.complex128(0.5)), "probability"),
+    (lambda: parse_production("F -> FF", probability=float("nan")), "probability"),
+    (lambda: parse_production("F -> FF", probability=True), "probability"),
+    (lambda: parse_production("F -> FF", probability=2), "probability"),
+    (lambda: parse_production("F -> FF : 0.5", probability=0.4), "probability"),
+    (lambda: LSystem("F", {"F": [("FF", float("nan")), ("F", 0.5)]}), "probability"),
+    (lambda: format_modules("F(1)"), "modules"),
+    (lambda: format_modules([("FF", ())]), "modules[0]"),
+    (lambda: format_modules([("F", (float("nan"),))]), "modules[0]"),
+    (lambda: format_modules([("F", (1j,))]), "modules[0]"),
+    (lambda: format_number(1j), "x"),
+    (lambda: format_number(np.complex128(1)), "x"),
+    (lambda: format_number(float("inf")), "x"),
+    (lambda: format_number(10**400), "x"),
+    (lambda: format_number(True), "x"),
+    (lambda: compile_expression(5, ("x",), "here"), "source"),
+    (lambda: compile_expression("x", 5, "here"), "names"),
+    (lambda: compile_expression("x", ("x",), 5), "where"),
+    (lambda: example(["algae"]), "name"),
+])
+def test_bad_arguments_are_refused_naming_the_parameter(entry, name):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a ComplexWarning would mean the real part was taken
+        with pytest.raises(ValueError) as info:
+            entry()
+    assert f"`{name}`" in str(info.value), str(info.value)
+
+
+def test_numpy_numbers_are_numbers():
+    assert format_number(np.int64(3)) == "3" and format_number(np.float32(0.5)) == "0.5"
+    assert format_modules([("F", (np.float64(2.0), 1))]) == "F(2,1)"
+    assert CHAPTER.derive(np.int64(2), choices=np.array([[], [0]], dtype=object)) == "[+B]fA"

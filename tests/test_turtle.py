@@ -1,9 +1,14 @@
 """Tests for sandbox.turtle: hand-computed curves, a scipy-Rotation oracle, properties, errors."""
 
 import math
+import re
+import warnings
 
 import numpy as np
 import pytest
+from hypothesis import example as hypothesis_example
+from hypothesis import given
+from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import sandbox.turtle as turtle_module
@@ -159,3 +164,85 @@ def test_bad_input(monkeypatch):
     monkeypatch.setattr(turtle_module, "MAX_SYMBOLS", 5)
     with pytest.raises(ValueError, match="more than max_symbols = 5"):
         turtle("FFFFFF", 30)
+
+
+# -- no silent infinities ---------------------------------------------------------------------------
+@pytest.mark.parametrize("string, step, marks", [
+    ("FFFF", 1e308, False),
+    ("F(1e308)F(1e308)", 1.0, False),
+    ("[F(1e308)F(1e308)]F", 1.0, False),  # the branch is drawn, even if the trunk is not
+    ("g(1e308)g(1e308)@", 1.0, False),
+    ("g(1e308)g(1e308)A", 1.0, True),
+])
+def test_a_drawing_beyond_the_float_range_is_an_error_not_infinite_points(string, step, marks):
+    with pytest.raises(ValueError, match="leaves the floating-point range"):
+        turtle(string, 30, step=step, degrees=True, marks=marks)
+
+
+@given(k=st.integers(0, 1023), seed=st.integers(0, 2**16))
+@hypothesis_example(k=1019, seed=0)
+@hypothesis_example(k=1023, seed=0)
+def test_scaling_the_step_by_a_power_of_two_scales_the_drawing_exactly(k, seed):
+    """Positions are sums of step-long moves along unit vectors: a step of 2^k gives the unit
+    drawing times 2^k, exactly, or a ValueError when that leaves the floating-point range."""
+    rng = np.random.default_rng(seed)
+    string = "".join(rng.choice(list("FF+-&^[]@"), 12)).replace("]", "")
+    unit = turtle(string, 40, degrees=True)
+    with np.errstate(over="ignore"):
+        scaled = unit.segments * 2.0**k, unit.leaves * 2.0**k
+    if np.isfinite(scaled[0]).all() and np.isfinite(scaled[1]).all():
+        big = turtle(string, 40, step=2.0**k, degrees=True)
+        np.testing.assert_array_equal(big.segments, scaled[0])
+        np.testing.assert_array_equal(big.leaves, scaled[1])
+    else:
+        with pytest.raises(ValueError, match="floating-point range"):
+            turtle(string, 40, step=2.0**k, degrees=True)
+
+
+def test_huge_angles_and_tiny_steps_are_fine():
+    d = turtle("+F&F/F", 1e308, step=1e-300)
+    assert np.isfinite(d.segments).all() and d.segments.max() < 1e-299
+    moves = (d.segments[:, 1] - d.segments[:, 0]) / 1e-300  # scaled before the norm squares them
+    np.testing.assert_allclose(np.linalg.norm(moves, axis=1), 1.0)
+
+
+# -- arguments checked at the public entry ---------------------------------------------------------
+@pytest.mark.parametrize("kwargs, name", [
+    (dict(dims=2.0), "dims"),
+    (dict(dims=True), "dims"),
+    (dict(dims=np.float64(3)), "dims"),
+    (dict(angle=1j), "angle"),
+    (dict(angle=np.complex128(30)), "angle"),
+    (dict(angle=True), "angle"),
+    (dict(angle="30"), "angle"),
+    (dict(angle=float("nan")), "angle"),
+    (dict(angle=10**400), "angle"),
+    (dict(step=2 + 0j), "step"),
+    (dict(step=np.complex64(1)), "step"),
+    (dict(step=True), "step"),
+    (dict(step=float("inf")), "step"),
+    (dict(step=-1.0), "step"),
+    (dict(step=np.array([1.0])), "step"),
+    (dict(degrees="yes"), "degrees"),
+    (dict(marks=1), "marks"),
+    (dict(draw=5), "draw"),
+    (dict(move=None), "move"),
+    (dict(max_symbols=float("nan")), "max_symbols"),
+    (dict(max_symbols=float("inf")), "max_symbols"),
+    (dict(max_symbols=2.5), "max_symbols"),
+    (dict(max_symbols=-1), "max_symbols"),
+])
+def test_bad_arguments_are_refused_naming_the_parameter(kwargs, name):
+    args = dict(string="F+F", angle=30, degrees=True)
+    args.update(kwargs)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a ComplexWarning would mean the real part was taken
+        with pytest.raises(ValueError, match=re.escape(f"`{name}`")):
+            turtle(**args)
+
+
+def test_numpy_scalars_are_accepted():
+    plain = turtle("F+F&F", 30, degrees=True)
+    same = turtle("F+F&F", np.float32(30), step=np.int64(1), dims=np.int64(3), degrees=np.True_)
+    np.testing.assert_allclose(same.segments, plain.segments, atol=1e-6)
+    assert turtle("F+F", 30, dims=np.int64(2), degrees=True).segments.shape == (2, 2, 2)
