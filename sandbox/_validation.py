@@ -15,6 +15,7 @@ import numpy.typing as npt
 __all__ = [
     "as_finite_array",
     "check_choice",
+    "check_flag",
     "check_in_range",
     "check_int",
     "check_positive",
@@ -53,12 +54,17 @@ def as_finite_array(
     """
     if isinstance(values, (str, bytes)):
         raise ValueError(f"`{name}` must be numeric; got {values!r}")
-    raw = np.asarray(values) if not isinstance(values, np.ndarray) else values
+    try:
+        raw = np.asarray(values) if not isinstance(values, np.ndarray) else values
+    except ValueError as exc:  # ragged nested lists
+        raise ValueError(f"`{name}` must be a rectangular array of numbers; got {values!r}"[:300]) from exc
     if np.iscomplexobj(raw):
         raise ValueError(
             f"`{name}` must be real; got complex values such as {preview(raw[np.iscomplex(raw)])}"
             if raw.ndim else f"`{name}` must be real; got {values!r}"
         )
+    if raw.dtype.kind in "USO" and any(isinstance(v, (str, bytes)) for v in raw.ravel()[:1000]):
+        raise ValueError(f"`{name}` must be numeric; got text: {preview(raw)}")
     try:
         arr = np.array(raw, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -72,6 +78,8 @@ def as_finite_array(
         raise ValueError(f"`{name}` must have shape (..., {last_axis}); got shape {arr.shape}")
     bad = ~np.isfinite(arr)
     if bad.any():
+        if arr.ndim == 0:
+            raise ValueError(f"`{name}` must be finite; got {arr}")
         index = np.argwhere(bad)[0]
         where = int(index[0]) if index.size == 1 else tuple(int(i) for i in index)
         raise ValueError(
@@ -94,7 +102,12 @@ def check_strictly_increasing(name: str, values: np.ndarray) -> None:
 
 def check_choice(name: str, value: str, choices: Sequence[str]) -> str:
     """Raise unless ``value`` is one of ``choices``; return it."""
-    if value not in choices:
+    try:
+        hash(value)  # arrays and lists are not hashable: refused, not compared element-wise
+        known = value in choices and not isinstance(value, (bool, np.bool_))
+    except TypeError:
+        known = False
+    if not known:
         options = ", ".join(repr(c) for c in choices)
         raise ValueError(f"`{name}` must be one of {options}; got {value!r}")
     return value
@@ -171,3 +184,10 @@ def check_rng(name: str, rng: object) -> np.random.Generator:
         f"`{name}` must be a numpy Generator or a non-negative integer seed, for example "
         f"np.random.default_rng(0); got {rng!r}"
     )
+
+
+def check_flag(name: str, value: object) -> bool:
+    """Raise unless ``value`` is True or False (a string such as "no" is truthy); return it."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"`{name}` must be True or False; got {value!r}")

@@ -35,7 +35,8 @@ import numpy as np
 import numpy.typing as npt
 from scipy import integrate
 
-from ._validation import as_finite_array, check_choice, check_in_range, check_int, check_positive
+from ._validation import (as_finite_array, check_choice, check_flag, check_in_range, check_int,
+                          check_positive)
 from .interval_lookup import IntervalLookup, search_interval
 
 __all__ = [
@@ -77,11 +78,6 @@ def _check_interval(u0: float, u1: float) -> tuple[float, float]:
 def _check_count(name: str, value: Any, low: int, high: int, hint: str = "") -> int:
     return check_int(name, value, low=low, high=high, hint=hint)
 
-
-def _check_flag(name: str, value: object) -> bool:
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    raise ValueError(f"`{name}` must be True or False; got {value!r}")
 
 
 def _check_length(total: float, u0: float, u1: float) -> None:
@@ -384,7 +380,7 @@ class ArcLengthTable:
         u = check_in_range("u", u, self.u0, self.u1)
         flat = u.ravel()
         i = self._u_lookup(flat)
-        if _check_flag("exact", exact):
+        if check_flag("exact", exact):
             nodes = self._quadrature_nodes()
             out = nodes[i] + _integrate_speed(self.curve, self.u_nodes[i], flat, self.order)
         else:
@@ -441,8 +437,8 @@ class ArcLengthTable:
             (stacklevel=2) some values did not reach ``tol`` within ``max_iter`` updates.
         """
         s = as_finite_array("s", s)
-        newton = _check_flag("newton", newton)
-        return_iterations = _check_flag("return_iterations", return_iterations)
+        newton = check_flag("newton", newton)
+        return_iterations = check_flag("return_iterations", return_iterations)
         tol = check_positive("tol", tol)  # checked even without Newton: NaN is never right
         max_iter = _check_count("max_iter", max_iter, 0, 1000)
         check_choice("start", start if isinstance(start, str) else repr(start),

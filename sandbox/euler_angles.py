@@ -29,7 +29,7 @@ import warnings
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array
+from ._validation import as_finite_array, check_flag
 from .quaternion import check_quat, quat_from_axis_angle, quat_multiply
 from .rotation_conversions import quat_from_matrix
 
@@ -64,15 +64,10 @@ def _check_order(order: str) -> tuple[int, int, int]:
     raise ValueError(f"`order` must be one of {', '.join(EULER_ORDERS)}; got {order!r}")
 
 
-def _check_flag(name: str, value: object) -> bool:
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    raise ValueError(f"`{name}` must be True or False; got {value!r}")
-
 
 def _check_angles(angles: npt.ArrayLike, degrees: bool) -> np.ndarray:
     arr = as_finite_array("angles", angles, last_axis=3)
-    return np.deg2rad(arr) if _check_flag("degrees", degrees) else arr
+    return np.deg2rad(arr) if check_flag("degrees", degrees) else arr
 
 
 def _elementary(axis: int, angle: np.ndarray) -> np.ndarray:
@@ -137,7 +132,7 @@ def matrix_from_euler(
     Taught in: chapters/04_rotations.ipynb
     """
     mats = _turns(angles, order, degrees)[2]
-    if not _check_flag("intrinsic", intrinsic):
+    if not check_flag("intrinsic", intrinsic):
         mats = mats[::-1]
     return mats[0] @ mats[1] @ mats[2]
 
@@ -185,7 +180,7 @@ def quat_from_euler(
     axes = _check_order(order)
     theta = _check_angles(angles, degrees)
     quats = [quat_from_axis_angle(_AXES[axes[k]], theta[..., k]) for k in range(3)]
-    if not _check_flag("intrinsic", intrinsic):
+    if not check_flag("intrinsic", intrinsic):
         quats = quats[::-1]
     return quat_multiply(quat_multiply(quats[0], quats[1]), quats[2])
 
@@ -297,7 +292,7 @@ def euler_from_quat(
     Taught in: chapters/04_rotations.ipynb
     """
     axes = _check_order(order)
-    intrinsic, degrees = _check_flag("intrinsic", intrinsic), _check_flag("degrees", degrees)
+    intrinsic, degrees = check_flag("intrinsic", intrinsic), check_flag("degrees", degrees)
     unit = check_quat("q", q, normalize=True)
     angles, locked = _euler_from_unit_quat(unit, axes, intrinsic)
     message = _lock_message(locked, order, intrinsic)
@@ -342,7 +337,7 @@ def euler_from_matrix(R: npt.ArrayLike, order: str, intrinsic: bool = True, degr
     Taught in: chapters/04_rotations.ipynb
     """
     axes = _check_order(order)
-    intrinsic, degrees = _check_flag("intrinsic", intrinsic), _check_flag("degrees", degrees)
+    intrinsic, degrees = check_flag("intrinsic", intrinsic), check_flag("degrees", degrees)
     angles, locked = _euler_from_unit_quat(quat_from_matrix(R, tol), axes, intrinsic)
     message = _lock_message(locked, order, intrinsic)
     if message:
@@ -400,7 +395,7 @@ def euler_rates_jacobian(
     """
     axes, theta, mats = _turns(angles, order, degrees)
     e = [np.broadcast_to(_AXES[a], theta.shape) for a in axes]
-    if _check_flag("intrinsic", intrinsic):
+    if check_flag("intrinsic", intrinsic):
         first_two = mats[0] @ mats[1]
         cols = [e[0], (mats[0] @ e[1][..., None])[..., 0], (first_two @ e[2][..., None])[..., 0]]
     else:

@@ -51,10 +51,11 @@ import numpy as np
 import numpy.typing as npt
 
 from . import skeleton as _skeleton
-from ._validation import as_finite_array, check_choice, check_int, check_positive, preview
+from ._validation import (as_finite_array, check_choice, check_flag, check_int,
+                          check_positive, preview)
 from .quaternion import check_quat
 from .rotation_conversions import matrix_from_quat
-from .skeleton import Skeleton, _check_flag, _rotvec_from_matrix, check_skeleton
+from .skeleton import Skeleton, _rotvec_from_matrix, check_skeleton
 
 __all__ = [
     "MAX_ITER",
@@ -570,7 +571,7 @@ def solve(
     tol = check_positive("tol", tol)
     damping = check_positive("damping", damping)
     max_step = check_positive("max_step", max_step)
-    record = _check_flag("record", record)
+    record = check_flag("record", record)
     goal_list, active = _prepare(skeleton, _as_goals(goals))
     lo, hi = skeleton.lower[active], skeleton.upper[active]
     pivot_joint = skeleton.dof_joint[active]

@@ -23,8 +23,8 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import check_positive
-from .skeleton import Skeleton, _check_flag, _homogeneous, _rotvec_from_matrix, check_skeleton
+from ._validation import check_flag, check_positive
+from .skeleton import Skeleton, _homogeneous, _rotvec_from_matrix, check_skeleton
 
 __all__ = [
     "FKStep", "MAX_STEP", "MIN_STEP", "finite_difference_jacobian", "forward_kinematics", "forward_kinematics_vectorized",
@@ -134,7 +134,7 @@ def forward_kinematics(
     Taught in: chapters/06_skeletons_ik.ipynb
     """
     theta = check_skeleton("skeleton", skeleton).check_pose(pose)
-    trace = _check_flag("trace", trace)
+    trace = check_flag("trace", trace)
     if theta.ndim != 1:
         raise ValueError(f"`pose` must be one pose of shape ({skeleton.n_dof},) here; got shape "
                          f"{theta.shape} (forward_kinematics_vectorized takes batches)")
@@ -270,7 +270,7 @@ def jacobian(
     Taught in: chapters/06_skeletons_ik.ipynb
     """
     theta = check_skeleton("skeleton", skeleton).check_pose(pose)
-    orientation = _check_flag("orientation", orientation)
+    orientation = check_flag("orientation", orientation)
     if theta.ndim != 1:
         raise ValueError(f"`pose` must be one pose of shape ({skeleton.n_dof},); got {theta.shape}")
     e = skeleton._lookup(effector, "effector")
@@ -323,7 +323,7 @@ def finite_difference_jacobian(
     Taught in: chapters/06_skeletons_ik.ipynb
     """
     theta = check_skeleton("skeleton", skeleton).check_pose(pose)
-    orientation = _check_flag("orientation", orientation)
+    orientation = check_flag("orientation", orientation)
     if theta.ndim != 1:
         raise ValueError(f"`pose` must be one pose of shape ({skeleton.n_dof},); got {theta.shape}")
     h = check_positive("h", h)

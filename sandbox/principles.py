@@ -24,8 +24,8 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import (as_finite_array, check_choice, check_in_range, check_int,
-                          check_positive)
+from ._validation import (as_finite_array, check_choice, check_flag, check_in_range,
+                          check_int, check_positive)
 from .easing import EASINGS
 from .quaternion import check_quat
 
@@ -51,11 +51,6 @@ def _check_frames(count: float, what: str, advice: str = "use a larger `dt`") ->
         raise ValueError(f"{what} would produce {shown} frames, more than the limit "
                          f"{MAX_FRAMES:,}; {advice} or raise sandbox.principles.MAX_FRAMES")
 
-
-def _check_flag(name: str, value: object) -> bool:
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    raise ValueError(f"`{name}` must be True or False; got {value!r}")
 
 
 def _finite(result: np.ndarray, names: str, what: str) -> np.ndarray:
@@ -233,7 +228,7 @@ def squash_stretch(
     normal = as_finite_array("normal", normal, ndim=1, last_axis=3)
     if not np.any(normal != 0):
         raise ValueError(f"`normal` must be non-zero; got {normal.tolist()}")
-    rigid = _check_flag("rigid", rigid)
+    rigid = check_flag("rigid", rigid)
     speed = _length(v)  # may be inf beyond the float range: the stretch then saturates
     room = max_stretch - 1.0
     if room > 0 and gain > 0:
@@ -556,7 +551,7 @@ def spring_chain(
     direction = as_finite_array("direction", direction, ndim=1, last_axis=3)
     if not np.any(direction != 0):
         raise ValueError(f"`direction` must be non-zero; got {direction.tolist()}")
-    check_stability = _check_flag("check_stability", check_stability)
+    check_stability = check_flag("check_stability", check_stability)
     limit = spring_chain_max_dt(n_masses, k, c, m, cd)
     if check_stability and dt >= limit:
         raise ValueError(f"`dt` = {dt:g} s is too large: semi-implicit Euler is unstable for this "

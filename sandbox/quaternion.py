@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_int, check_rng
+from ._validation import as_finite_array, check_flag, check_int, check_rng
 
 __all__ = [
     "MAX_BATCH", "ZERO_NORM", "axis_angle_from_quat", "check_quat", "quat_angle_between",
@@ -117,11 +117,6 @@ def _broadcast(**shapes: tuple[int, ...]) -> tuple[int, ...]:
         raise ValueError(f"the batch shapes must broadcast together; got {listed}") from None
 
 
-def _check_flag(name: str, value: object) -> bool:
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    raise ValueError(f"`{name}` must be True or False; got {value!r}")
-
 
 def _check_batch(name: str, shape: object) -> tuple[int, ...]:
     """A batch shape: an int or a tuple of ints >= 0, with at most MAX_BATCH entries."""
@@ -162,7 +157,7 @@ def check_quat(name: str, q: npt.ArrayLike, normalize: bool = False) -> np.ndarr
     if not isinstance(name, str):
         raise ValueError(f"`name` must be the parameter's name, a str; got {name!r}")
     arr = as_finite_array(name, q, last_axis=4)
-    if not _check_flag("normalize", normalize):
+    if not check_flag("normalize", normalize):
         return arr
     return _unit(name, arr, "a non-zero quaternion (a zero one gives no rotation)")
 
@@ -445,7 +440,7 @@ def quat_from_axis_angle(
     n = _unit("axis", as_finite_array("axis", axis, last_axis=3), "a non-zero vector")
     phi = as_finite_array("angle", angle)
     _broadcast(axis=n.shape[:-1], angle=phi.shape)
-    if _check_flag("degrees", degrees):
+    if check_flag("degrees", degrees):
         phi = np.deg2rad(phi)
     v = np.sin(0.5 * phi)[..., None] * n
     s = np.broadcast_to(np.cos(0.5 * phi), v.shape[:-1])
@@ -490,7 +485,7 @@ def axis_angle_from_quat(q: npt.ArrayLike, degrees: bool = False) -> tuple[np.nd
 
     Taught in: chapters/04_rotations.ipynb
     """
-    degrees = _check_flag("degrees", degrees)
+    degrees = check_flag("degrees", degrees)
     unit = quat_canonical(check_quat("q", q, normalize=True))
     v = unit[..., 1:]
     sin_half = _norm(v)  # a vector part below about 1e-154 would square to a subnormal
@@ -565,7 +560,7 @@ def quat_angle_between(q0: npt.ArrayLike, q1: npt.ArrayLike, degrees: bool = Fal
 
     Taught in: chapters/04_rotations.ipynb
     """
-    degrees = _check_flag("degrees", degrees)
+    degrees = check_flag("degrees", degrees)
     a, b = check_quat("q0", q0, normalize=True), check_quat("q1", q1, normalize=True)
     _broadcast(q0=a.shape[:-1], q1=b.shape[:-1])
     r = quat_multiply(quat_conjugate(a), b)

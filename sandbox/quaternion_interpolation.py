@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_in_range
+from ._validation import as_finite_array, check_flag, check_in_range
 from .quaternion import (ZERO_NORM, check_quat, quat_conjugate, quat_exp, quat_log,
                          quat_multiply)
 
@@ -37,11 +37,6 @@ _UNIT_TOL = 2.0**-48  # squared norms this close to 1 are taken as unit by quat_
 _FAR_BLEND = 1e300  # blends beyond this take the checked path (t θ may overflow there)
 
 
-def _check_flag(name: str, value: object) -> bool:
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    raise ValueError(f"`{name}` must be True or False; got {value!r}")
-
 
 def _check_shapes(**shapes: tuple[int, ...]) -> tuple[int, ...]:
     """Broadcast batch shapes, naming the parameters when they do not fit together."""
@@ -55,7 +50,7 @@ def _check_shapes(**shapes: tuple[int, ...]) -> tuple[int, ...]:
 def _check_pair(q0: npt.ArrayLike, q1: npt.ArrayLike, shortest: object, t: npt.ArrayLike):
     """Unit q0, q1, the blend parameters t, q0 . q1 (made >= 0 for ``shortest``) and the
     sign (+-1) to apply to q1."""
-    shortest = _check_flag("shortest", shortest)
+    shortest = check_flag("shortest", shortest)
     a = check_quat("q0", q0, normalize=True)
     b = check_quat("q1", q1, normalize=True)
     u = as_finite_array("t", t)
@@ -397,7 +392,7 @@ def quat_de_casteljau(
         raise ValueError(
             f"`control_points` must have shape (m + 1, 4) with m >= 1; got shape {points.shape}"
         )
-    points = align_keys(points) if _check_flag("shortest", shortest) else points
+    points = align_keys(points) if check_flag("shortest", shortest) else points
     u = check_in_range("t", t, 0.0, 1.0)
     level = np.broadcast_to(points, u.shape + points.shape)
     w = u[..., None]

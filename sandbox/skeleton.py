@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_choice, preview
+from ._validation import as_finite_array, check_choice, check_flag, preview
 from .rotation_conversions import matrix_from_quat, quat_from_matrix
 
 __all__ = ["JOINT_TYPES", "MAX_JOINTS", "MAX_OFFSET", "Skeleton", "check_skeleton",
@@ -62,12 +62,6 @@ double (about 1.8e308), so no step of FK, the Jacobian or IK can overflow to inf
 def _is_int(value: Any) -> bool:
     return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
 
-
-def _check_flag(name: str, value: Any) -> bool:
-    """Refuse anything but True or False for a switch (a string such as "no" is truthy)."""
-    if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"`{name}` must be True or False; got {value!r}")
-    return bool(value)
 
 
 def _norms(a: np.ndarray) -> np.ndarray:
@@ -267,7 +261,7 @@ class Skeleton:
         self.names = names
         self._index = seen
         self.n_joints = n
-        degrees = _check_flag("degrees", degrees)
+        degrees = check_flag("degrees", degrees)
 
         self.parents = self._resolve_parents(parents)
         roots = np.flatnonzero(self.parents < 0)
@@ -532,7 +526,7 @@ class Skeleton:
         """
         if not isinstance(values, Mapping):
             raise ValueError(f"`values` must be a mapping {{joint name: value}}; got {values!r}")
-        degrees = _check_flag("degrees", degrees)
+        degrees = check_flag("degrees", degrees)
         pose = self.rest_pose() if base is None else self.check_pose(base, "base").copy()
         if pose.ndim != 1:
             raise ValueError(f"`base` must be one pose of shape ({self.n_dof},); got shape "

@@ -34,9 +34,9 @@ import numpy.typing as npt
 import scipy.sparse
 
 from . import skeleton as _skeleton
-from ._validation import as_finite_array, check_int, check_positive
+from ._validation import as_finite_array, check_flag, check_int, check_positive
 from .kinematics import forward_kinematics_vectorized
-from .skeleton import Skeleton, _check_flag, _norms, check_skeleton
+from .skeleton import Skeleton, _norms, check_skeleton
 
 __all__ = [
     "MAX_TUBE_VERTICES",
@@ -516,7 +516,7 @@ def distance_weights(
     D = _check_distances(distances)
     falloff = check_positive("falloff", falloff, strict=False)
     max_influences = check_int("max_influences", max_influences, low=1)
-    normalize = _check_flag("normalize", normalize)
+    normalize = check_flag("normalize", normalize)
     excess = D - D.min(axis=1, keepdims=True)
     with np.errstate(invalid="ignore", over="ignore"):  # inf / falloff: far beyond the zone
         raw = (excess == 0).astype(float) if falloff == 0 else _smoothstep(1.0 - excess / falloff)
