@@ -10,7 +10,9 @@ boid torn between two urges can end up going nowhere. :func:`clamp_norm` and
 :func:`clamp_speed` bound the results row by row.
 
 Conventions: requests of shape (u, n, 3), the most important urge first; accelerations and
-velocities (n, 3); budgets and weights non-negative.
+velocities (n, 3); budgets and weights non-negative. Any finite magnitude is served: norms
+are taken with each row scaled by its largest component, so that neither huge nor tiny
+requests overflow or vanish.
 
 References
 ----------
@@ -25,32 +27,82 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array
-from ._vectors import _EPS, _norm
+from ._vectors import _EPS, _array, _norm, _norm_scaled, _positive
 
 __all__ = ["allocate_acceleration", "allocation_fractions", "average_urges", "clamp_norm",
            "clamp_speed"]
 
 
 def clamp_norm(x: npt.ArrayLike, max_norm: float | npt.ArrayLike) -> np.ndarray:
-    """Scale down rows of x longer than ``max_norm``; shorter rows pass unchanged."""
-    x = as_finite_array("x", x, last_axis=3)
-    norm = _norm(x)
+    """Scale down rows of x longer than ``max_norm``; shorter rows pass unchanged.
+
+    Parameters
+    ----------
+    x : array-like, shape (..., 3)
+    max_norm : float or array-like broadcastable to x.shape[:-1], >= 0
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> clamp_norm([[3.0, 4.0, 0.0], [0.3, 0.4, 0.0]], 1.0).tolist()
+    [[0.6000000000000001, 0.8, 0.0], [0.3, 0.4, 0.0]]
+    """
+    x = _array("x", x, last_axis=3, bounded=False)
+    limit = _array("max_norm", max_norm, bounded=False)
+    if limit.size and limit.min() < 0:
+        raise ValueError(f"`max_norm` must be non-negative; got {limit.min():g}")
+    _check_broadcast("max_norm", limit, x.shape[:-1])
+    return _clamp_norm(x, limit, _norm_scaled)
+
+
+def _clamp_norm(x: np.ndarray, max_norm: float | np.ndarray, norm_of=_norm) -> np.ndarray:
+    norm = norm_of(x)
     scale = np.minimum(1.0, np.divide(max_norm, norm, out=np.ones_like(norm),
                                       where=norm > _EPS))
     return x * scale[..., None]
 
 
+def _check_broadcast(name: str, value: np.ndarray, shape: tuple[int, ...]) -> None:
+    try:
+        fits = np.broadcast_shapes(value.shape, shape) == shape
+    except ValueError:
+        fits = False
+    if not fits:
+        raise ValueError(f"`{name}` must be a scalar or broadcast to shape {shape}; got shape "
+                         f"{value.shape}")
+
+
 def clamp_speed(v: npt.ArrayLike, min_speed: float, max_speed: float) -> np.ndarray:
     """Rescale velocities into [min_speed, max_speed]; a zero velocity has no direction and stays 0.
+
+    Parameters
+    ----------
+    v : array-like, shape (..., 3)
+    min_speed, max_speed : float, 0 <= min_speed <= max_speed
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
 
     Examples
     --------
     >>> clamp_speed([[3.0, 0, 0], [0, 0.1, 0], [0, 0, 0]], 1.0, 2.0).tolist()
     [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]]
     """
-    v = as_finite_array("v", v, last_axis=3)
-    speed = _norm(v)
+    v = _array("v", v, last_axis=3, bounded=False)
+    low = _positive("min_speed", min_speed, strict=False, bounded=False)
+    high = _positive("max_speed", max_speed, strict=False, bounded=False)
+    if low > high:
+        raise ValueError(f"`min_speed` must not exceed `max_speed` ({high:g}); got {low:g}")
+    return _clamp_speed(v, low, high, _norm_scaled)
+
+
+def _clamp_speed(v: np.ndarray, min_speed: float, max_speed: float,
+                 norm_of=_norm) -> np.ndarray:
+    speed = norm_of(v)
     target = np.clip(speed, min_speed, max_speed)
     scale = np.divide(target, speed, out=np.zeros_like(speed), where=speed > _EPS)
     return v * scale[..., None]
@@ -67,7 +119,7 @@ def allocation_fractions(magnitudes: npt.ArrayLike, budget: float | npt.ArrayLik
     ----------
     magnitudes : array-like, shape (u, ...)
         |request| of each urge, >= 0.
-    budget : float or array-like broadcastable to magnitudes.shape[1:]
+    budget : float or array-like broadcastable to magnitudes.shape[1:], >= 0
 
     Returns
     -------
@@ -80,12 +132,25 @@ def allocation_fractions(magnitudes: npt.ArrayLike, budget: float | npt.ArrayLik
     >>> allocation_fractions([3.0, 4.0, 5.0], 5.0).tolist()
     [1.0, 0.5, 0.0]
     """
-    m = as_finite_array("magnitudes", magnitudes)
+    m = _array("magnitudes", magnitudes, bounded=False)
+    if m.ndim == 0:
+        raise ValueError("`magnitudes` must have a leading axis of urges, shape (u, ...); got a "
+                         "scalar")
     if np.any(m < 0):
         raise ValueError(f"`magnitudes` must be non-negative; got {m.min():g}")
-    budget = as_finite_array("budget", budget)
-    if np.any(budget < 0):
-        raise ValueError(f"`budget` must be non-negative; got {budget.min():g}")
+    budget = _budget(budget, m.shape[1:])
+    return _allocation_fractions(m, budget)
+
+
+def _budget(budget: npt.ArrayLike, shape: tuple[int, ...]) -> np.ndarray:
+    b = _array("budget", budget, bounded=False)
+    if b.size and b.min() < 0:
+        raise ValueError(f"`budget` must be non-negative; got {b.min():g}")
+    _check_broadcast("budget", b, shape)
+    return b
+
+
+def _allocation_fractions(m: np.ndarray, budget: np.ndarray | float) -> np.ndarray:
     # Exclusive prefix sums, added up rather than subtracted from the inclusive ones: a tiny
     # request after a large one would otherwise vanish (1.0 + 1e-60 - 1.0 == 0), and the next
     # urge would be served from a budget the first had already taken.
@@ -125,8 +190,13 @@ def allocate_acceleration(requests: npt.ArrayLike, budget: float | npt.ArrayLike
     >>> allocate_acceleration([[[3.0, 0, 0]], [[-4.0, 0, 0]]], 5.0).tolist()
     [[1.0, 0.0, 0.0]]
     """
-    r = as_finite_array("requests", requests, ndim=3, last_axis=3)
-    f = allocation_fractions(_norm(r), budget)
+    r = _array("requests", requests, ndim=3, last_axis=3, bounded=False)
+    return _allocate_acceleration(r, _budget(budget, r.shape[1:2]), _norm_scaled)
+
+
+def _allocate_acceleration(r: np.ndarray, budget: np.ndarray | float,
+                           norm_of=_norm) -> np.ndarray:
+    f = _allocation_fractions(norm_of(r), budget)
     return np.einsum("un,uni->ni", f, r)
 
 
@@ -149,9 +219,16 @@ def average_urges(requests: npt.ArrayLike, weights: npt.ArrayLike) -> np.ndarray
     >>> average_urges([[[3.0, 0, 0]], [[-3.0, 0, 0]]], [1.0, 1.0]).tolist()
     [[0.0, 0.0, 0.0]]
     """
-    r = as_finite_array("requests", requests, ndim=3, last_axis=3)
-    w = as_finite_array("weights", weights, ndim=1)
-    if w.shape[0] != r.shape[0] or np.any(w < 0) or not w.sum() > 0:
-        raise ValueError(f"`weights` must be {r.shape[0]} non-negative numbers with a positive "
-                         f"sum; got {w.tolist()}")
-    return np.einsum("u,uni->ni", w, r) / w.sum()
+    r = _array("requests", requests, ndim=3, last_axis=3, bounded=False)
+    w = _array("weights", weights, ndim=1, bounded=False)
+    if w.shape[0] != r.shape[0]:
+        raise ValueError(f"`weights` must hold one weight per urge ({r.shape[0]}, the first "
+                         f"axis of `requests`); got {w.shape[0]}")
+    if np.any(w < 0) or not w.max(initial=0.0) > 0:         # the max: a sum could overflow
+        raise ValueError(f"`weights` must be non-negative with a positive sum; got {w.tolist()}")
+    return _average_urges(r, w)
+
+
+def _average_urges(r: np.ndarray, w: np.ndarray) -> np.ndarray:
+    share = w / w.max()                               # shares of one: no overflow in the sum
+    return np.einsum("u,uni->ni", share / share.sum(), r)

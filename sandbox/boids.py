@@ -33,7 +33,12 @@ stays the one import: :mod:`sandbox.neighbour_search` (who sees whom),
 parameters, the flock that steps them, its metrics and the scenes.
 
 Conventions: positions ``p`` and velocities ``v`` of shape (n, 3), y up, seconds, angles in
-degrees only for ``fov``; quaternions scalar-first ``[s, x, y, z]``.
+degrees only for ``fov``; quaternions scalar-first ``[s, x, y, z]``. Coordinates, lengths,
+speeds, times and strengths are finite real numbers of magnitude at most 1e100 (positive
+ones at least 1e-100): within that range no square or quotient a step forms overflows, and
+the entries refuse what lies outside it. Resource guards, each raised on purpose by
+assigning the module constant: :data:`MAX_BOIDS` boids, :data:`MAX_STEPS` steps and
+:data:`MAX_BOID_STEPS` boid-steps per run, :data:`MAX_PAIRS` neighbour pairs.
 
 References
 ----------
@@ -58,25 +63,31 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import check_choice, check_in_range, check_positive
-from ._vectors import _check_dt, _check_rng, _norm, _points, _unit_rows, _vec3
+from ._validation import check_choice, check_int
+from ._vectors import (
+    MAX_MAGNITUDE, _check_rng, _in_range, _norm, _points, _positive, _real, _unit, _unit_rows,
+    _vec3,
+)
 from .acceleration_allocation import (
-    allocate_acceleration, allocation_fractions, average_urges, clamp_norm, clamp_speed,
+    _allocate_acceleration, _average_urges, _clamp_norm, _clamp_speed, allocate_acceleration,
+    allocation_fractions, average_urges, clamp_norm, clamp_speed,
 )
 from .flock_environment import LeaderGoal, MigrationGoal, PathGoal, PlaneObstacle, SphereObstacle
 from .flock_heading import quat_from_heading
 from .flock_urges import (
-    alignment_velocity, avoidance_velocity, cohesion_velocity, external_acceleration,
+    _alignment, _avoidance, _cohesion, _external, _leader, _migration, _path, _separation,
+    _wander, alignment_velocity, avoidance_velocity, cohesion_velocity, external_acceleration,
     external_velocity, leader_velocity, migration_velocity, path_velocity, separation_velocity,
     wander_velocity,
 )
 from .neighbour_search import (
-    MAX_PAIRS, Neighbours, find_neighbours, nearest_neighbour_distances,
+    MAX_PAIRS, Neighbours, check_neighbours, find_neighbours, nearest_neighbour_distances,
 )
 
 
 __all__ = [
-    "COMBINERS", "MAX_BOIDS", "MAX_PAIRS", "URGES", "Flock", "FlockClip", "FlockParams",
+    "COMBINERS", "MAX_BOIDS", "MAX_BOID_STEPS", "MAX_PAIRS", "MAX_STEPS", "URGES", "Flock",
+    "FlockClip", "FlockParams",
     "LeaderGoal", "MigrationGoal", "Neighbours", "PathGoal", "PlaneObstacle", "SphereObstacle",
     "alignment_velocity", "allocate_acceleration", "allocation_fractions", "average_urges",
     "avoidance_velocity", "clamp_norm", "clamp_speed", "cohesion_velocity",
@@ -92,6 +103,12 @@ URGES = ("avoidance", "separation", "alignment", "leader", "path", "cohesion", "
 COMBINERS = ("allocate", "average")
 MAX_BOIDS = 200_000
 """Largest flock accepted; raise it (``sandbox.boids.MAX_BOIDS = ...``) on purpose."""
+MAX_STEPS = 100_000
+"""Most steps one :meth:`Flock.run` takes; raise it (``sandbox.boids.MAX_STEPS = ...``) on
+purpose."""
+MAX_BOID_STEPS = 100_000_000
+"""Most boid-steps (steps times boids) one :meth:`Flock.run` takes, a bound on its work;
+raise it (``sandbox.boids.MAX_BOID_STEPS = ...``) on purpose."""
 
 
 # --------------------------------------------------------------------------- parameters
@@ -172,33 +189,44 @@ class FlockParams:
         set_ = object.__setattr__  # frozen dataclass: normalise fields once here
         for name in ("radius", "separation_radius", "cruise_speed", "max_speed", "max_accel",
                      "response_time", "avoid_distance", "avoid_strength", "mass"):
-            set_(self, name, check_positive(name, getattr(self, name)))
-        set_(self, "drag", check_positive("drag", self.drag, strict=False))
-        set_(self, "fov", float(check_in_range("fov", self.fov, 0.0, 360.0)))
-        set_(self, "min_speed", float(check_in_range("min_speed", self.min_speed, 0.0,
-                                                     self.max_speed)))
+            set_(self, name, _positive(name, getattr(self, name)))
+        set_(self, "drag", _positive("drag", self.drag, strict=False))
+        set_(self, "fov", _in_range("fov", self.fov, 0.0, 360.0))
+        set_(self, "min_speed", _positive("min_speed", self.min_speed, strict=False))
+        if self.min_speed > self.max_speed:
+            raise ValueError(f"`min_speed` must lie in [0, `max_speed` = {self.max_speed:g}]; "
+                             f"got {self.min_speed:g}")
         if self.cruise_speed > self.max_speed:
             raise ValueError(f"`cruise_speed` must not exceed `max_speed` ({self.max_speed:g}); "
                              f"got {self.cruise_speed:g}")
-        if self.max_neighbours is not None and (
-                isinstance(self.max_neighbours, bool)
-                or not isinstance(self.max_neighbours, (int, np.integer))
-                or self.max_neighbours < 1):
-            raise ValueError(f"`max_neighbours` must be None or an integer >= 1; "
-                             f"got {self.max_neighbours!r}")
+        if self.max_neighbours is not None:
+            set_(self, "max_neighbours", check_int("max_neighbours", self.max_neighbours, low=1))
         check_choice("combine", self.combine, COMBINERS)
+        if not isinstance(self.weights, Mapping):
+            raise ValueError(f"`weights` must be a mapping of urge name to weight; got "
+                             f"{type(self.weights).__name__}")
         weights = dict(_DEFAULT_WEIGHTS)
         for name, w in dict(self.weights).items():
             check_choice("weights key", name, URGES)
-            weights[name] = check_positive(f"weights[{name!r}]", w, strict=False)
+            weights[name] = _positive(f"weights[{name!r}]", w, strict=False)
         set_(self, "weights", MappingProxyType(weights))  # read-only: change via replace()
-        order = list(self.priorities) if not isinstance(self.priorities, str) else [self.priorities]
+        if isinstance(self.priorities, str):
+            order = [self.priorities]
+        elif isinstance(self.priorities, (Sequence, set, frozenset)):
+            order = list(self.priorities)
+        else:
+            raise ValueError(f"`priorities` must be a sequence of urge names; got "
+                             f"{type(self.priorities).__name__}")
         for name in order:
             check_choice("priorities entry", name, URGES)
         dupes = sorted({n for n in order if order.count(n) > 1})
         if dupes:
             raise ValueError(f"`priorities` must name each urge once; got {dupes} repeated")
         set_(self, "priorities", tuple(order) + tuple(u for u in URGES if u not in order))
+        if isinstance(self.obstacles, (str, bytes)) or not isinstance(
+                self.obstacles, (Sequence, set, frozenset)):
+            raise ValueError(f"`obstacles` must be a sequence of SphereObstacle or PlaneObstacle; "
+                             f"got {type(self.obstacles).__name__}")
         for k, ob in enumerate(self.obstacles):
             if not isinstance(ob, (SphereObstacle, PlaneObstacle)):
                 raise ValueError(f"`obstacles[{k}]` must be a SphereObstacle or PlaneObstacle; "
@@ -234,10 +262,17 @@ def order_parameter(v: npt.ArrayLike) -> float:
     return float(_norm(_unit_rows(v).sum(axis=0)) / max(v.shape[0], 1))
 
 
-
 def spread(p: npt.ArrayLike) -> float:
-    """Root-mean-square distance of the boids from their centroid."""
+    """Root-mean-square distance of the boids from their centroid.
+
+    Examples
+    --------
+    >>> spread([[1.0, 0, 0], [-1.0, 0, 0]])
+    1.0
+    """
     p = _points("p", p)
+    if p.shape[0] == 0:
+        raise ValueError("`p` must hold at least one boid; got shape (0, 3)")
     return float(np.sqrt(np.mean(np.sum((p - p.mean(axis=0)) ** 2, axis=1))))
 
 
@@ -283,13 +318,14 @@ class Flock:
 
     def __init__(self, positions: npt.ArrayLike, velocities: npt.ArrayLike,
                  params: FlockParams, rng: np.random.Generator | int) -> None:
+        shape = np.shape(positions)
+        if len(shape) == 2 and shape[0] > MAX_BOIDS:
+            raise ValueError(f"`positions`: {shape[0]:,} boids exceed the limit {MAX_BOIDS:,} "
+                             "(raise sandbox.boids.MAX_BOIDS on purpose)")
         p = _points("positions", positions)
         n = p.shape[0]
         if n == 0:
             raise ValueError("`positions` must hold at least one boid; got shape (0, 3)")
-        if n > MAX_BOIDS:
-            raise ValueError(f"{n:,} boids exceed the limit {MAX_BOIDS:,} (raise "
-                             "sandbox.boids.MAX_BOIDS on purpose)")
         self._p = p
         self._v = _points("velocities", velocities, n)
         self._a = np.zeros_like(p)
@@ -346,42 +382,59 @@ class Flock:
         """Every active urge's desired velocities (n, 3), keyed by urge name in priority order.
 
         Urges with weight 0 or no goal set are left out. Wander draws from the flock's rng.
+        ``neighbours``, when given, must be this flock's (``neighbours.n == len(flock)``).
+        The urges are those of :mod:`sandbox.flock_urges`, called on the flock's own
+        checked state and parameters.
         """
         pr = self._params
         p, v = self._p, self._v
-        nb = self.neighbours() if neighbours is None else neighbours
+        nb = self.neighbours() if neighbours is None else check_neighbours(neighbours, len(self))
         make: dict[str, Callable[[], np.ndarray]] = {
-            "separation": lambda: separation_velocity(p, v, nb, pr.separation_radius,
-                                                      pr.cruise_speed),
-            "alignment": lambda: alignment_velocity(v, nb),
-            "cohesion": lambda: cohesion_velocity(p, v, nb, pr.radius, pr.cruise_speed),
-            "wander": lambda: wander_velocity(v, self._rng, pr.cruise_speed),
+            "separation": lambda: _separation(v, nb, pr.separation_radius, pr.cruise_speed),
+            "alignment": lambda: _alignment(v, nb),
+            "cohesion": lambda: _cohesion(v, nb, pr.radius, pr.cruise_speed),
+            "wander": lambda: _wander(v, self._rng, pr.cruise_speed),
         }
         if pr.obstacles:
-            make["avoidance"] = lambda: avoidance_velocity(
+            make["avoidance"] = lambda: _avoidance(
                 p, v, pr.obstacles, pr.avoid_distance, pr.avoid_strength, pr.response_time)
         if pr.path is not None:
-            make["path"] = lambda: path_velocity(p, v, pr.path, pr.cruise_speed)
+            make["path"] = lambda: _path(p, pr.path, pr.cruise_speed)
         if pr.leader is not None:
-            make["leader"] = lambda: leader_velocity(p, v, pr.leader, pr.max_speed,
-                                                     pr.response_time)
+            make["leader"] = lambda: _leader(p, v, pr.leader, pr.max_speed, pr.response_time)
         if pr.migration is not None:
-            make["migration"] = lambda: migration_velocity(v, pr.migration, pr.cruise_speed)
+            make["migration"] = lambda: _migration(v, pr.migration, pr.cruise_speed)
         return {name: make[name]() for name in pr.priorities
                 if name in make and pr.weights[name] > 0}
 
-    def steering(self, desired: Mapping[str, np.ndarray] | None = None) -> np.ndarray:
-        """The negotiated steering acceleration (n, 3), before external forces."""
+    def steering(self, desired: Mapping[str, npt.ArrayLike] | None = None) -> np.ndarray:
+        """The negotiated steering acceleration (n, 3), before external forces.
+
+        ``desired`` maps urge names to desired velocities (n, 3), most important first for
+        allocation (as :meth:`desired_velocities` returns them); None computes them.
+        """
         pr = self._params
-        desired = self.desired_velocities() if desired is None else desired
+        desired = self.desired_velocities() if desired is None else self._check_desired(desired)
         if not desired:
             return np.zeros_like(self._v)
         names = list(desired)
         requests = np.stack([(desired[k] - self._v) / pr.response_time for k in names])
         w = np.array([pr.weights[k] for k in names])
         if pr.combine == "allocate":
-            return allocate_acceleration(requests * w[:, None, None], pr.max_accel)
-        return clamp_norm(average_urges(requests, w), pr.max_accel)
+            return _allocate_acceleration(requests * w[:, None, None], pr.max_accel)
+        if not w.sum() > 0:
+            return np.zeros_like(self._v)
+        return _clamp_norm(_average_urges(requests, w), pr.max_accel)
+
+    def _check_desired(self, desired: object) -> dict[str, np.ndarray]:
+        if not isinstance(desired, Mapping):
+            raise ValueError(f"`desired` must be a mapping of urge name to desired velocities; "
+                             f"got {type(desired).__name__}")
+        out = {}
+        for name, value in desired.items():
+            check_choice("desired key", name, URGES)
+            out[name] = _points(f"desired[{name!r}]", value, len(self))
+        return out
 
     def step(self, dt: float) -> Flock:
         """Advance by dt: negotiate urges, add external forces, clamp speed, move.
@@ -389,7 +442,7 @@ class Flock:
         Semi-implicit Euler: v += a dt, clamped to [min_speed, max_speed], then p += v dt.
         Returns self.
         """
-        dt = _check_dt(dt)
+        dt = _positive("dt", dt)
         pr = self._params
         if pr.obstacles and pr.max_speed * dt > pr.avoid_distance and not self._warned_dt:
             self._warned_dt = True
@@ -397,12 +450,16 @@ class Flock:
                           f"{pr.max_speed * dt:.3g} in one step, more than avoid_distance "
                           f"{pr.avoid_distance:g}: it may jump into an obstacle (use a smaller "
                           "dt)", stacklevel=2)
-        a = self.steering() + external_acceleration(self._v, pr.gravity, pr.wind, pr.drag,
-                                                    pr.mass)
-        v_new = clamp_speed(self._v + a * dt, pr.min_speed, pr.max_speed)
+        a = self.steering() + _external(self._v, pr.gravity, pr.wind, pr.drag / pr.mass)
+        v_new = _clamp_speed(self._v + a * dt, pr.min_speed, pr.max_speed)
+        p_new = self._p + v_new * dt
+        reach = float(np.max(np.abs(p_new))) if p_new.size else 0.0
+        if not reach <= MAX_MAGNITUDE:
+            raise ValueError(f"`dt` {dt:g} moves boids to {reach:g}, beyond the coordinates "
+                             f"±{MAX_MAGNITUDE:g} a flock supports (use a smaller dt)")
         self._a = (v_new - self._v) / dt
         self._v = v_new
-        self._p = self._p + v_new * dt
+        self._p = p_new
         self.t += dt
         return self
 
@@ -429,13 +486,27 @@ class Flock:
         Returns
         -------
         FlockClip
+
+        Raises
+        ------
+        ValueError
+            Bad arguments, more than :data:`MAX_STEPS` steps or :data:`MAX_BOID_STEPS`
+            boid-steps, or a clip over 1 GiB; all checked before the first step.
         """
-        dt = _check_dt(dt)
-        for name, value in (("steps", steps), ("record_every", record_every)):
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-                raise ValueError(f"`{name}` must be an integer >= 1; got {value!r}")
-        m = steps // record_every + 1
+        dt = _positive("dt", dt)
         n = len(self)
+        steps = check_int("steps", steps, low=1, high=MAX_STEPS,
+                          hint=" (raise sandbox.boids.MAX_STEPS on purpose)")
+        if steps * n > MAX_BOID_STEPS:
+            raise ValueError(f"`steps` = {steps:,} of {n:,} boids is {steps * n:,} boid-steps, "
+                             f"above the limit {MAX_BOID_STEPS:,} (take fewer steps or boids, "
+                             "or raise sandbox.boids.MAX_BOID_STEPS on purpose)")
+        record_every = check_int("record_every", record_every, low=1)
+        if progress is not None and not callable(progress):
+            raise ValueError(f"`progress` must be None or a callable(done, total); got "
+                             f"{type(progress).__name__}")
+        bank = _real("bank", bank)
+        m = steps // record_every + 1
         if m * n * 13 * 8 > 1 << 30:
             raise ValueError(f"a clip of {m:,} frames of {n:,} boids needs over 1 GiB; "
                              "record fewer frames (record_every) or fewer boids")
@@ -474,16 +545,19 @@ def random_flock(n: int, rng: np.random.Generator | int, params: FlockParams | N
     Velocities are ``speed`` (default cruise speed) along heading plus Gaussian jitter of
     that relative size.
     """
+    n = check_int("n", n, low=1, high=MAX_BOIDS,
+                  hint=" (raise sandbox.boids.MAX_BOIDS on purpose)")
     gen = _check_rng(rng)
     params = FlockParams() if params is None else params
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"`n` must be an integer >= 1; got {n!r}")
+    if not isinstance(params, FlockParams):
+        raise ValueError(f"`params` must be None or a FlockParams; got {type(params).__name__}")
     c = _vec3("center", center)
-    size = check_positive("size", size)
-    speed = params.cruise_speed if speed is None else check_positive("speed", speed)
-    h = _unit_rows(_vec3("heading", heading))
+    size = _positive("size", size)
+    speed = params.cruise_speed if speed is None else _positive("speed", speed)
+    h = _unit("heading", heading)
+    jitter = _positive("jitter", jitter, strict=False)
     p = c + gen.uniform(-size / 2, size / 2, (n, 3))
-    v = speed * (h + check_positive("jitter", jitter, strict=False) * gen.standard_normal((n, 3)))
+    v = speed * (h + jitter * gen.standard_normal((n, 3)))
     return Flock(p, v, params, gen)
 
 
@@ -494,6 +568,8 @@ def obstacle_course(n: int, rng: np.random.Generator | int, combine: str = "allo
     The flock starts round (-14, 4, 0); spheres of radius 1.5-2.5 stand between x = -4 and
     x = 10. ``overrides`` replace fields of the scene's :class:`FlockParams`.
     """
+    n = check_int("n", n, low=1, high=MAX_BOIDS,
+                  hint=" (raise sandbox.boids.MAX_BOIDS on purpose)")
     obstacles = (
         SphereObstacle((-4.0, 4.0, 1.5), 2.0), SphereObstacle((1.0, 3.0, -2.5), 2.5),
         SphereObstacle((2.0, 5.5, 3.5), 1.5), SphereObstacle((7.0, 4.0, 0.0), 2.0),
@@ -525,6 +601,8 @@ def turnback_scene(combine: str = "allocate", n_followers: int = 12,
     to migration, so they trail the leader at about half its speed.
     """
     check_choice("combine", combine, COMBINERS)
+    n_followers = check_int("n_followers", n_followers, low=0, high=MAX_BOIDS - 1,
+                            hint=" (raise sandbox.boids.MAX_BOIDS on purpose)")
     gen = _check_rng(rng)
     n = n_followers + 1
     direction = np.tile([1.0, 0.0, 0.0], (n, 1))

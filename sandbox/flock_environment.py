@@ -11,7 +11,8 @@ lookahead along its arc length (:class:`PathGoal`), a flock member to trail
 dataclasses that validate and normalise their fields once, at construction.
 
 Conventions: positions of shape (n, 3), y up, lengths in the flock's units, arc length
-``s`` along a path; normals and directions are stored as unit vectors.
+``s`` along a path; normals and directions are stored as unit vectors. Coordinates and
+lengths are finite, of magnitude at most 1e100 (positive lengths at least 1e-100).
 
 References
 ----------
@@ -28,10 +29,12 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_positive
-from ._vectors import _EPS, _norm, _points, _unit_rows, _vec3
+from ._validation import check_int
+from ._vectors import _EPS, _array, _norm, _points, _positive, _unit, _unit_rows, _vec3
 
 __all__ = ["LeaderGoal", "MigrationGoal", "PathGoal", "PlaneObstacle", "SphereObstacle"]
+
+_PROJECT_BLOCK = 1 << 18
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,10 +52,20 @@ class SphereObstacle:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "center", _vec3("center", self.center))
-        object.__setattr__(self, "radius", check_positive("radius", self.radius))
+        object.__setattr__(self, "radius", _positive("radius", self.radius))
 
-    def signed_distance(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Distance to the surface (negative inside), shape (n,), and outward normals (n, 3)."""
+    def signed_distance(self, p: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Distance to the surface (negative inside), shape (n,), and outward normals (n, 3).
+
+        Examples
+        --------
+        >>> d, normal = SphereObstacle((0, 0, 0), 1.0).signed_distance([[3.0, 0, 0]])
+        >>> d.tolist(), normal.tolist()
+        ([2.0], [[1.0, 0.0, 0.0]])
+        """
+        return self._signed_distance(_points("p", p))
+
+    def _signed_distance(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         rel = p - self.center
         r = _norm(rel)
         normal = _unit_rows(rel)
@@ -77,14 +90,20 @@ class PlaneObstacle:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "point", _vec3("point", self.point))
-        normal = _vec3("normal", self.normal)
-        length = float(np.linalg.norm(normal))
-        if length <= _EPS:
-            raise ValueError(f"`normal` must be a non-zero vector; got {normal.tolist()}")
-        object.__setattr__(self, "normal", normal / length)
+        object.__setattr__(self, "normal", _unit("normal", self.normal))
 
-    def signed_distance(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Distance to the plane (negative behind it), shape (n,), and normals (n, 3)."""
+    def signed_distance(self, p: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Distance to the plane (negative behind it), shape (n,), and normals (n, 3).
+
+        Examples
+        --------
+        >>> d, normal = PlaneObstacle((0, 0, 0), (0, 2, 0)).signed_distance([[1.0, -3.0, 0]])
+        >>> d.tolist(), normal.tolist()
+        ([-3.0], [[0.0, 1.0, 0.0]])
+        """
+        return self._signed_distance(_points("p", p))
+
+    def _signed_distance(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return (p - self.point) @ self.normal, np.broadcast_to(self.normal, p.shape)
 
 
@@ -107,6 +126,9 @@ class PathGoal:
     lookahead: float = 2.0
 
     def __post_init__(self) -> None:
+        if not isinstance(self.closed, (bool, np.bool_)):
+            raise ValueError(f"`closed` must be True or False; got {self.closed!r}")
+        object.__setattr__(self, "closed", bool(self.closed))
         pts = _points("points", self.points)
         if pts.shape[0] < 2:
             raise ValueError(f"`points` must hold at least 2 vertices; got {pts.shape[0]}")
@@ -118,7 +140,7 @@ class PathGoal:
             raise ValueError(f"`points` must not repeat a vertex; segment {int(np.argmin(length))}"
                              " has zero length")
         object.__setattr__(self, "points", pts)
-        object.__setattr__(self, "lookahead", check_positive("lookahead", self.lookahead))
+        object.__setattr__(self, "lookahead", _positive("lookahead", self.lookahead))
         object.__setattr__(self, "_s", np.concatenate([[0.0], np.cumsum(length)]))
 
     @property
@@ -126,8 +148,27 @@ class PathGoal:
         """Total arc length of the path."""
         return float(self._s[-1])
 
-    def project(self, p: np.ndarray) -> np.ndarray:
-        """Arc length s of the nearest point of the path to each of p (n, 3); shape (n,)."""
+    def project(self, p: npt.ArrayLike) -> np.ndarray:
+        """Arc length s of the nearest point of the path to each of p (n, 3); shape (n,).
+
+        Examples
+        --------
+        >>> PathGoal([[0, 0, 0], [4, 0, 0]]).project([[1.0, 2.0, 0.0]]).tolist()
+        [1.0]
+        """
+        return self._project(_points("p", p))
+
+    def _project(self, p: np.ndarray) -> np.ndarray:
+        # every point against every segment, in blocks of points so that the (rows, k, 3)
+        # temporaries stay near a million numbers however many points and vertices
+        k = self.points.shape[0] - 1
+        rows = max(1, _PROJECT_BLOCK // k)
+        if p.shape[0] <= rows:
+            return self._project_block(p)
+        return np.concatenate([self._project_block(p[i:i + rows])
+                               for i in range(0, p.shape[0], rows)])
+
+    def _project_block(self, p: np.ndarray) -> np.ndarray:
         a, b = self.points[:-1], self.points[1:]
         ab = b - a
         rel = p[:, None, :] - a[None]                               # (n, k, 3)
@@ -137,8 +178,19 @@ class PathGoal:
         rows = np.arange(p.shape[0])
         return self._s[best] + frac[rows, best] * (self._s[best + 1] - self._s[best])
 
-    def point_at(self, s: np.ndarray) -> np.ndarray:
-        """Points at arc lengths s (wrapped on a closed path, clamped on an open one)."""
+    def point_at(self, s: npt.ArrayLike) -> np.ndarray:
+        """Points at arc lengths s (wrapped on a closed path, clamped on an open one).
+
+        ``s`` of any shape gives points of shape ``s.shape + (3,)``.
+
+        Examples
+        --------
+        >>> PathGoal([[0, 0, 0], [4, 0, 0]]).point_at([1.0, 9.0]).tolist()
+        [[1.0, 0.0, 0.0], [4.0, 0.0, 0.0]]
+        """
+        return self._point_at(_array("s", s))
+
+    def _point_at(self, s: np.ndarray) -> np.ndarray:
         s = np.mod(s, self.length) if self.closed else np.clip(s, 0.0, self.length)
         return np.stack([np.interp(s, self._s, self.points[:, c]) for c in range(3)], axis=-1)
 
@@ -154,11 +206,8 @@ class LeaderGoal:
     distance: float = 2.0
 
     def __post_init__(self) -> None:
-        if isinstance(self.index, bool) or not isinstance(self.index, (int, np.integer)) \
-                or self.index < 0:
-            raise ValueError(f"`index` must be a non-negative integer; got {self.index!r}")
-        object.__setattr__(self, "distance", check_positive("distance", self.distance,
-                                                            strict=False))
+        object.__setattr__(self, "index", check_int("index", self.index, low=0))
+        object.__setattr__(self, "distance", _positive("distance", self.distance, strict=False))
 
 
 @dataclass(frozen=True, eq=False)
@@ -177,7 +226,7 @@ class MigrationGoal:
     speed: float | None = None
 
     def __post_init__(self) -> None:
-        d = as_finite_array("direction", self.direction, ndim=(1, 2), last_axis=3)
+        d = _array("direction", self.direction, ndim=(1, 2), last_axis=3)
         object.__setattr__(self, "direction", _unit_rows(d))
         if self.speed is not None:
-            object.__setattr__(self, "speed", check_positive("speed", self.speed))
+            object.__setattr__(self, "speed", _positive("speed", self.speed))

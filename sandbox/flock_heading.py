@@ -23,8 +23,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import check_positive
-from ._vectors import _norm, _points, _unit_rows, _vec3
+from ._vectors import _norm, _points, _positive, _real, _unit, _unit_rows, _vec3
 from .rotation_conversions import quat_from_matrix
 
 __all__ = ["quat_from_heading"]
@@ -59,11 +58,12 @@ def quat_from_heading(
     acceleration : array-like, shape (n, 3), optional
         Accelerations for banking; None gives no bank.
     bank : float
-        Gain on the bank angle (0 switches banking off).
+        Gain on the bank angle (0 switches banking off), |bank| <= 1e100.
     gravity : float, > 0
         g in the bank formula.
     up : array-like, shape (3,)
-        World up. Velocities parallel to it use the world x axis as a stand-in.
+        World up (non-zero). Velocities parallel to it use the world x axis as a stand-in
+        (z when they also lie along x).
     forward, body_up : array-like, shape (3,)
         The model's nose and top axes in its own frame (orthogonal). A three.js cone points
         along +y: use forward=(0, 1, 0), body_up=(0, 0, 1).
@@ -80,21 +80,26 @@ def quat_from_heading(
     [[0.707107, 0.0, 0.707107, 0.0]]
     """
     v = _points("v", v)
-    up = _unit_rows(_vec3("up", up))
-    fb, ub = _unit_rows(_vec3("forward", forward)), _unit_rows(_vec3("body_up", body_up))
-    if abs(float(fb @ ub)) > 1e-9 or not fb.any() or not ub.any():
-        raise ValueError(f"`forward` and `body_up` must be orthogonal non-zero vectors; got "
-                         f"{fb.tolist()} and {ub.tolist()}")
+    a = None if acceleration is None else _points("acceleration", acceleration, v.shape[0])
+    bank = _real("bank", bank)
+    g = _positive("gravity", gravity)
+    up = _unit("up", up)
+    fb, ub = _unit("forward", forward), _unit("body_up", body_up)
+    if abs(float(fb @ ub)) > 1e-9:
+        raise ValueError(f"`forward` and `body_up` must be orthogonal; got {fb.tolist()} and "
+                         f"{ub.tolist()} (unit)")
     f = _unit_rows(v)
     moving = f.any(axis=1)
     right = np.cross(f, up)
     parallel = _norm(right) < 1e-9
-    right[parallel] = np.cross(f[parallel], (1.0, 0.0, 0.0))
+    if parallel.any():                 # a stand-in axis that is not along v itself: x, else z
+        fp = f[parallel]
+        stand_in = np.where(np.abs(fp[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 0.0, 1.0]])
+        right[parallel] = np.cross(fp, stand_in)
     right = _unit_rows(right)
     top = np.cross(right, f)
-    if acceleration is not None and bank != 0:
-        a = _points("acceleration", acceleration, v.shape[0])
-        phi = np.arctan2(bank * np.einsum("ni,ni->n", a, right), check_positive("gravity", gravity))
+    if a is not None and bank != 0:
+        phi = np.arctan2(bank * np.einsum("ni,ni->n", a, right), g)
         c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
         top, right = c * top + s * right, c * right - s * top
     world = np.stack([f, top, np.cross(f, top)], axis=-1)          # columns: images of axes

@@ -14,7 +14,9 @@ Each function is pure: arrays and a :class:`~sandbox.neighbour_search.Neighbours
 requests ``w (v_desired - v) / τ`` and negotiates them.
 
 Conventions: positions ``p`` and velocities ``v`` of shape (n, 3), y up, seconds; a boid
-with nothing to respond to keeps its own velocity (no request).
+with nothing to respond to keeps its own velocity (no request). Coordinates and parameters
+are finite, of magnitude at most 1e100 (positive ones at least 1e-100); the neighbours must
+be those of the same flock (``neighbours.n == len(v)``).
 
 References
 ----------
@@ -33,17 +35,28 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import check_positive
-from ._vectors import _EPS, _check_dt, _check_rng, _norm, _points, _unit_rows, _vec3
-from .acceleration_allocation import clamp_norm
+from ._vectors import _EPS, _check_rng, _norm, _points, _positive, _unit_rows, _vec3
+from .acceleration_allocation import _clamp_norm
 from .flock_environment import LeaderGoal, MigrationGoal, PathGoal, PlaneObstacle, SphereObstacle
-from .neighbour_search import Neighbours
+from .neighbour_search import Neighbours, check_neighbours
 
 __all__ = [
     "alignment_velocity", "avoidance_velocity", "cohesion_velocity", "external_acceleration",
     "external_velocity", "leader_velocity", "migration_velocity", "path_velocity",
     "separation_velocity", "wander_velocity",
 ]
+
+
+def _state(p: npt.ArrayLike | None, v: npt.ArrayLike) -> tuple[np.ndarray | None, np.ndarray]:
+    """Checked velocities (n, 3) and, when given, positions of the same shape."""
+    v = _points("v", v)
+    return (None if p is None else _points("p", p, v.shape[0])), v
+
+
+def _check_kind(name: str, value: object, kind: type | tuple[type, ...]) -> None:
+    if not isinstance(value, kind):
+        names = " or ".join(k.__name__ for k in (kind if isinstance(kind, tuple) else (kind,)))
+        raise ValueError(f"`{name}` must be a {names}; got {type(value).__name__}")
 
 
 def separation_velocity(p: npt.ArrayLike, v: npt.ArrayLike, neighbours: Neighbours,
@@ -62,19 +75,33 @@ def separation_velocity(p: npt.ArrayLike, v: npt.ArrayLike, neighbours: Neighbou
     ----------
     p, v : array-like, shape (n, 3)
     neighbours : Neighbours
+        Of this flock (n boids); the offsets p_j - p come from it.
     separation_radius : float, > 0
     speed : float, >= 0
 
     Returns
     -------
     ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> from sandbox.neighbour_search import find_neighbours
+    >>> p = [[0.0, 0, 0], [0.5, 0, 0]]
+    >>> v = np.zeros((2, 3))
+    >>> separation_velocity(p, v, find_neighbours(p, 2.0), 1.0, 2.0).tolist()
+    [[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
     """
-    v = _points("v", v)
-    rs = check_positive("separation_radius", separation_radius)
-    d = neighbours.distance
+    _, v = _state(p, v)
+    nb = check_neighbours(neighbours, v.shape[0])
+    return _separation(v, nb, _positive("separation_radius", separation_radius),
+                       _positive("speed", speed, strict=False))
+
+
+def _separation(v: np.ndarray, nb: Neighbours, rs: float, speed: float) -> np.ndarray:
+    d = nb.distance
     w = np.divide(np.clip(1.0 - d / rs, 0.0, None), d, out=np.zeros_like(d), where=d > _EPS)
-    push = -neighbours.sum(neighbours.offset * w[:, None])
-    return v + check_positive("speed", speed, strict=False) * push
+    push = -nb._sum(nb.offset * w[:, None])
+    return v + speed * push
 
 
 def alignment_velocity(v: npt.ArrayLike, neighbours: Neighbours) -> np.ndarray:
@@ -86,14 +113,27 @@ def alignment_velocity(v: npt.ArrayLike, neighbours: Neighbours) -> np.ndarray:
     ----------
     v : array-like, shape (n, 3)
     neighbours : Neighbours
+        Of this flock (n boids).
 
     Returns
     -------
     ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> from sandbox.neighbour_search import find_neighbours
+    >>> p = [[0.0, 0, 0], [1.0, 0, 0], [9.0, 0, 0]]
+    >>> v = [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]
+    >>> alignment_velocity(v, find_neighbours(p, 2.0)).tolist()
+    [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
     """
-    v = _points("v", v)
-    count = neighbours.count()
-    total = neighbours.sum(np.take(v, neighbours.j, axis=0))
+    _, v = _state(None, v)
+    return _alignment(v, check_neighbours(neighbours, v.shape[0]))
+
+
+def _alignment(v: np.ndarray, nb: Neighbours) -> np.ndarray:
+    count = nb.count()
+    total = nb._sum(np.take(v, nb.j, axis=0))
     seen = count > 0
     out = v.copy()
     out[seen] = total[seen] / count[seen, None]
@@ -111,18 +151,36 @@ def cohesion_velocity(p: npt.ArrayLike, v: npt.ArrayLike, neighbours: Neighbours
     with c = ``speed`` and r the perception radius, so the desired speed grows from 0 at the
     centroid to at most c. Boids that see nobody keep their own velocity.
 
+    Parameters
+    ----------
+    p, v : array-like, shape (n, 3)
+    neighbours : Neighbours
+        Of this flock (n boids); the offsets to the mates come from it.
+    radius : float, > 0
+    speed : float, >= 0
+
     Returns
     -------
     ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> from sandbox.neighbour_search import find_neighbours
+    >>> p = [[0.0, 0, 0], [1.0, 0, 0]]
+    >>> cohesion_velocity(p, np.zeros((2, 3)), find_neighbours(p, 2.0), 2.0, 3.0).tolist()
+    [[1.5, 0.0, 0.0], [-1.5, 0.0, 0.0]]
     """
-    v = _points("v", v)
-    r = check_positive("radius", radius)
-    count = neighbours.count()
+    _, v = _state(p, v)
+    nb = check_neighbours(neighbours, v.shape[0])
+    return _cohesion(v, nb, _positive("radius", radius), _positive("speed", speed, strict=False))
+
+
+def _cohesion(v: np.ndarray, nb: Neighbours, r: float, speed: float) -> np.ndarray:
+    count = nb.count()
     seen = count > 0
-    mean_offset = neighbours.sum(neighbours.offset)
+    mean_offset = nb._sum(nb.offset)
     out = v.copy()
-    out[seen] = check_positive("speed", speed, strict=False) * mean_offset[seen] / \
-        (count[seen, None] * r)
+    out[seen] = speed * mean_offset[seen] / (count[seen, None] * r)
     return out
 
 
@@ -155,14 +213,36 @@ def avoidance_velocity(p: npt.ArrayLike, v: npt.ArrayLike,
     Returns
     -------
     ndarray, shape (n, 3)
+
+    Examples
+    --------
+    >>> wall = PlaneObstacle((0, 0, 0), (0, 1, 0))
+    >>> avoidance_velocity([[0.0, 0.5, 0]], [[1.0, 0, 0]], [wall], 1.0, 2.0, 0.5).tolist()
+    [[1.0, 1.0, 0.0]]
     """
-    p, v = _points("p", p), _points("v", v)
-    D = check_positive("distance", distance)
-    k = check_positive("strength", strength)
-    tau = check_positive("response_time", response_time)
+    p, v = _state(p, v)
+    obstacles = _obstacles(obstacles)
+    return _avoidance(p, v, obstacles, _positive("distance", distance),
+                      _positive("strength", strength), _positive("response_time", response_time))
+
+
+def _obstacles(obstacles: object) -> tuple[SphereObstacle | PlaneObstacle, ...]:
+    if isinstance(obstacles, (str, bytes)) or not isinstance(obstacles, (Sequence, set,
+                                                                         frozenset)):
+        raise ValueError(f"`obstacles` must be a sequence of SphereObstacle or PlaneObstacle; "
+                         f"got {type(obstacles).__name__}")
+    for k, ob in enumerate(obstacles):
+        if not isinstance(ob, (SphereObstacle, PlaneObstacle)):
+            raise ValueError(f"`obstacles[{k}]` must be a SphereObstacle or PlaneObstacle; "
+                             f"got {type(ob).__name__}")
+    return tuple(obstacles)
+
+
+def _avoidance(p: np.ndarray, v: np.ndarray, obstacles: Sequence[SphereObstacle | PlaneObstacle],
+               D: float, k: float, tau: float) -> np.ndarray:
     accel = np.zeros_like(p)
     for ob in obstacles:
-        d, normal = ob.signed_distance(p)
+        d, normal = ob._signed_distance(p)
         near = d < D
         if near.any():
             dn = np.maximum(d[near], D * 1e-3)
@@ -175,11 +255,21 @@ def path_velocity(p: npt.ArrayLike, v: npt.ArrayLike, path: PathGoal, speed: flo
 
     On an open path the target stops at the end and the desired speed falls off within one
     lookahead of it (arrival). Returns shape (n, 3).
+
+    Examples
+    --------
+    >>> path = PathGoal([[0, 0, 0], [10, 0, 0]], lookahead=2.0)
+    >>> path_velocity([[1.0, 1.0, 0]], [[0.0, 0, 0]], path, 3.0).round(3).tolist()
+    [[2.683, -1.342, 0.0]]
     """
-    p = _points("p", p)
-    speed = check_positive("speed", speed, strict=False)
-    s = path.project(p) + path.lookahead
-    target = path.point_at(s)
+    p, v = _state(p, v)
+    _check_kind("path", path, PathGoal)
+    return _path(p, path, _positive("speed", speed, strict=False))
+
+
+def _path(p: np.ndarray, path: PathGoal, speed: float) -> np.ndarray:
+    s = path._project(p) + path.lookahead
+    target = path._point_at(s)
     to_target = target - p
     gap = _norm(to_target)
     if path.closed:
@@ -199,15 +289,27 @@ def leader_velocity(p: npt.ArrayLike, v: npt.ArrayLike, leader: LeaderGoal, max_
         - \\mathbf p}{\\tau}, \\text{ clamped to max\\_speed}
 
     with ℓ = ``leader.distance``. The leader itself keeps its velocity. Returns (n, 3).
+
+    Examples
+    --------
+    >>> p, v = [[0.0, 0, 0], [-3.0, 0, 0]], [[1.0, 0, 0], [1.0, 0, 0]]
+    >>> leader_velocity(p, v, LeaderGoal(0, distance=1.0), 4.0, 1.0).tolist()
+    [[1.0, 0.0, 0.0], [3.0, 0.0, 0.0]]
     """
-    p, v = _points("p", p), _points("v", v)
+    p, v = _state(p, v)
+    _check_kind("leader", leader, LeaderGoal)
     n = p.shape[0]
     if leader.index >= n:
         raise ValueError(f"`leader.index` must be below the flock size {n}; got {leader.index}")
-    tau = check_positive("response_time", response_time)
+    return _leader(p, v, leader, _positive("max_speed", max_speed),
+                   _positive("response_time", response_time))
+
+
+def _leader(p: np.ndarray, v: np.ndarray, leader: LeaderGoal, max_speed: float,
+            tau: float) -> np.ndarray:
     vl = v[leader.index]
     slot = p[leader.index] - leader.distance * _unit_rows(vl)
-    out = clamp_norm(vl + (slot - p) / tau, check_positive("max_speed", max_speed))
+    out = _clamp_norm(vl + (slot - p) / tau, max_speed)
     out[leader.index] = vl
     return out
 
@@ -215,13 +317,24 @@ def leader_velocity(p: npt.ArrayLike, v: npt.ArrayLike, leader: LeaderGoal, max_
 def migration_velocity(v: npt.ArrayLike, migration: MigrationGoal, speed: float) -> np.ndarray:
     """Desired velocities of a migratory urge: ``speed`` along the goal's direction.
 
-    Boids whose direction row is zero keep their velocity. Returns (n, 3).
+    ``migration.speed``, when set, overrides ``speed``. Boids whose direction row is zero
+    keep their velocity. Returns (n, 3).
+
+    Examples
+    --------
+    >>> migration_velocity([[1.0, 0, 0]], MigrationGoal((0, 2.0, 0)), 3.0).tolist()
+    [[0.0, 3.0, 0.0]]
     """
-    v = _points("v", v)
-    d = np.broadcast_to(migration.direction, v.shape)
+    _, v = _state(None, v)
+    _check_kind("migration", migration, MigrationGoal)
     if migration.direction.ndim == 2 and migration.direction.shape[0] != v.shape[0]:
         raise ValueError(f"`migration.direction` must have shape (3,) or ({v.shape[0]}, 3); "
                          f"got {migration.direction.shape}")
+    return _migration(v, migration, _positive("speed", speed, strict=False))
+
+
+def _migration(v: np.ndarray, migration: MigrationGoal, speed: float) -> np.ndarray:
+    d = np.broadcast_to(migration.direction, v.shape)
     speed = migration.speed if migration.speed is not None else speed
     out = d * speed
     idle = ~d.any(axis=1)
@@ -229,21 +342,43 @@ def migration_velocity(v: npt.ArrayLike, migration: MigrationGoal, speed: float)
     return out
 
 
-def wander_velocity(v: npt.ArrayLike, rng: np.random.Generator, speed: float) -> np.ndarray:
-    """Desired velocities with a random nudge: v + ``speed`` times a uniform random unit vector."""
-    v = _points("v", v)
-    rng = _check_rng(rng)
-    return v + check_positive("speed", speed, strict=False) * _unit_rows(
-        rng.standard_normal(v.shape))
+def wander_velocity(v: npt.ArrayLike, rng: np.random.Generator | int,
+                    speed: float) -> np.ndarray:
+    """Desired velocities with a random nudge: v + ``speed`` times a uniform random unit vector.
+
+    ``rng`` is a numpy Generator (drawn from) or a non-negative integer seed.
+
+    Examples
+    --------
+    >>> out = wander_velocity(np.zeros((4, 3)), 0, 2.0)
+    >>> np.allclose(np.linalg.norm(out, axis=1), 2.0)
+    True
+    """
+    _, v = _state(None, v)
+    return _wander(v, _check_rng(rng), _positive("speed", speed, strict=False))
+
+
+def _wander(v: np.ndarray, rng: np.random.Generator, speed: float) -> np.ndarray:
+    return v + speed * _unit_rows(rng.standard_normal(v.shape))
 
 
 def external_acceleration(v: npt.ArrayLike, gravity: npt.ArrayLike = (0.0, 0.0, 0.0),
                           wind: npt.ArrayLike = (0.0, 0.0, 0.0), drag: float = 0.0,
                           mass: float = 1.0) -> np.ndarray:
-    """Acceleration of external forces by Newton's law: g + drag (wind - v) / m; (n, 3)."""
-    v = _points("v", v)
+    """Acceleration of external forces by Newton's law: g + drag (wind - v) / m; (n, 3).
+
+    Examples
+    --------
+    >>> external_acceleration([[1.0, 0, 0]], gravity=(0, -10, 0), drag=2.0, mass=2.0).tolist()
+    [[-1.0, -10.0, 0.0]]
+    """
+    _, v = _state(None, v)
     g, w = _vec3("gravity", gravity), _vec3("wind", wind)
-    k = check_positive("drag", drag, strict=False) / check_positive("mass", mass)
+    k = _positive("drag", drag, strict=False) / _positive("mass", mass)
+    return _external(v, g, w, k)
+
+
+def _external(v: np.ndarray, g: np.ndarray, w: np.ndarray, k: float) -> np.ndarray:
     return np.broadcast_to(g, v.shape) + k * (w - v)
 
 
@@ -257,5 +392,5 @@ def external_velocity(v: npt.ArrayLike, dt: float, gravity: npt.ArrayLike = (0.0
     >>> external_velocity([[1.0, 0.0, 0.0]], 0.5, gravity=(0, -10, 0)).tolist()
     [[1.0, -5.0, 0.0]]
     """
-    v = _points("v", v)
-    return v + _check_dt(dt) * external_acceleration(v, gravity, wind, drag, mass)
+    _, v = _state(None, v)
+    return v + _positive("dt", dt) * external_acceleration(v, gravity, wind, drag, mass)

@@ -14,8 +14,8 @@ position inside (``thickness`` = 2R). ``SphereCollider(continuous=True)`` tests 
 whole segment instead. A half-space has no far side: both bounds are infinite for a plane.
 
 Conventions: y up, seconds; unit normals point to the free side; restitution and friction
-in [0, 1]; the collision pass works on component-major blocks (3, m) of the particle
-system's storage, in place.
+in [0, 1]; coordinates and radii finite, of magnitude at most 1e100; the collision pass
+works on component-major blocks (3, m) of the particle system's storage, in place.
 
 References
 ----------
@@ -33,8 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import check_in_range, check_positive
-from ._vectors import _unit, _vec3
+from ._vectors import _in_range, _norm, _points, _positive, _unit, _vec3
 
 __all__ = ["PlaneCollider", "SphereCollider"]
 
@@ -72,14 +71,18 @@ class PlaneCollider:
     def __post_init__(self) -> None:
         object.__setattr__(self, "point", _vec3("point", self.point))
         object.__setattr__(self, "normal", _unit("normal", self.normal))
-        object.__setattr__(self, "restitution",
-                           float(check_in_range("restitution", self.restitution, 0.0, 1.0)))
-        object.__setattr__(self, "friction",
-                           float(check_in_range("friction", self.friction, 0.0, 1.0)))
+        object.__setattr__(self, "restitution", _in_range("restitution", self.restitution, 0, 1))
+        object.__setattr__(self, "friction", _in_range("friction", self.friction, 0, 1))
 
     def signed_distance(self, p: npt.ArrayLike) -> np.ndarray:
-        """Distance of points p (n, 3) from the plane, negative behind it; shape (n,)."""
-        return (np.asarray(p, dtype=float) - self.point) @ self.normal
+        """Distance of points p (n, 3) from the plane, negative behind it; shape (n,).
+
+        Examples
+        --------
+        >>> PlaneCollider((0, 1, 0), (0, 1, 0)).signed_distance([[0.0, 3.0, 0.0]]).tolist()
+        [2.0]
+        """
+        return (_points("p", p) - self.point) @ self.normal
 
     def _collide(self, P, V, prev, alive, blk) -> int:
         n, e = self.normal, self.restitution
@@ -155,11 +158,12 @@ class SphereCollider:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "center", _vec3("center", self.center))
-        object.__setattr__(self, "radius", check_positive("radius", self.radius))
-        object.__setattr__(self, "restitution",
-                           float(check_in_range("restitution", self.restitution, 0.0, 1.0)))
-        object.__setattr__(self, "friction",
-                           float(check_in_range("friction", self.friction, 0.0, 1.0)))
+        object.__setattr__(self, "radius", _positive("radius", self.radius))
+        if not isinstance(self.continuous, (bool, np.bool_)):
+            raise ValueError(f"`continuous` must be True or False; got {self.continuous!r}")
+        object.__setattr__(self, "continuous", bool(self.continuous))
+        object.__setattr__(self, "restitution", _in_range("restitution", self.restitution, 0, 1))
+        object.__setattr__(self, "friction", _in_range("friction", self.friction, 0, 1))
 
     @property
     def thickness(self) -> float:
@@ -179,8 +183,14 @@ class SphereCollider:
         return math.inf if self.continuous else self.radius
 
     def signed_distance(self, p: npt.ArrayLike) -> np.ndarray:
-        """Distance of points p (n, 3) from the surface, negative inside; shape (n,)."""
-        return np.linalg.norm(np.asarray(p, dtype=float) - self.center, axis=-1) - self.radius
+        """Distance of points p (n, 3) from the surface, negative inside; shape (n,).
+
+        Examples
+        --------
+        >>> SphereCollider((0, 0, 0), 1.0).signed_distance([[0.0, 3.0, 0.0]]).tolist()
+        [2.0]
+        """
+        return _norm(_points("p", p) - self.center) - self.radius
 
     def _collide(self, P, V, prev, alive, blk) -> int:
         c, R, e = self.center, self.radius, self.restitution

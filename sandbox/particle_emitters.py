@@ -12,7 +12,9 @@ Directions are sampled uniformly over the solid angle: normalised Gaussians for 
 sphere, cos θ uniform on [cos α, 1] for a cone of half angle α.
 
 Conventions: y up, seconds, SI-like units (m, m/s); angles (``half_angle``, ``spread``) in
-radians; colours RGB in [0, 1]; positions and velocities of shape (k, 3).
+radians; colours RGB in [0, 1]; positions and velocities of shape (k, 3). Coordinates,
+speeds, rates and times are finite, of magnitude at most 1e100 (positive ones at least
+1e-100); a burst or a sample holds at most :data:`MAX_BURST` particles.
 
 References
 ----------
@@ -30,12 +32,20 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_in_range, check_positive
-from ._vectors import _unit, _vec3
+from ._validation import check_int
+from ._vectors import _array, _check_rng, _in_range, _points, _positive, _real, _unit, _vec3
 
-__all__ = ["BoxEmitter", "ConeEmitter", "Emitter", "PointEmitter", "SphereEmitter"]
+__all__ = ["MAX_BURST", "BoxEmitter", "ConeEmitter", "Emitter", "PointEmitter", "SphereEmitter"]
 
 _MIN_LIFETIME = 1e-3
+MAX_BURST = 20_000_000
+"""Most particles one burst (or one :meth:`Emitter.sample`) may ask for, the largest
+capacity a system accepts; raise it (``sandbox.particle_emitters.MAX_BURST = ...``) on
+purpose."""
+_NORMAL_LAW_ABOVE = 1e12
+"""Mean births per step above which the count is drawn from the normal law with the same
+mean and variance (the Poisson and negative binomial laws are normal to within 1e-6 there,
+and numpy's samplers refuse means near 1e19)."""
 
 
 def _unit_rows(x: np.ndarray) -> np.ndarray:
@@ -122,25 +132,29 @@ class Emitter:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         for name in ("rate", "lifetime_sd", "speed", "speed_sd", "inherit"):
-            set_(self, name, check_positive(name, getattr(self, name), strict=False))
-        set_(self, "lifetime", check_positive("lifetime", self.lifetime))
+            set_(self, name, _positive(name, getattr(self, name), strict=False))
+        set_(self, "lifetime", _positive("lifetime", self.lifetime))
         if self.variance is not None:
-            set_(self, "variance", check_positive("variance", self.variance, strict=False))
-        if isinstance(self.burst, bool) or not isinstance(self.burst, (int, np.integer)) \
-                or self.burst < 0:
-            raise ValueError(f"`burst` must be an integer >= 0; got {self.burst!r}")
-        start = check_positive("start", self.start, strict=False)
-        stop = float(self.stop)
+            set_(self, "variance", _positive("variance", self.variance, strict=False))
+        set_(self, "burst", check_int("burst", self.burst, low=0, high=MAX_BURST,
+                                      hint=" (raise sandbox.particle_emitters.MAX_BURST on "
+                                           "purpose)"))
+        start = _positive("start", self.start, strict=False)
+        stop = _real("stop", self.stop, allow_inf=True)
         if not stop > start:
             raise ValueError(f"`stop` must be later than `start` ({start:g}); got {stop:g}")
         set_(self, "start", start)
         set_(self, "stop", stop)
         set_(self, "velocity", _vec3("velocity", self.velocity))
-        color = as_finite_array("color", self.color, ndim=2, last_axis=3)
+        color = _array("color", self.color, ndim=2, last_axis=3)
         if color.shape[0] == 0:
             raise ValueError("`color` must hold at least one RGB key; got shape (0, 3)")
-        set_(self, "color", check_in_range("color", color, 0.0, 1.0))
-        size = as_finite_array("size", self.size, ndim=1)
+        bad = np.flatnonzero((color < 0) | (color > 1))
+        if bad.size:
+            raise ValueError(f"`color` must lie in [0, 1]; got {color.ravel()[bad[0]]:g} at "
+                             f"index {int(bad[0])}")
+        set_(self, "color", color)
+        size = _array("size", self.size, ndim=1)
         if size.shape[0] == 0 or np.any(size < 0):
             raise ValueError(f"`size` must hold at least one non-negative key; got {size.tolist()}")
         set_(self, "size", size)
@@ -148,23 +162,61 @@ class Emitter:
             raise ValueError(f"`on_death` must be None or an Emitter; got "
                              f"{type(self.on_death).__name__}")
 
-    def count(self, rng: np.random.Generator, dt: float) -> int:
-        """Number born in one step of dt from the rate (the burst is separate)."""
+    def count(self, rng: np.random.Generator | int, dt: float) -> int:
+        """Number born in one step of dt from the rate (the burst is separate).
+
+        ``rng`` is a numpy Generator (drawn from) or a non-negative integer seed.
+
+        Examples
+        --------
+        >>> PointEmitter(rate=0.0).count(0, 0.1), PointEmitter(rate=50.0).count(0, 0.1) >= 0
+        (0, True)
+        """
+        return self._count(_check_rng(rng), _positive("dt", dt))
+
+    def _count(self, rng: np.random.Generator, dt: float) -> int:
         mean = self.rate * dt
         var = (self.rate if self.variance is None else self.variance) * dt
         if mean <= 0:
             return 0
+        if mean > _NORMAL_LAW_ABOVE:
+            return int(max(0.0, rng.normal(mean, math.sqrt(var))))
         if var == mean:
             return int(rng.poisson(mean))
         if var > mean:
-            return int(rng.negative_binomial(mean * mean / (var - mean), mean / var))
+            # the negative binomial law as numpy draws it, a Poisson count of a gamma mean,
+            # so that a rare huge mean of a very wide law takes the normal law instead
+            q = mean / var
+            lam = rng.gamma(mean * mean / (var - mean), (1 - q) / q)
+            return int(rng.poisson(lam)) if lam <= _NORMAL_LAW_ABOVE else \
+                int(max(0.0, rng.normal(lam, math.sqrt(lam))))
         x = max(0.0, rng.normal(mean, math.sqrt(var)))
         base = math.floor(x)
         return int(base + (rng.random() < x - base))
 
-    def sample(self, rng: np.random.Generator, k: int,
-               origins: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Positions (k, 3), velocities (k, 3) and lifetimes (k,) of k newborns."""
+    def sample(self, rng: np.random.Generator | int, k: int,
+               origins: npt.ArrayLike | None = None
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Positions (k, 3), velocities (k, 3) and lifetimes (k,) of k newborns.
+
+        ``rng`` is a numpy Generator or a non-negative integer seed; ``origins`` (k, 3),
+        when given, replaces the emitter's own origin newborn by newborn.
+
+        Examples
+        --------
+        >>> p, v, life = PointEmitter(position=(0, 1, 0), speed=2.0).sample(0, 4)
+        >>> p.shape, bool(np.allclose(np.linalg.norm(v, axis=1), 2.0)), life.tolist()
+        ((4, 3), True, [2.0, 2.0, 2.0, 2.0])
+        """
+        rng = _check_rng(rng)
+        k = check_int("k", k, low=0, high=MAX_BURST,
+                      hint=" (raise sandbox.particle_emitters.MAX_BURST on purpose)")
+        if origins is not None:
+            origins = _points("origins", origins, k)
+        return self._sample(rng, k, origins)
+
+    def _sample(self, rng: np.random.Generator, k: int,
+                origins: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         offset, direction = self._shape(rng, k)
         p = offset + (self._origin() if origins is None else origins)
         speed = np.maximum(0.0, rng.normal(self.speed, self.speed_sd, k)) if self.speed_sd \
@@ -207,8 +259,8 @@ class ConeEmitter(PointEmitter):
     def __post_init__(self) -> None:
         super().__post_init__()
         object.__setattr__(self, "direction", _unit("direction", self.direction))
-        object.__setattr__(self, "half_angle",
-                           float(check_in_range("half_angle", self.half_angle, 0.0, np.pi)))
+        object.__setattr__(self, "half_angle", _in_range("half_angle", self.half_angle, 0.0,
+                                                         np.pi))
 
     def _shape(self, rng: np.random.Generator, k: int) -> tuple[np.ndarray, np.ndarray]:
         return np.zeros((k, 3)), _cone_directions(rng, self.direction, self.half_angle, k)
@@ -228,8 +280,8 @@ class SphereEmitter(Emitter):
     def __post_init__(self) -> None:
         super().__post_init__()
         object.__setattr__(self, "center", _vec3("center", self.center))
-        object.__setattr__(self, "radius", check_positive("radius", self.radius))
-        object.__setattr__(self, "spread", float(check_in_range("spread", self.spread, 0, np.pi)))
+        object.__setattr__(self, "radius", _positive("radius", self.radius))
+        object.__setattr__(self, "spread", _in_range("spread", self.spread, 0.0, np.pi))
 
     def _origin(self) -> np.ndarray:
         return self.center
@@ -257,7 +309,7 @@ class BoxEmitter(Emitter):
             raise ValueError(f"`half_extents` must be non-negative with at least two positive; "
                              f"got {h.tolist()}")
         object.__setattr__(self, "half_extents", h)
-        object.__setattr__(self, "spread", float(check_in_range("spread", self.spread, 0, np.pi)))
+        object.__setattr__(self, "spread", _in_range("spread", self.spread, 0.0, np.pi))
 
     def _origin(self) -> np.ndarray:
         return self.center

@@ -16,7 +16,8 @@ no per-slot test.
 
 Conventions: y up, seconds, SI-like units; the block works on component-major arrays
 (3, m), like the particle system's storage; the public ``acceleration`` takes and returns
-(n, 3).
+(n, 3). Coordinates and parameters are finite, of magnitude at most 1e100; a wind box may
+be open (infinite bounds).
 
 References
 ----------
@@ -34,10 +35,26 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_positive
-from ._vectors import _vec3
+from ._vectors import _points, _positive, _real, _vec3
 
 __all__ = ["Attractor", "Drag", "Gravity", "Wind"]
+
+_MIN_SOFTENING = 1e-100
+_MAX_SOFTENING = 1e100
+
+
+def _bound(name: str, value: npt.ArrayLike) -> np.ndarray:
+    """A box bound, shape (3,): real numbers, infinite to leave an axis open, never NaN."""
+    if isinstance(value, (str, bytes)):
+        raise ValueError(f"`{name}` must be 3 real numbers; got {value!r}")
+    raw = np.asarray(value)
+    if raw.dtype.kind not in "iuf" or raw.shape != (3,):
+        raise ValueError(f"`{name}` must be 3 real numbers (infinite to leave an axis open); "
+                         f"got {value!r}")
+    arr = raw.astype(float)
+    if np.isnan(arr).any():
+        raise ValueError(f"`{name}` must not be NaN; got {arr.tolist()}")
+    return arr
 
 
 class _Block:
@@ -179,10 +196,8 @@ class _Force:
 
     def acceleration(self, p: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
         """Acceleration (force per unit mass) at positions p with velocities v, shape (n, 3)."""
-        p = as_finite_array("p", p, ndim=2, last_axis=3)
-        v = as_finite_array("v", v, ndim=2, last_axis=3)
-        if v.shape != p.shape:
-            raise ValueError(f"`v` must have the shape of `p` {p.shape}; got {v.shape}")
+        p = _points("p", p)
+        v = _points("v", v, p.shape[0])
         blk = _Block(p.shape[0], np.dtype(float))
         self._accumulate(np.ascontiguousarray(p.T), blk)
         return blk.acceleration(v.T).T.copy()
@@ -211,7 +226,7 @@ class Drag(_Force):
     k: float = 0.5
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "k", check_positive("k", self.k, strict=False))
+        object.__setattr__(self, "k", _positive("k", self.k, strict=False))
 
     def _accumulate(self, P, blk):
         blk.k_const += self.k
@@ -232,19 +247,24 @@ class Wind(_Force):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "velocity", _vec3("velocity", self.velocity))
-        lo = np.array(self.box_min, dtype=float)
-        hi = np.array(self.box_max, dtype=float)
-        if lo.shape != (3,) or hi.shape != (3,) or np.isnan(lo).any() or np.isnan(hi).any() \
-                or np.any(lo >= hi):
+        lo, hi = _bound("box_min", self.box_min), _bound("box_max", self.box_max)
+        if np.any(lo >= hi):
             raise ValueError(f"`box_min` must be below `box_max` on every axis; got "
                              f"{lo.tolist()} and {hi.tolist()}")
         object.__setattr__(self, "box_min", lo)
         object.__setattr__(self, "box_max", hi)
-        object.__setattr__(self, "k", check_positive("k", self.k, strict=False))
+        object.__setattr__(self, "k", _positive("k", self.k, strict=False))
 
     def inside(self, p: npt.ArrayLike) -> np.ndarray:
-        """Which of the points p (n, 3) are inside the box, shape (n,)."""
-        p = np.asarray(p, dtype=float)
+        """Which of the points p (n, 3) are inside the box, shape (n,).
+
+        Examples
+        --------
+        >>> Wind((1, 0, 0), box_min=(0, 0, 0), box_max=(1, 1, 1)).inside([[0.5, 0.5, 0.5],
+        ...                                                            [2.0, 0.5, 0.5]]).tolist()
+        [True, False]
+        """
+        p = _points("p", p)
         return np.all((p >= self.box_min) & (p <= self.box_max), axis=1)
 
     def _tests(self, P) -> list | None:
@@ -296,7 +316,16 @@ class Wind(_Force):
 class Attractor(_Force):
     """A centre of attraction: a = s (c - p) / (|c - p|² + ε²)^{3/2}; s < 0 repels.
 
-    The softening ε keeps the pull finite at the centre.
+    The softening ε keeps the pull finite at the centre: its largest magnitude, at distance
+    ε/√2, is about 0.385 |s| / ε². A softening below 1e-100 acts as 1e-100 (ε² would
+    underflow otherwise, and the pull at the centre become 0/0); the pair (s, ε) is refused
+    when |s| / ε³ would overflow.
+
+    Examples
+    --------
+    >>> Attractor((0, 0, 0), strength=2.0, softening=1e-200).acceleration(
+    ...     [[0.0, 0, 0], [1.0, 0, 0]], np.zeros((2, 3))).tolist()
+    [[0.0, 0.0, 0.0], [-2.0, 0.0, 0.0]]
     """
 
     position: npt.ArrayLike
@@ -305,9 +334,18 @@ class Attractor(_Force):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "position", _vec3("position", self.position))
-        object.__setattr__(self, "strength", float(as_finite_array("strength", self.strength,
-                                                                   ndim=0)))
-        object.__setattr__(self, "softening", check_positive("softening", self.softening))
+        strength = _real("strength", self.strength)
+        softening = _positive("softening", self.softening, bounded=False)
+        if softening > _MAX_SOFTENING:
+            raise ValueError(f"`softening` must be at most {_MAX_SOFTENING:g}; got {softening!r}")
+        eps = max(softening, _MIN_SOFTENING)
+        if strength and math.log10(abs(strength)) - 3 * math.log10(eps) >= 307:
+            raise ValueError(f"`strength` {strength:g} with `softening` {softening:g} gives a "
+                             f"pull |strength| / softening³ that overflows; raise the softening "
+                             f"to at least {(abs(strength) / 1e307) ** (1 / 3):.3g}")
+        object.__setattr__(self, "strength", strength)
+        object.__setattr__(self, "softening", softening)
+        object.__setattr__(self, "_eps2", eps * eps)
 
     def _accumulate(self, P, blk):
         m = blk.m
@@ -315,7 +353,7 @@ class Attractor(_Force):
         for c in range(3):
             np.subtract(float(self.position[c]), P[c], out=d[c])
         np.einsum("cn,cn->n", d, d, out=s)
-        s += self.softening**2
+        s += self._eps2
         np.power(s, -1.5, out=s)
         s *= self.strength
         for c in range(3):

@@ -43,7 +43,13 @@ The parts live in modules of their own, re-exported here so that
 the system that steps them, its clips and the scenes.
 
 Conventions: y up, seconds, SI-like units (m, m/s); forces are given per unit mass
-(accelerations); angles in radians; colours RGB in [0, 1].
+(accelerations); angles in radians; colours RGB in [0, 1]. Coordinates, speeds, rates,
+times and strengths are finite real numbers of magnitude at most 1e100 (positive ones at
+least 1e-100). Resource guards, each raised on purpose by assigning the module constant:
+:data:`MAX_CAPACITY` slots, :data:`MAX_STEPS` steps and :data:`MAX_SLOT_STEPS` slot-steps
+per run (and per :func:`tunnelling_demo`), :data:`MAX_CLIP_BYTES` of clip, and
+:data:`MAX_BURST` particles per burst (read where it is defined,
+``sandbox.particle_emitters``).
 
 References
 ----------
@@ -64,17 +70,18 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import check_positive
-from ._vectors import _check_rng
+from ._validation import check_int
+from ._vectors import _check_rng, _norm, _positive
 from .particle_colliders import PlaneCollider, SphereCollider
 from .particle_emitters import (
-    BoxEmitter, ConeEmitter, Emitter, PointEmitter, SphereEmitter,
+    MAX_BURST, BoxEmitter, ConeEmitter, Emitter, PointEmitter, SphereEmitter,
 )
 from .particle_forces import Attractor, Drag, Gravity, Wind, _Block, _Force, _integrate
 
 
 __all__ = [
-    "MAX_CAPACITY", "Attractor", "BoxEmitter", "ConeEmitter", "Drag", "Emitter", "Gravity",
+    "MAX_BURST", "MAX_CAPACITY", "MAX_CLIP_BYTES", "MAX_SLOT_STEPS", "MAX_STEPS", "Attractor",
+    "BoxEmitter", "ConeEmitter", "Drag", "Emitter", "Gravity",
     "ParticleClip", "ParticleSystem", "PlaneCollider", "PointEmitter", "SphereCollider",
     "SphereEmitter", "Wind", "figure_17_29", "fireworks", "fountain", "smoke",
     "tunnelling_demo",
@@ -84,6 +91,31 @@ MAX_CAPACITY = 20_000_000
 """Largest capacity accepted; raise it (``sandbox.particles.MAX_CAPACITY = ...``) on purpose."""
 MAX_CLIP_BYTES = 1 << 30
 """Largest clip :meth:`ParticleSystem.run` records; raise it on purpose."""
+MAX_STEPS = 1_000_000
+"""Most steps one :meth:`ParticleSystem.run` or :func:`tunnelling_demo` takes; raise it
+(``sandbox.particles.MAX_STEPS = ...``) on purpose."""
+MAX_SLOT_STEPS = 10_000_000_000
+"""Most slot-steps (steps times capacity) one run takes, a bound on its work; raise it
+(``sandbox.particles.MAX_SLOT_STEPS = ...``) on purpose."""
+
+
+def _check_steps(name: str, steps: object, slots: int, what: str = "") -> int:
+    """Steps of a run over ``slots`` slots, within :data:`MAX_STEPS` and :data:`MAX_SLOT_STEPS`."""
+    steps = check_int(name, steps, low=1, high=MAX_STEPS,
+                      hint=f"{what} (raise sandbox.particles.MAX_STEPS on purpose)")
+    if steps * slots > MAX_SLOT_STEPS:
+        raise ValueError(f"`{name}` = {steps:,} steps of {slots:,} slots{what} is "
+                         f"{steps * slots:,} slot-steps, above the limit {MAX_SLOT_STEPS:,} "
+                         "(take fewer steps or a smaller capacity, or raise "
+                         "sandbox.particles.MAX_SLOT_STEPS on purpose)")
+    return steps
+
+
+def _sequence(name: str, value: object) -> tuple:
+    if isinstance(value, (str, bytes)) or not isinstance(value, (Sequence, set, frozenset)):
+        raise ValueError(f"`{name}` must be a sequence (a list or a tuple); got "
+                         f"{type(value).__name__}")
+    return tuple(value)
 
 _BLOCK_BYTES = 1 << 17
 """Bytes of one component row of the block a step processes at a time (16,384 float64
@@ -149,20 +181,16 @@ class ParticleSystem:
                  colliders: Sequence[PlaneCollider | SphereCollider] = (),
                  capacity: int = 10_000, rng: np.random.Generator | int | None = None,
                  dtype: npt.DTypeLike = np.float64) -> None:
-        if rng is None:
-            raise ValueError("`rng` must be a numpy Generator or an integer seed, for example "
-                             "np.random.default_rng(0); got None")
         self._rng = _check_rng(rng)
-        if isinstance(capacity, bool) or not isinstance(capacity, (int, np.integer)) \
-                or capacity < 1:
-            raise ValueError(f"`capacity` must be an integer >= 1; got {capacity!r}")
-        if capacity > MAX_CAPACITY:
-            raise ValueError(f"`capacity` {capacity:,} exceeds the limit {MAX_CAPACITY:,} (raise "
-                             "sandbox.particles.MAX_CAPACITY on purpose)")
-        self.dtype = np.dtype(dtype)
+        capacity = check_int("capacity", capacity, low=1, high=MAX_CAPACITY,
+                             hint=" (raise sandbox.particles.MAX_CAPACITY on purpose)")
+        try:
+            self.dtype = np.dtype(dtype) if dtype is not None else None
+        except TypeError:
+            self.dtype = None
         if self.dtype not in (np.float32, np.float64):
-            raise ValueError(f"`dtype` must be float32 or float64; got {self.dtype}")
-        self.emitters = tuple(emitters)
+            raise ValueError(f"`dtype` must be float32 or float64; got {dtype!r}")
+        self.emitters = _sequence("emitters", emitters)
         self.all_emitters: list[Emitter] = []
         for k, em in enumerate(self.emitters):
             if not isinstance(em, Emitter):
@@ -171,12 +199,12 @@ class ParticleSystem:
                 self.all_emitters.append(em)
                 em = em.on_death
         self._index = {id(em): k for k, em in enumerate(self.all_emitters)}
-        self.forces = tuple(forces)
+        self.forces = _sequence("forces", forces)
         for k, f in enumerate(self.forces):
             if not (isinstance(f, _Force) or callable(f)):
                 raise ValueError(f"`forces[{k}]` must be a force or a callable f(p, v); got "
                                  f"{type(f).__name__}")
-        self.colliders = tuple(colliders)
+        self.colliders = _sequence("colliders", colliders)
         for k, c in enumerate(self.colliders):
             if not isinstance(c, (PlaneCollider, SphereCollider)):
                 raise ValueError(f"`colliders[{k}]` must be a PlaneCollider or SphereCollider; "
@@ -219,8 +247,14 @@ class ParticleSystem:
         return self.capacity - self._n_free
 
     # ------------------------------------------------------------------ births and deaths
-    def _spawn(self, em: Emitter, k: int, origins: np.ndarray | None = None,
-               base_velocity: np.ndarray | None = None) -> None:
+    def _spawn(self, em: Emitter, k: int, parents: np.ndarray | None = None,
+               parent_velocity: np.ndarray | None = None) -> None:
+        """Give birth to k particles of ``em``; with ``parents`` (q, 3), ``em.burst`` at each
+        parent in turn (k = q * burst), inheriting ``parent_velocity`` (q, 3).
+
+        Births beyond the free slots are dropped before anything is drawn or allocated, so
+        that a huge count costs no more than the capacity.
+        """
         if k <= 0:
             return
         if k > self._n_free:
@@ -231,12 +265,14 @@ class ParticleSystem:
                               stacklevel=3)
             self.dropped += lost
             k = self._n_free
-            if origins is not None:
-                origins = origins[:k]
-                base_velocity = base_velocity[:k] if base_velocity is not None else None
             if k == 0:
                 return
-        p, v, life = em.sample(self._rng, k, origins)
+        origins = base_velocity = None
+        if parents is not None:
+            which = np.arange(k) // em.burst             # parent of each birth, in turn
+            origins = parents[which]
+            base_velocity = parent_velocity[which]
+        p, v, life = em._sample(self._rng, k, origins)
         if base_velocity is not None:
             v += base_velocity
         slots = self._free[self._n_free - k:self._n_free][::-1]
@@ -253,7 +289,7 @@ class ParticleSystem:
     def _births(self, dt: float) -> None:
         t0, t1 = self.t, self.t + dt
         for em in self.emitters:
-            k = em.count(self._rng, dt) if em.start <= t0 < em.stop else 0
+            k = em._count(self._rng, dt) if em.start <= t0 < em.stop else 0
             if em.burst and t0 <= em.start < t1:
                 k += em.burst
             self._spawn(em, k)
@@ -291,20 +327,22 @@ class ParticleSystem:
         self._n_free += dead.size
         self.died += dead.size
         for child, where, inherited in bursts:
-            self._spawn(child, where.shape[0] * child.burst, np.repeat(where, child.burst, axis=0),
-                        np.repeat(inherited, child.burst, axis=0))
+            self._spawn(child, where.shape[0] * child.burst, where, inherited)
 
     # ------------------------------------------------------------------ one step
     def step(self, dt: float) -> ParticleSystem:
-        """Advance by dt: births, deaths, forces and motion, collisions, ageing. Returns self."""
-        dt = check_positive("dt", dt)
+        """Advance by dt: births, deaths, forces and motion, collisions, ageing. Returns self.
+
+        ``dt`` is a finite positive time in [1e-100, 1e100] s.
+        """
+        dt = _positive("dt", dt)
         self._births(dt)
         self._deaths()
         A = self._A
         if A is not None:                                 # your own forces see every slot
             A.fill(0.0)
             for f in self._custom:
-                A += np.asarray(f(self.position, self.velocity), dtype=self.dtype).T
+                A += self._custom_acceleration(f).T
         blk, forces = self._block, [f for f in self.forces if isinstance(f, _Force)]
         for lo, hi, alive in self._blocks():
             P, V = self._P[:, lo:hi], self._V[:, lo:hi]
@@ -325,6 +363,15 @@ class ParticleSystem:
         self.t += dt
         return self
 
+    def _custom_acceleration(self, f: Callable) -> np.ndarray:
+        """What a force of your own returns, checked: real numbers of shape (capacity, 3)."""
+        a = np.asarray(f(self.position, self.velocity))
+        if a.dtype.kind not in "iuf" or a.shape != (self.capacity, 3):
+            k = self.forces.index(f)
+            raise ValueError(f"`forces[{k}]` must return real accelerations of shape "
+                             f"({self.capacity}, 3); got {a.dtype} of shape {a.shape}")
+        return a.astype(self.dtype, copy=False)
+
     def max_safe_dt(self) -> float:
         """Largest dt with which no particle fired at a discrete collider's centre gets through.
 
@@ -338,8 +385,7 @@ class ParticleSystem:
         reach = min((c.max_step for c in self.colliders), default=math.inf)
         if not np.isfinite(reach) or self.n_alive == 0:
             return math.inf
-        v = self.velocity[self.alive]
-        top = float(np.sqrt(np.max(np.einsum("ni,ni->n", v, v))))
+        top = float(np.max(_norm(self.velocity[self.alive].astype(float))))
         return math.inf if top == 0 else reach / top
 
     # ------------------------------------------------------------------ attributes over life
@@ -396,13 +442,18 @@ class ParticleSystem:
         Raises
         ------
         ValueError
-            Bad counts or fields, or a clip larger than :data:`MAX_CLIP_BYTES`.
+            Bad counts or fields, more than :data:`MAX_STEPS` steps or :data:`MAX_SLOT_STEPS`
+            slot-steps, or a clip larger than :data:`MAX_CLIP_BYTES`; all checked before the
+            first step.
         """
-        dt = check_positive("dt", dt)
-        for name, value in (("steps", steps), ("record_every", record_every)):
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-                raise ValueError(f"`{name}` must be an integer >= 1; got {value!r}")
+        dt = _positive("dt", dt)
+        steps = _check_steps("steps", steps, self.capacity)
+        record_every = check_int("record_every", record_every, low=1)
+        if progress is not None and not callable(progress):
+            raise ValueError(f"`progress` must be None or a callable(done, total); got "
+                             f"{type(progress).__name__}")
         widths = {"position": 12, "alive": 1, "color": 12, "size": 4}
+        fields = _sequence("fields", fields) if not isinstance(fields, str) else (fields,)
         for name in fields:
             if name not in widths:
                 raise ValueError(f"`fields` entries must be among {sorted(widths)}; got {name!r}")
@@ -450,6 +501,8 @@ def fountain(rng: np.random.Generator | int, capacity: int = 20_000,
 
     Blue drops turning white and shrinking; about ``rate`` x 2.2 s alive in steady state.
     """
+    capacity = check_int("capacity", capacity, low=1, high=MAX_CAPACITY,
+                         hint=" (raise sandbox.particles.MAX_CAPACITY on purpose)")
     jet = ConeEmitter(position=(0.0, 0.2, 0.0), direction=(0.0, 1.0, 0.0), half_angle=0.12,
                       rate=rate, speed=8.0, speed_sd=0.4, lifetime=2.2, lifetime_sd=0.2,
                       color=((0.25, 0.5, 1.0), (0.6, 0.8, 1.0), (0.95, 0.97, 1.0)),
@@ -524,11 +577,15 @@ def tunnelling_demo(dt: float, continuous: bool = False, speed: float = 40.0,
     >>> tunnelling_demo(1 / 480), tunnelling_demo(1 / 30) > 0.3
     (0.0, True)
     """
-    dt = check_positive("dt", dt)
+    dt = _positive("dt", dt)
+    n = check_int("n", n, low=1, high=MAX_CAPACITY,
+                  hint=" (raise sandbox.particles.MAX_CAPACITY on purpose)")
+    steps = _check_steps("dt", math.ceil(0.3 / dt), n, f" (0.3 s in steps of dt = {dt:g})")
     beam = ConeEmitter(position=(-3.0, 0.0, 0.0), direction=(1.0, 0.0, 0.0), half_angle=0.0,
-                       burst=n, speed=speed, speed_sd=0.15 * speed, lifetime=10.0)
+                       burst=n, speed=_positive("speed", speed), speed_sd=0.15 * speed,
+                       lifetime=10.0)
     ball = SphereCollider((0.0, 0.0, 0.0), radius, restitution=0.5, continuous=continuous)
     ps = ParticleSystem([beam], [], [ball], n, rng)
-    for _ in range(int(math.ceil(0.3 / dt))):
+    for _ in range(steps):
         ps.step(dt)
     return float(np.mean(ps.position[ps.alive, 0] > radius))

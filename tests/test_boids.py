@@ -237,8 +237,8 @@ def test_allocation_follows_one_rule_at_every_magnitude(magnitudes, budget, powe
     m = np.array(magnitudes)
     scaled_m, scaled_b = m * scale, budget * scale
     tiny, huge = np.finfo(float).tiny, np.finfo(float).max / 8
-    assume(np.all((scaled_m == 0) | ((scaled_m >= tiny) & (scaled_m <= huge))))
-    assume(scaled_b == 0 or tiny <= scaled_b <= huge)
+    assume(np.all((m == 0) | ((scaled_m >= tiny) & (scaled_m <= huge))))
+    assume(budget == 0 or tiny <= scaled_b <= huge)
     np.testing.assert_allclose(allocation_fractions(scaled_m, scaled_b),
                                allocation_fractions(m, budget), rtol=1e-12, atol=0)
 
