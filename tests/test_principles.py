@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -75,6 +75,7 @@ def test_rigid_switch_and_rest():
 
 
 @given(st.lists(st.floats(-10, 10), min_size=3, max_size=3).filter(lambda a: np.linalg.norm(a) > 1e-6))
+@example(direction=[0.0, -2.0, 1.1125369292536007e-308])  # near -y, a subnormal side component
 def test_quaternion_maps_local_y_onto_the_direction(direction):
     d = np.array(direction)
     q = quat_aligning_y(d)
