@@ -14,6 +14,7 @@ import numpy.typing as npt
 
 __all__ = [
     "as_finite_array",
+    "check_broadcast",
     "check_choice",
     "check_flag",
     "check_in_range",
@@ -191,3 +192,12 @@ def check_flag(name: str, value: object) -> bool:
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     raise ValueError(f"`{name}` must be True or False; got {value!r}")
+
+
+def check_broadcast(**shapes: tuple[int, ...]) -> tuple[int, ...]:
+    """Broadcast batch shapes given by parameter name; name the parameters when they do not fit."""
+    try:
+        return np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        listed = ", ".join(f"`{k}` {v}" for k, v in shapes.items())
+        raise ValueError(f"the batch shapes must broadcast together; got {listed}") from None

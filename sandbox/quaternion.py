@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_flag, check_int, check_rng
+from ._validation import as_finite_array, check_broadcast, check_flag, check_int, check_rng
 
 __all__ = [
     "MAX_BATCH", "ZERO_NORM", "axis_angle_from_quat", "check_quat", "quat_angle_between",
@@ -107,14 +107,6 @@ def _finite(result: np.ndarray, names: str, what: str) -> np.ndarray:
         raise ValueError(f"{names} must be smaller: {what} overflows the floating-point range")
     return result
 
-
-def _broadcast(**shapes: tuple[int, ...]) -> tuple[int, ...]:
-    """Broadcast batch shapes, naming the parameters when they do not fit together."""
-    try:
-        return np.broadcast_shapes(*shapes.values())
-    except ValueError:
-        listed = ", ".join(f"`{k}` {v}" for k, v in shapes.items())
-        raise ValueError(f"the batch shapes must broadcast together; got {listed}") from None
 
 
 
@@ -226,7 +218,7 @@ def quat_multiply(q1: npt.ArrayLike, q2: npt.ArrayLike) -> np.ndarray:
     Taught in: chapters/04_rotations.ipynb
     """
     a, b = check_quat("q1", q1), check_quat("q2", q2)
-    _broadcast(q1=a.shape[:-1], q2=b.shape[:-1])
+    check_broadcast(q1=a.shape[:-1], q2=b.shape[:-1])
     s1, x1, y1, z1 = np.moveaxis(a, -1, 0)
     s2, x2, y2, z2 = np.moveaxis(b, -1, 0)
     with np.errstate(over="ignore", invalid="ignore"):
@@ -393,7 +385,7 @@ def quat_rotate(q: npt.ArrayLike, p: npt.ArrayLike) -> np.ndarray:
     """
     unit = check_quat("q", q, normalize=True)
     points = as_finite_array("p", p, last_axis=3)
-    _broadcast(q=unit.shape[:-1], p=points.shape[:-1])
+    check_broadcast(q=unit.shape[:-1], p=points.shape[:-1])
     s, v = unit[..., :1], unit[..., 1:]
     v, points = np.broadcast_arrays(v, points)
     with np.errstate(over="ignore", invalid="ignore"):
@@ -439,7 +431,7 @@ def quat_from_axis_angle(
     """
     n = _unit("axis", as_finite_array("axis", axis, last_axis=3), "a non-zero vector")
     phi = as_finite_array("angle", angle)
-    _broadcast(axis=n.shape[:-1], angle=phi.shape)
+    check_broadcast(axis=n.shape[:-1], angle=phi.shape)
     if check_flag("degrees", degrees):
         phi = np.deg2rad(phi)
     v = np.sin(0.5 * phi)[..., None] * n
@@ -562,7 +554,7 @@ def quat_angle_between(q0: npt.ArrayLike, q1: npt.ArrayLike, degrees: bool = Fal
     """
     degrees = check_flag("degrees", degrees)
     a, b = check_quat("q0", q0, normalize=True), check_quat("q1", q1, normalize=True)
-    _broadcast(q0=a.shape[:-1], q1=b.shape[:-1])
+    check_broadcast(q0=a.shape[:-1], q1=b.shape[:-1])
     r = quat_multiply(quat_conjugate(a), b)
     angle = 2.0 * np.arctan2(_norm(r[..., 1:]), np.abs(r[..., 0]))
     return np.rad2deg(angle) if degrees else angle
@@ -597,7 +589,7 @@ def quat_distance(q0: npt.ArrayLike, q1: npt.ArrayLike) -> np.ndarray:
     """
     a = check_quat("q0", q0, normalize=True)
     b = check_quat("q1", q1, normalize=True)
-    _broadcast(q0=a.shape[:-1], q1=b.shape[:-1])
+    check_broadcast(q0=a.shape[:-1], q1=b.shape[:-1])
     return np.minimum(np.linalg.norm(a - b, axis=-1), np.linalg.norm(a + b, axis=-1))
 
 

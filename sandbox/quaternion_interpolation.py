@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._validation import as_finite_array, check_flag, check_in_range
+from ._validation import as_finite_array, check_broadcast, check_flag, check_in_range
 from .quaternion import (ZERO_NORM, check_quat, quat_conjugate, quat_exp, quat_log,
                          quat_multiply)
 
@@ -38,14 +38,6 @@ _FAR_BLEND = 1e300  # blends beyond this take the checked path (t θ may overflo
 
 
 
-def _check_shapes(**shapes: tuple[int, ...]) -> tuple[int, ...]:
-    """Broadcast batch shapes, naming the parameters when they do not fit together."""
-    try:
-        return np.broadcast_shapes(*shapes.values())
-    except ValueError:
-        listed = ", ".join(f"`{k}` {v}" for k, v in shapes.items())
-        raise ValueError(f"the batch shapes must broadcast together; got {listed}") from None
-
 
 def _check_pair(q0: npt.ArrayLike, q1: npt.ArrayLike, shortest: object, t: npt.ArrayLike):
     """Unit q0, q1, the blend parameters t, q0 . q1 (made >= 0 for ``shortest``) and the
@@ -54,7 +46,7 @@ def _check_pair(q0: npt.ArrayLike, q1: npt.ArrayLike, shortest: object, t: npt.A
     a = check_quat("q0", q0, normalize=True)
     b = check_quat("q1", q1, normalize=True)
     u = as_finite_array("t", t)
-    _check_shapes(q0=a.shape[:-1], q1=b.shape[:-1], t=u.shape)
+    check_broadcast(q0=a.shape[:-1], q1=b.shape[:-1], t=u.shape)
     cos = np.einsum("...i,...i->...", a, b)
     if shortest:
         return a, b, u, np.abs(cos), np.where(cos < 0, -1.0, 1.0)
@@ -516,7 +508,7 @@ def quat_squad_segment(
     shapes = {name: check_quat(name, q, normalize=True).shape[:-1]
               for name, q in (("q0", q0), ("q1", q1), ("a0", a0), ("a1", a1))}
     h = check_in_range("u", u, 0.0, 1.0)
-    _check_shapes(**shapes, u=h.shape)
+    check_broadcast(**shapes, u=h.shape)
     chord = quat_slerp(q0, q1, h, shortest=False)
     inner = quat_slerp(a0, a1, h, shortest=False)
     return quat_slerp(chord, inner, 2 * h * (1 - h), shortest=False)

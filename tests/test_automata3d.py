@@ -1,13 +1,14 @@
 """Tests for sandbox.automata3d: conservation, closed forms, a per-voxel oracle, bad input."""
 
 import re
-import tracemalloc
 import warnings
 
 import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
+
+from memory_use import refusal_peak
 
 import sandbox.automata3d as automata3d
 from sandbox.automata3d import (cloud_run, cloud_step, diffuse, random_vapour, saturation_profile,
@@ -156,15 +157,6 @@ def test_bad_input(monkeypatch):
 
 
 # -- guards that could be bypassed or came too late ------------------------------------------------
-def peak_bytes(fn):
-    """Peak memory traced while ``fn`` runs and raises ValueError; returns the peak and the error."""
-    tracemalloc.start()
-    try:
-        with pytest.raises(ValueError) as info:
-            fn()
-        return tracemalloc.get_traced_memory()[1], info
-    finally:
-        tracemalloc.stop()
 
 
 @pytest.mark.parametrize("entry, words", [
@@ -174,7 +166,7 @@ def peak_bytes(fn):
     (lambda: cloud_run(np.zeros((4, 3, 4)), np.zeros((4, 3, 4)), 1.0, 10**8, every=10**8), "max_updates="),
 ])
 def test_sizes_and_work_are_refused_before_allocating_or_looping(entry, words):
-    peak, info = peak_bytes(entry)
+    peak, info = refusal_peak(entry)
     assert words in str(info.value)
     assert peak < 1_000_000
 

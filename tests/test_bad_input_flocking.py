@@ -7,13 +7,14 @@ shape, and messages that named an internal variable instead of the public parame
 """
 
 import math
-import tracemalloc
 
 import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 from scipy.spatial import cKDTree
+
+from memory_use import peak_bytes, refusal_peak
 
 from sandbox import boids as B
 from sandbox import neighbour_search
@@ -45,15 +46,11 @@ def refused(fn, name):
     return str(info.value)
 
 
-def peak_bytes(fn):
-    """Peak of memory traced while fn() runs (it is expected to raise ValueError)."""
-    tracemalloc.start()
-    try:
-        with pytest.raises(ValueError) as info:
-            fn()
-        return tracemalloc.get_traced_memory()[1], str(info.value)
-    finally:
-        tracemalloc.stop()
+
+
+def _refusal_peak_message(fn):
+    peak, info = refusal_peak(fn)
+    return peak, str(info.value)
 
 
 # --------------------------------------------------------------------------- resource guards
@@ -64,7 +61,7 @@ def peak_bytes(fn):
     (lambda: turnback_scene(n_followers=10**10), "n_followers"),
 ])
 def test_flock_sizes_are_refused_before_anything_is_allocated(make, name):
-    peak, message = peak_bytes(make)
+    peak, message = _refusal_peak_message(make)
     assert f"`{name}`" in message and "MAX_BOIDS" in message
     assert peak < 1 << 20
 
@@ -73,7 +70,7 @@ def test_a_dense_cluster_with_a_far_outlier_is_refused_before_pairs_are_listed()
     # 9,000 boids inside a 1 cm box and one a kilometre away: the extent of the flock says
     # "sparse", but the cluster alone holds 40 million pairs, twice the limit
     p = np.vstack([np.random.default_rng(0).uniform(0, 0.01, (9000, 3)), [[1e3, 1e3, 1e3]]])
-    peak, message = peak_bytes(lambda: find_neighbours(p, radius=1.0))
+    peak, message = _refusal_peak_message(lambda: find_neighbours(p, radius=1.0))
     assert "40,495,500 neighbour pairs" in message and "MAX_PAIRS" in message
     assert peak < 16 << 20                      # the pair list alone would take over 1 GB
 
@@ -145,12 +142,7 @@ def test_many_copies_of_one_position_are_measured_without_quadratic_work():
 def test_projecting_onto_a_long_path_keeps_its_temporaries_small():
     path = PathGoal(np.c_[np.arange(2000.0), np.zeros((2000, 2))])
     p = np.random.default_rng(3).uniform(0, 2000, (4000, 3))
-    tracemalloc.start()
-    try:
-        s = path.project(p)
-        peak = tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
+    s, peak = peak_bytes(path.project, p)
     np.testing.assert_allclose(s, np.clip(p[:, 0], 0, 1999), atol=1e-9)
     assert peak < 100 << 20                     # all pairs at once would take 190 MB per array
 

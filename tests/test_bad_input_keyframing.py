@@ -11,6 +11,8 @@ import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 
+from bad_input import assert_complex_refused, entry_label, spoiled
+
 from sandbox import keyframes, principles
 from sandbox.arclength import ArcLengthTable, arc_length
 from sandbox.curves import CircleArc, CubicBezier, Helix
@@ -111,30 +113,16 @@ ENTRIES = [
 ]
 
 
-def _label(entry):
-    fn, _, name = entry
-    return f"{getattr(fn, '__qualname__', fn)}-{name}"
-
-
-def _spoiled(kwargs, name, change):
-    return {**kwargs, name: change(np.asarray(kwargs[name], dtype=float))}
-
-
-@pytest.mark.parametrize("entry", ENTRIES, ids=_label)
+@pytest.mark.parametrize("entry", ENTRIES, ids=entry_label)
 def test_complex_input_is_refused_by_name(entry):
-    fn, kwargs, name = entry
-    fn(**kwargs)  # the unspoiled call works
-    with pytest.raises(ValueError, match=f"`{name}` must be (a )?real"):
-        fn(**_spoiled(kwargs, name, lambda a: a + 1j))
-    with pytest.raises(ValueError, match=f"`{name}` must be (a )?real"):  # a Python complex
-        fn(**_spoiled(kwargs, name, lambda a: complex(a.ravel()[0]) if a.ndim == 0 else a + 0j))
+    assert_complex_refused(entry)
 
 
-@pytest.mark.parametrize("entry", ENTRIES, ids=_label)
+@pytest.mark.parametrize("entry", ENTRIES, ids=entry_label)
 def test_nan_and_text_are_refused_by_name(entry):
     fn, kwargs, name = entry
     with pytest.raises(ValueError, match=f"`{name}`"):
-        fn(**_spoiled(kwargs, name, lambda a: np.full(a.shape, np.nan)))
+        fn(**spoiled(kwargs, name, lambda a: np.full(a.shape, np.nan)))
     with pytest.raises(ValueError, match=f"`{name}`"):
         fn(**{**kwargs, name: "abc"})
 

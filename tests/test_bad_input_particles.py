@@ -7,12 +7,13 @@ whose square underflows), arguments of the wrong kind, and messages naming the p
 """
 
 import math
-import tracemalloc
 
 import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
+
+from memory_use import peak_bytes
 
 from sandbox import particles as P
 from sandbox.particles import (
@@ -63,13 +64,8 @@ def test_an_on_death_burst_is_cut_to_the_free_slots_before_it_is_built():
     rockets = PointEmitter(burst=50, lifetime=0.01, on_death=sparks)
     ps = ParticleSystem([rockets], [], [], 1000, 0)
     ps.step(0.02)
-    tracemalloc.start()
-    try:
-        with pytest.warns(UserWarning, match="births dropped"):
-            ps.step(0.02)
-        peak = tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
+    with pytest.warns(UserWarning, match="births dropped"):
+        _, peak = peak_bytes(ps.step, 0.02)
     assert ps.n_alive == 1000 and ps.dropped == 50 * 200_000 - 1000
     assert peak < 8 << 20
     assert np.all(ps.source[ps.alive] == ps.all_emitters.index(sparks))
@@ -98,12 +94,7 @@ def test_a_very_wide_birth_law_never_asks_numpy_for_an_impossible_poisson_mean()
     (lambda: tunnelling_demo(0.01, n=10**10), "n"),
 ])
 def test_counts_are_refused_before_anything_is_allocated(make, name):
-    tracemalloc.start()
-    try:
-        message = refused(make, name)
-        peak = tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
+    message, peak = peak_bytes(refused, make, name)
     assert "limit" in message and peak < 1 << 20
 
 

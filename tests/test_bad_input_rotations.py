@@ -12,6 +12,8 @@ import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 
+from bad_input import assert_complex_refused, entry_label, spoiled
+
 from sandbox import quaternion
 from sandbox.euler_angles import (GimbalLockWarning, euler_from_matrix, euler_from_quat,
                                   euler_rates_jacobian, matrix_from_euler, quat_from_euler)
@@ -82,32 +84,19 @@ ENTRIES = [
 ]
 
 
-def _spoiled(kwargs, name, value):
-    base = np.asarray(kwargs[name], dtype=float)
-    return {**kwargs, name: value(base)}
-
-
-def _label(entry):
-    fn, _, name = entry
-    return f"{getattr(fn, '__qualname__', fn)}-{name}"
-
-
-@pytest.mark.parametrize("entry", ENTRIES, ids=_label)
+@pytest.mark.parametrize("entry", ENTRIES, ids=entry_label)
 def test_complex_input_is_refused_by_name(entry):
-    fn, kwargs, name = entry
-    fn(**kwargs)  # the unspoiled call works
-    with pytest.raises(ValueError, match=f"`{name}` must be (a )?real"):
-        fn(**_spoiled(kwargs, name, lambda a: a + 1j))
+    assert_complex_refused(entry)
 
 
-@pytest.mark.parametrize("entry", ENTRIES, ids=_label)
+@pytest.mark.parametrize("entry", ENTRIES, ids=entry_label)
 def test_nan_is_refused_by_name(entry):
     fn, kwargs, name = entry
     with pytest.raises(ValueError, match=f"`{name}`"):
-        fn(**_spoiled(kwargs, name, lambda a: np.where(a.ravel()[0] == a, np.nan, a)))
+        fn(**spoiled(kwargs, name, lambda a: np.where(a.ravel()[0] == a, np.nan, a)))
 
 
-@pytest.mark.parametrize("entry", ENTRIES, ids=_label)
+@pytest.mark.parametrize("entry", ENTRIES, ids=entry_label)
 def test_text_is_refused_by_name(entry):
     fn, kwargs, name = entry
     with pytest.raises(ValueError, match=f"`{name}`"):

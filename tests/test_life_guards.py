@@ -3,13 +3,14 @@ limits that cannot be switched off or bypassed, work bounded before it starts, e
 checked at the public entry with a message that names it."""
 
 import re
-import tracemalloc
 import warnings
 
 import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
+
+from memory_use import refusal_peak
 
 import sandbox.life as life
 from sandbox.life import Rule, check_board, history, neighbour_counts, period, run, settled_at, step
@@ -21,15 +22,6 @@ BLINKER = np.zeros((6, 6), bool)
 BLINKER[2, 1:4] = True
 
 
-def peak_bytes(fn):
-    """Peak memory traced while ``fn`` runs and raises ValueError; returns the peak and the error."""
-    tracemalloc.start()
-    try:
-        with pytest.raises(ValueError) as info:
-            fn()
-        return tracemalloc.get_traced_memory()[1], info
-    finally:
-        tracemalloc.stop()
 
 
 # -- guards that could be bypassed or came too late ------------------------------------------------
@@ -55,7 +47,7 @@ def test_work_is_bounded_before_it_starts_even_on_tiny_boards(entry, words):
     """A generation costs at least GENERATION_COST updates, so a tiny board cannot be stepped
     for ever; the refusal comes before anything is allocated (a population array of 4e10
     counts would be 320 GB)."""
-    peak, info = peak_bytes(entry)
+    peak, info = refusal_peak(entry)
     assert words in str(info.value)
     assert peak < 2_000_000
 
@@ -79,7 +71,7 @@ def test_the_work_model_charges_a_minimum_per_generation():
 
 
 def test_place_refuses_a_huge_board_before_allocating_it():
-    peak, info = peak_bytes(lambda: place(pattern("glider"), shape=(100_000, 100_000)))
+    peak, info = refusal_peak(lambda: place(pattern("glider"), shape=(100_000, 100_000)))
     assert "MAX_CELLS" in str(info.value) and "`shape`" in str(info.value)
     assert peak < 1_000_000
 

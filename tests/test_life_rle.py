@@ -1,13 +1,14 @@
 """Tests for sandbox.life_rle: reference decodes, round trips, a cell-by-cell oracle, bad input,
 and the memory a read costs."""
 
-import tracemalloc
 
 import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+
+from memory_use import peak_bytes
 
 import sandbox.life as life
 from sandbox.life import parse_rule
@@ -42,14 +43,6 @@ def oracle_cells(body):
     return board
 
 
-def peak_bytes(function, *args):
-    """Result of ``function(*args)`` and the most memory it held at once (numpy included)."""
-    tracemalloc.start()
-    try:
-        result = function(*args)
-        return result, tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
 
 
 def refusal(function, *args, **kwargs):

@@ -4,7 +4,6 @@ systems, stages, a slow rewriting oracle, and bad input."""
 
 import math
 import re
-import tracemalloc
 import warnings
 
 import numpy as np
@@ -12,6 +11,8 @@ import pytest
 from hypothesis import example as hypothesis_example
 from hypothesis import given
 from hypothesis import strategies as st
+
+from memory_use import refusal_peak
 
 import sandbox.lsystem as lsystem_module
 from sandbox.lsystem import MAX_LENGTH, LSystem, parse_productions, parse_stages
@@ -467,14 +468,6 @@ def test_work_counts_the_slower_paths_heavier(system, cost, monkeypatch):
         system.rewrite("AB" * 4 if not system.parametric else "A(1)B" * 4, rng=0)
 
 
-def peak_bytes(fn):
-    tracemalloc.start()
-    try:
-        with pytest.raises(ValueError) as info:
-            fn()
-        return tracemalloc.get_traced_memory()[1], info
-    finally:
-        tracemalloc.stop()
 
 
 @pytest.mark.parametrize("build", [
@@ -485,7 +478,7 @@ def peak_bytes(fn):
 ])
 def test_growth_is_refused_before_the_string_is_built(build):
     """Each would make 10^8 or 10^6 symbols; the length is computed first, nothing built."""
-    peak, info = peak_bytes(build)
+    peak, info = refusal_peak(build)
     assert "would make a string of" in str(info.value)
     assert peak < 3_000_000
 
