@@ -21,7 +21,7 @@ def test_principles_chapter(page, tmp_path):
     for view in VIEWS:
         canvas = page.locator(f"{VISIBLE_PANEL} {view} .jupyter-threejs canvas").first
         canvas.wait_for(state="visible")
-        image = harness.image_of(canvas, settle_ms=100)
+        image = harness.image_of(canvas)
         harness.save_image(image, tmp_path / f"01{view.replace('.anima-', '_')}.png")
         assert harness.count_drawn_pixels(image) > 2000, f"{view}: the 3D view is empty"
         message = page.locator(f"{VISIBLE_PANEL} {view} .anima-message").first
@@ -32,7 +32,7 @@ def test_principles_chapter(page, tmp_path):
     ball = page.locator(f"{squash} .jupyter-threejs canvas").first
     harness.assert_slider_changes(page, f"{squash} .anima-squash-gain", ball,
                                   tmp_path / "01_squash_gain.png", times=25, until="x >= 0.39",
-                                  settle_ms=1000, at_least=MOVED, what="the gain slider")
+                                  at_least=MOVED, what="the gain slider")
     readout_text = page.locator(f"{squash} .anima-squash-readout").first.text_content()
     assert "largest stretch" in readout_text
 
@@ -41,14 +41,14 @@ def test_principles_chapter(page, tmp_path):
     heads = page.locator(f"{timing} .jupyter-threejs canvas").first
     harness.assert_slider_changes(page, f"{timing} .anima-timing-duration", heads,
                                   tmp_path / "01_timing_duration.png", times=10, until="x >= 1.29",
-                                  settle_ms=1000, at_least=30, what="the duration slider")
+                                  at_least=30, what="the duration slider")
 
     # Play the follow-through view: the heads turn and the hair swings.
     hair = f"{VISIBLE_PANEL} .anima-hair-view"
     scene = page.locator(f"{hair} .jupyter-threejs canvas").first
     scene.scroll_into_view_if_needed()
     harness.assert_play_moves(page, hair, scene, tmp_path / "01_hair_playing.png", MOVED,
-                              what="Play of the heads and the hair", start_ms=450, gap_ms=350)
+                              what="Play of the heads and the hair")
 
     harness.assert_no_error_outputs(page)
     harness.assert_clean_console(page)

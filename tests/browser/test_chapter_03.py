@@ -39,7 +39,7 @@ def test_motion_control_chapter(page, tmp_path):
     assert message.text_content().strip() == "", f"unexpected message: {message.text_content()}"
 
     harness.assert_play_moves(page, ticks, scene, tmp_path / "03_ticks_playing.png", MOVED,
-                              what="Play of the balls", start_ms=700, gap_ms=500)
+                              what="Play of the balls")
 
     harness.assert_no_error_outputs(page)
     harness.assert_clean_console(page)

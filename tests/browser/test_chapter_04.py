@@ -26,7 +26,7 @@ def test_rotations_chapter(page, tmp_path):
     scene = page.locator(f"{gimbal} .jupyter-threejs canvas").first
     scene.wait_for(state="visible")
     before = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "04_gimbal_free.png")
+    harness.save_image(before, tmp_path / "04_gimbal_free.png")
     assert harness.count_drawn_pixels(before) > 4000, "the gimbal's 3D view is empty"
     assert "3 degrees of freedom" in _text(page, f"{gimbal} .anima-gimbal-status")
     plot = page.locator(f"{gimbal} .anima-gimbal-plot").first
@@ -36,16 +36,14 @@ def test_rotations_chapter(page, tmp_path):
     status = page.locator(f"{gimbal} .anima-gimbal-status").first
     page.wait_for_function("el => el.textContent.includes('Gimbal lock')",
                            arg=status.element_handle(), timeout=10000)
-    page.wait_for_timeout(600)
-    after = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "04_gimbal_locked.png")
+    after = harness.wait_for_picture_change(scene, before, MOVED, what="the rings to turn into the lock")
+    harness.save_image(after, tmp_path / "04_gimbal_locked.png")
     harness.screenshot(page.locator(gimbal).first, tmp_path / "04_gimbal_widget_locked.png")
-    assert harness.changed_pixels(before, after) > MOVED, "the angle slider did not move the rings"
     assert "one degree of freedom is lost" in _text(page, f"{gimbal} .anima-gimbal-status")
     message = _text(page, f"{gimbal} .anima-message")
     assert "gimbal lock" in message, f"no amber GimbalLockWarning line: {message!r}"
-    assert harness.changed_pixels(plot_before, harness.image_of(plot)) > 20, \
-        "the marker on the singular-value plot did not move"
+    harness.wait_for_picture_change(plot, plot_before, 20,
+                                    what="the marker on the singular-value plot to move")
 
     # -- the collapsing object: u = 0.25 -> 0.5 flattens it --------------------------------------
     demo = f"{VISIBLE_PANEL} .anima-matrix-lerp"
@@ -54,10 +52,9 @@ def test_rotations_chapter(page, tmp_path):
     harness.press_key(page, f"{demo} .anima-matrix-u .noUi-handle", "ArrowRight", 25)
     page.wait_for_function("el => el.textContent.includes('flattened')",
                            arg=page.locator(demo).first.element_handle(), timeout=10000)
-    page.wait_for_timeout(600)
-    harness.screenshot(demo_scene, tmp_path / "04_matrix_flattened.png")
-    assert harness.changed_pixels(demo_before, harness.image_of(demo_scene)) > MOVED, \
-        "the blend slider did not change the collapsing object"
+    flattened = harness.wait_for_picture_change(
+        demo_scene, demo_before, MOVED, what="the blend slider to change the collapsing object")
+    harness.save_image(flattened, tmp_path / "04_matrix_flattened.png")
 
     # -- the race: one Play moves the five airplanes ---------------------------------------------
     race = f"{VISIBLE_PANEL} .anima-race"

@@ -27,8 +27,8 @@ def test_skeletons_ik_chapter(page, tmp_path):
     root = page.locator(f"{VISIBLE_PANEL} .anima-ik").first
     scene = root.locator(".jupyter-threejs canvas").first
     scene.wait_for(state="visible")
-    before = harness.image_of(scene, settle_ms=800)
-    harness.screenshot(scene, tmp_path / "06_ik_start.png")
+    before = harness.image_of(scene)
+    harness.save_image(before, tmp_path / "06_ik_start.png")
     assert harness.count_drawn_pixels(before) > 4000, "the IK view is empty"
     status = root.locator(".anima-ik-status").first
     assert "converged" in (status.text_content() or "")
@@ -37,21 +37,17 @@ def test_skeletons_ik_chapter(page, tmp_path):
     harness.press_key(page, f"{VISIBLE_PANEL} .anima-ik .anima-ik-x .noUi-handle", "ArrowLeft", 12)
     page.wait_for_function("([el, old]) => el.textContent !== old",
                            arg=[status.element_handle(), old_status], timeout=10000)
-    page.wait_for_timeout(800)
-    moved = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "06_ik_target_moved.png")
-    changed = harness.changed_pixels(before, moved)
-    assert changed > MOVED, f"moving the target slider did not change the picture ({changed} px)"
+    moved = harness.wait_for_picture_change(scene, before, MOVED,
+                                            what="moving the target slider to redraw the arm")
+    harness.save_image(moved, tmp_path / "06_ik_target_moved.png")
 
     # -- Play replays the iterations: the ghost walks from the start pose to the solution -------
-    page.wait_for_timeout(400)
+    harness.wait_for_kernel_settled(page)  # the replay clip of the new solve has arrived
     start_frame = harness.image_of(scene)
     root.locator(".anima-play").first.click()
-    page.wait_for_timeout(3000)  # the clip: 0.3 s per iteration, under 10 iterations
-    end_frame = harness.image_of(scene, settle_ms=0)
-    harness.screenshot(scene, tmp_path / "06_ik_replayed.png", settle_ms=0)
-    replayed = harness.changed_pixels(start_frame, end_frame)
-    assert replayed > MOVED, f"Play did not move the ghost chain ({replayed} px changed)"
+    replayed = harness.wait_for_picture_change(scene, start_frame, MOVED, still=False,
+                                               what="Play to move the ghost chain")
+    harness.save_image(replayed, tmp_path / "06_ik_replayed.png")
     harness.screenshot(root, tmp_path / "06_ik_widget.png")
 
     # -- the solver menu: CCD re-solves ----------------------------------------------------------
@@ -67,7 +63,8 @@ def test_skeletons_ik_chapter(page, tmp_path):
     scene.dblclick(position={"x": box["width"] * 0.40, "y": box["height"] * 0.45})
     page.wait_for_function("([el, old]) => el.textContent !== old",
                            arg=[x_readout.element_handle(), old_x], timeout=10000)
-    harness.screenshot(scene, tmp_path / "06_ik_picked.png", settle_ms=800)
+    harness.wait_for_kernel_settled(page)  # the re-solve for the picked target has arrived
+    harness.screenshot(scene, tmp_path / "06_ik_picked.png")
 
     # -- the FK stack steps ------------------------------------------------------------------------
     fk = page.locator(f"{VISIBLE_PANEL} .anima-fk").first
@@ -83,8 +80,9 @@ def test_skeletons_ik_chapter(page, tmp_path):
     feet = page.locator(f"{VISIBLE_PANEL} .anima-ik").nth(1)
     feet_scene = feet.locator(".jupyter-threejs canvas").first
     feet_scene.wait_for(state="visible")
-    harness.screenshot(feet_scene, tmp_path / "06_feet_planted.png", settle_ms=800)
-    assert harness.count_drawn_pixels(harness.image_of(feet_scene)) > 4000, "the feet view is empty"
+    feet_image = harness.image_of(feet_scene)
+    harness.save_image(feet_image, tmp_path / "06_feet_planted.png")
+    assert harness.count_drawn_pixels(feet_image) > 4000, "the feet view is empty"
     assert "converged" in (feet.locator(".anima-ik-status").first.text_content() or "")
 
     harness.assert_no_error_outputs(page)

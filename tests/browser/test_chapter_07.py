@@ -21,8 +21,8 @@ def test_skinning_chapter(page, tmp_path):
     lab = page.locator(f"{VISIBLE_PANEL} .anima-skinning").first
     scene = lab.locator(".jupyter-threejs canvas").first
     scene.wait_for(state="visible")
-    before = harness.image_of(scene, settle_ms=800)
-    harness.screenshot(scene, tmp_path / "07_skin_90.png")
+    before = harness.image_of(scene)
+    harness.save_image(before, tmp_path / "07_skin_90.png")
     assert harness.count_drawn_pixels(before) > 6000, "the skinning view is empty"
     readout = lab.locator(".anima-skin-readout").first
     old = readout.text_content()
@@ -31,28 +31,22 @@ def test_skinning_chapter(page, tmp_path):
     harness.press_key(page, f"{VISIBLE_PANEL} .anima-skin-elbow .noUi-handle", "ArrowRight", 40)  # 90 -> 130
     page.wait_for_function("([el, old]) => el.textContent !== old && el.textContent.includes('collapsing')",
                            arg=[readout.element_handle(), old], timeout=10000)
-    page.wait_for_timeout(800)
-    bent = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "07_skin_130.png")
-    changed = harness.changed_pixels(before, bent)
-    assert changed > MOVED, f"the elbow slider did not bend the skin ({changed} px changed)"
+    bent = harness.wait_for_picture_change(scene, before, MOVED, what="the elbow slider to bend the skin")
+    harness.save_image(bent, tmp_path / "07_skin_130.png")
 
     # -- the bulge toggle restores the elbow -------------------------------------------------------
     lab.locator(".anima-skin-bulge input").first.check()
     page.wait_for_function("el => el.textContent.includes('with the bulge')",
                            arg=readout.element_handle(), timeout=10000)
-    page.wait_for_timeout(800)
-    bulged = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "07_skin_bulge.png")
-    assert harness.changed_pixels(bent, bulged) > 50, "the bulge did not change the smooth elbow"
+    bulged = harness.wait_for_picture_change(scene, bent, 50, what="the bulge to change the smooth elbow")
+    harness.save_image(bulged, tmp_path / "07_skin_bulge.png")
 
     # -- the twist slider makes the candy wrapper -------------------------------------------------
     harness.press_key(page, f"{VISIBLE_PANEL} .anima-skin-twist .noUi-handle", "End", 1)
     page.wait_for_function("el => el.textContent.includes('candy wrapper')",
                            arg=readout.element_handle(), timeout=10000)
-    page.wait_for_timeout(800)
-    harness.screenshot(scene, tmp_path / "07_skin_twist.png")
-    assert harness.changed_pixels(bulged, harness.image_of(scene)) > MOVED, "the twist did not show"
+    twisted = harness.wait_for_picture_change(scene, bulged, MOVED, what="the twist to show")
+    harness.save_image(twisted, tmp_path / "07_skin_twist.png")
     harness.screenshot(lab, tmp_path / "07_skin_widget.png")
 
     harness.assert_no_error_outputs(page)

@@ -22,8 +22,8 @@ def test_face_chapter(page, tmp_path):
     scene = lab.locator(".jupyter-threejs canvas").first
     scene.wait_for(state="visible")
     scene.scroll_into_view_if_needed()
-    neutral = harness.image_of(scene, settle_ms=1200)
-    harness.screenshot(scene, tmp_path / "08_face_neutral.png")
+    neutral = harness.image_of(scene)
+    harness.save_image(neutral, tmp_path / "08_face_neutral.png")
     assert harness.count_drawn_pixels(neutral) > 20000, "the face view is empty"
     readout = lab.locator(".anima-face-readout").first
 
@@ -33,11 +33,8 @@ def test_face_chapter(page, tmp_path):
     page.wait_for_function("([el, old]) => el.textContent !== old && el.textContent.includes('AU12R 1.00')",
                            arg=[readout.element_handle(), old], timeout=10000)
     assert "morph targets blended by three.js" in readout.text_content()
-    page.wait_for_timeout(800)
-    smile = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "08_face_au12.png")
-    changed = harness.changed_pixels(neutral, smile)
-    assert changed > MOVED, f"the AU12 slider did not move the face ({changed} px changed)"
+    smile = harness.wait_for_picture_change(scene, neutral, MOVED, what="the AU12 slider to move the face")
+    harness.save_image(smile, tmp_path / "08_face_au12.png")
 
     # -- AU6 (cheek raiser) with AU12: the Duchenne smile -------------------------------------
     headers = lab.locator(".jupyter-widget-Collapse-header")  # brows/eyes, nose/cheeks, mouth/jaw
@@ -46,9 +43,9 @@ def test_face_chapter(page, tmp_path):
     harness.press_key(page, f"{VISIBLE_PANEL} .anima-au-au6l .noUi-handle", "End", 1)
     page.wait_for_function("([el, old]) => el.textContent !== old && el.textContent.includes('AU6R 1.00')",
                            arg=[readout.element_handle(), old], timeout=10000)
-    page.wait_for_timeout(800)
-    harness.screenshot(scene, tmp_path / "08_face_au6_12.png")
+    harness.wait_for_kernel_settled(page)  # the face with AU6 has arrived
     smile = harness.image_of(scene)
+    harness.save_image(smile, tmp_path / "08_face_au6_12.png")
     headers.nth(2).click()  # back to the mouth and jaw
 
     # -- AU26 jaw drop opens the mouth --------------------------------------------------------
@@ -56,10 +53,8 @@ def test_face_chapter(page, tmp_path):
     harness.press_key(page, f"{VISIBLE_PANEL} .anima-au-au26 .noUi-handle", "End", 1)
     page.wait_for_function("([el, old]) => el.textContent !== old && el.textContent.includes('AU26 1.00')",
                            arg=[readout.element_handle(), old], timeout=10000)
-    page.wait_for_timeout(800)
-    harness.screenshot(scene, tmp_path / "08_face_au12_26.png")
-    changed = harness.changed_pixels(smile, harness.image_of(scene))
-    assert changed > MOVED, f"the AU26 slider did not open the jaw ({changed} px changed)"
+    jaw = harness.wait_for_picture_change(scene, smile, MOVED, what="the AU26 slider to open the jaw")
+    harness.save_image(jaw, tmp_path / "08_face_au12_26.png")
     harness.screenshot(lab, tmp_path / "08_face_lab.png")
 
     # -- keyed expressive parameters: Play turns the head and smiles ------------------------
@@ -67,20 +62,19 @@ def test_face_chapter(page, tmp_path):
     view = keyed.locator(".jupyter-threejs canvas").first
     view.scroll_into_view_if_needed()
     view.hover()
-    start = harness.image_of(view, settle_ms=800)
-    harness.screenshot(view, tmp_path / "08_keys_start.png")
+    start = harness.image_of(view)
+    harness.save_image(start, tmp_path / "08_keys_start.png")
     assert harness.count_drawn_pixels(start) > 20000, "the keyed-expression view is empty"
     keyed.locator(".anima-play").first.click()
-    changed = 0
-    for _ in range(15):  # by 0.5 s the head has turned about 20 degrees
-        page.wait_for_timeout(100)
-        if (changed := harness.changed_pixels(start, harness.image_of(view, settle_ms=0))) > 20 * MOVED:
-            break
-    harness.screenshot(view, tmp_path / "08_keys_playing.png", settle_ms=0)
-    assert changed > 20 * MOVED, f"keyed-expression Play did not turn the head ({changed} px changed)"
+    turned = harness.wait_for_picture_change(view, start, 20 * MOVED, still=False,
+                                             what="keyed-expression Play to turn the head")
+    harness.save_image(turned, tmp_path / "08_keys_playing.png")
     keyed.locator(".anima-pause").first.click()
-    harness.press_key(page, f"{VISIBLE_PANEL} .anima-expression-keys .anima-scrubber .noUi-handle", "ArrowRight", 63)
-    page.wait_for_timeout(800)
+    harness.wait_for_kernel_settled(page)  # the kernel timer has stopped moving the scrubber
+    harness.slide(page, f"{VISIBLE_PANEL} .anima-expression-keys .anima-scrubber", "Home", 1, "x === 0")
+    harness.slide(page, f"{VISIBLE_PANEL} .anima-expression-keys .anima-scrubber", "ArrowRight", 63,
+                  "x >= 2.09")
+    harness.wait_for_kernel_settled(page)
     harness.screenshot(view, tmp_path / "08_keys_2s1.png")  # head turned right, full smile
     harness.screenshot(keyed, tmp_path / "08_keys_view.png")
 
@@ -94,9 +88,9 @@ def test_face_chapter(page, tmp_path):
     mouth.scroll_into_view_if_needed()
     mouth.hover()  # pythreejs shares 8 WebGL contexts; a view that lost one thaws on mouse-over
     harness.slide(page, scrubber, "Home", 1, "x === 0")
-    harness.wait_for_kernel_idle(page)
-    rest = harness.image_of(mouth, settle_ms=800)
-    harness.screenshot(mouth, tmp_path / "08_lips_rest.png")
+    harness.wait_for_kernel_settled(page)
+    rest = harness.image_of(mouth)
+    harness.save_image(rest, tmp_path / "08_lips_rest.png")
     assert harness.count_drawn_pixels(rest) > 20000, "the lip-sync view is empty"
     lips.locator(".anima-play").first.click()
     page.wait_for_function("el => parseFloat(el.textContent) > 0.1", arg=readout.element_handle(),

@@ -29,9 +29,8 @@ def test_cellular_automata_chapter(page, tmp_path):
     page.wait_for_function(  # ipympl sizes its canvas when the first image arrives
         "el => { const c = el.querySelector('canvas'); return c && c.width > 100 && c.height > 100; }",
         arg=canvas.element_handle(), timeout=15000)
-    page.wait_for_timeout(500)
     before = harness.image_of(canvas)
-    harness.screenshot(canvas, tmp_path / "12_board_start.png")
+    harness.save_image(before, tmp_path / "12_board_start.png")
     assert harness.count_drawn_pixels(before) > 2000, "the Life board did not draw"
     assert _status(page) == (0, 5)
 
@@ -40,18 +39,18 @@ def test_cellular_automata_chapter(page, tmp_path):
     y = box["y"] + 0.35 * box["height"]
     page.mouse.move(box["x"] + 0.35 * box["width"], y)
     page.mouse.down()
-    for i in range(1, 11):
+    for i in range(1, 11):  # one step at a time, each handled by the kernel, as a slow drag
+        since = harness.kernel_traffic(page).mark()
         page.mouse.move(box["x"] + (0.35 + 0.03 * i) * box["width"], y)
-        page.wait_for_timeout(60)
+        harness.wait_for_kernel_answers(page, since, what="the kernel to paint the cells of a drag step")
     page.mouse.up()
     page.wait_for_function(
         """sel => { const m = document.querySelector(sel).textContent.match(/population (\\d+)/);
                    return m && parseInt(m[1]) > 10; }""",
         arg=f"{BOARD} .anima-life-status", timeout=10000)
-    page.wait_for_timeout(600)
-    painted = harness.image_of(canvas)
-    harness.screenshot(canvas, tmp_path / "12_board_painted.png")
-    assert harness.changed_pixels(before, painted) > 150, "clicking the board did not change its picture"
+    painted = harness.wait_for_picture_change(canvas, before, 150,
+                                              what="painting cells to change the board's picture")
+    harness.save_image(painted, tmp_path / "12_board_painted.png")
     generation, population = _status(page)
     assert generation == 0 and population > 10
 
@@ -61,29 +60,29 @@ def test_cellular_automata_chapter(page, tmp_path):
         """sel => { const m = document.querySelector(sel).textContent.match(/generation (\\d+)/);
                    return m && parseInt(m[1]) >= 5; }""",
         arg=f"{BOARD} .anima-life-status", timeout=15000)
-    a = harness.image_of(canvas, settle_ms=0)
-    page.wait_for_timeout(700)
-    b = harness.image_of(canvas, settle_ms=0)
-    harness.screenshot(canvas, tmp_path / "12_board_playing.png")
+    a = harness.image_of(canvas, still=False)
+    b = harness.wait_for_picture_change(canvas, a, 50, still=False, what="Play to change the board")
+    harness.save_image(b, tmp_path / "12_board_playing.png")
     page.locator(f"{BOARD} .anima-life-pause").first.click()
-    assert harness.changed_pixels(a, b) > 50, "Play did not change the board"
     assert harness.changed_pixels(painted, b) > 150
-    page.wait_for_timeout(400)
+    # Paused, the kernel goes quiet: a playing board sends a frame every generation.
+    try:
+        harness.wait_for_kernel_settled(page, timeout=15)
+    except AssertionError as exc:
+        raise AssertionError(f"Pause did not stop the board: {exc}") from None
     stopped = _status(page)[0]
-    page.wait_for_timeout(800)
+    harness.wait_for_kernel_settled(page)
     assert _status(page)[0] == stopped, "Pause did not stop the board"
 
     # the 3D clouds draw and play
     scene = page.locator(f"{VISIBLE_PANEL} .anima-cloud-view .jupyter-threejs canvas").first
-    scene.scroll_into_view_if_needed()
-    page.wait_for_timeout(800)
-    harness.screenshot(scene, tmp_path / "12_clouds.png")
-    assert harness.count_drawn_pixels(scene_image := harness.image_of(scene)) > 2000, "the cloud view is empty"
+    scene_image = harness.image_of(scene)
+    harness.save_image(scene_image, tmp_path / "12_clouds.png")
+    assert harness.count_drawn_pixels(scene_image) > 2000, "the cloud view is empty"
     page.locator(f"{VISIBLE_PANEL} .anima-cloud-view .anima-play").first.click()
-    page.wait_for_timeout(1300)
-    later = harness.image_of(scene, settle_ms=0)
-    harness.screenshot(scene, tmp_path / "12_clouds_playing.png", settle_ms=0)
-    assert harness.changed_pixels(scene_image, later) > 150, "Play did not change the clouds"
+    later = harness.wait_for_picture_change(scene, scene_image, 150, still=False,
+                                            what="Play to change the clouds")
+    harness.save_image(later, tmp_path / "12_clouds_playing.png")
     page.locator(f"{VISIBLE_PANEL} .anima-cloud-view .anima-pause").first.click()
 
     harness.assert_no_error_outputs(page)

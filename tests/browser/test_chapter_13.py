@@ -18,30 +18,27 @@ def test_lsystems_chapter(page, tmp_path):
     harness.assert_figures_loaded(page, 5)
 
     scene = page.locator(f"{LAB} .jupyter-threejs canvas").first
-    scene.scroll_into_view_if_needed()
-    page.wait_for_timeout(1200)
     grown = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "13_plant.png")
+    harness.save_image(grown, tmp_path / "13_plant.png")
     assert harness.count_drawn_pixels(grown) > 3000, "the 3D plant is empty"
 
     # edit the angle: 20 key presses of 0.5 degrees on the slider
-    _, edited = harness.assert_slider_changes(page, f"{LAB} .anima-plant-angle", scene,
-                                              tmp_path / "13_plant_angle.png", times=20,
-                                              until="x >= 32.4", settle_ms=2000, at_least=MOVED,
-                                              what="changing the angle")
+    harness.assert_slider_changes(page, f"{LAB} .anima-plant-angle", scene,
+                                  tmp_path / "13_plant_angle.png", times=20, until="x >= 32.4",
+                                  at_least=MOVED, what="changing the angle")
     message = page.locator(f"{LAB} .anima-message").first
     assert message.text_content().strip() == "", f"unexpected message: {message.text_content()}"
 
     # play the growth: the picture changes from one moment to the next
+    harness.wait_for_kernel_settled(page)  # the growth clip of the edited plant has arrived
+    edited = harness.image_of(scene)
     page.locator(f"{LAB} .anima-play").first.click()
-    page.wait_for_timeout(700)
-    a = harness.image_of(scene, settle_ms=0)
-    harness.screenshot(scene, tmp_path / "13_growing_a.png", settle_ms=0)
-    page.wait_for_timeout(1100)
-    b = harness.image_of(scene, settle_ms=0)
-    harness.screenshot(scene, tmp_path / "13_growing_b.png", settle_ms=0)
+    a = harness.wait_for_picture_change(scene, edited, MOVED, still=False,
+                                        what="Play to restart the growth")
+    harness.save_image(a, tmp_path / "13_growing_a.png")
+    b = harness.wait_for_picture_change(scene, a, MOVED, still=False, what="Play to animate the growth")
+    harness.save_image(b, tmp_path / "13_growing_b.png")
     page.locator(f"{LAB} .anima-pause").first.click()
-    assert harness.changed_pixels(a, b) > MOVED, "Play did not animate the growth"
     assert harness.count_drawn_pixels(a) < harness.count_drawn_pixels(edited), \
         "the growth did not start from a younger (smaller) plant"
 

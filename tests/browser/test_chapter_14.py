@@ -22,27 +22,25 @@ def test_flocking_chapter(page, tmp_path):
     pair = page.locator(f"{TURNBACK} .jupyter-threejs canvas")
     assert pair.count() == 1
     left = pair.nth(0)
-    left.scroll_into_view_if_needed()
-    page.wait_for_timeout(800)
     before = harness.image_of(left)
     harness.screenshot(page.locator(TURNBACK).first, tmp_path / "14_turnback_start.png")
     assert harness.count_drawn_pixels(before) > 300, "the turn-back scene is empty"
     page.locator(f"{TURNBACK} .anima-play").first.click()
-    page.wait_for_timeout(2500)
+    harness.wait_for_picture_change(left, before, MOVED, still=False,
+                                    what="Play to move the turn-back flock")
     page.locator(f"{TURNBACK} .anima-pause").first.click()
+    harness.wait_for_kernel_settled(page)  # Pause has drawn the frame where the clip stopped
     after = harness.image_of(left)
     harness.screenshot(page.locator(TURNBACK).first, tmp_path / "14_turnback_later.png")
-    assert harness.changed_pixels(before, after) > MOVED, "Play did not move the turn-back flock"
+    assert harness.changed_pixels(before, after) > MOVED, "Pause went back to the first frame"
 
     # the lab: the flock draws, Play moves it
     scene = page.locator(f"{LAB} .jupyter-threejs canvas").first
-    scene.scroll_into_view_if_needed()
-    page.wait_for_timeout(800)
     start = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "14_flock_start.png")
+    harness.save_image(start, tmp_path / "14_flock_start.png")
     assert harness.count_drawn_pixels(start) > 3000, "the flock scene is empty"
     harness.assert_play_moves(page, LAB, scene, tmp_path / "14_flock_playing.png", MOVED,
-                              what="Play of the flock", start_ms=700, gap_ms=700)
+                              what="Play of the flock")
 
     # 20 presses of 10 boids: 500 boids, then Recompute changes the flock
     harness.slide(page, f"{LAB} .anima-count", "ArrowRight", 20, "x === 500")
@@ -50,10 +48,8 @@ def test_flocking_chapter(page, tmp_path):
     summary = page.locator(f"{LAB} .anima-summary").first
     page.wait_for_function("el => el.textContent.includes('500 boids')",
                            arg=summary.element_handle(), timeout=30000)
-    page.wait_for_timeout(800)
-    bigger = harness.image_of(scene)
-    harness.screenshot(scene, tmp_path / "14_flock_500.png")
-    assert harness.changed_pixels(start, bigger) > MOVED, "Recompute did not change the flock"
+    bigger = harness.wait_for_picture_change(scene, start, MOVED, what="Recompute to change the flock")
+    harness.save_image(bigger, tmp_path / "14_flock_500.png")
     assert harness.count_drawn_pixels(bigger) > harness.count_drawn_pixels(start), \
         "500 boids should cover more of the picture than 300"
     message = page.locator(f"{LAB} .anima-message").first

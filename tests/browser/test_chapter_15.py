@@ -26,38 +26,46 @@ def _recompute(page):
                            arg=[summary.element_handle(), before], timeout=30000)
 
 
+def _playing_frame(scene, good, what: str, timeout: float = 30.0):
+    """A frame of the playing clip for which ``good(image)`` holds (waits for one)."""
+    (image,) = harness.wait_until(
+        lambda: [im] if good(im := harness.image_of(scene, still=False)) else [],
+        timeout, what, scene.page)
+    return image
+
+
+def _last_frame(page, scene):
+    """The clip's last frame, shown by the scrubber (the same moment of any two clips)."""
+    harness.wait_for_kernel_settled(page)  # a Pause has moved the scrubber where it stopped
+    harness.slide(page, f"{LAB} .anima-scrubber", "End", 1, "x > 1")
+    harness.wait_for_kernel_settled(page)  # the kernel has drawn that frame
+    return harness.image_of(scene)
+
+
 def test_particles_chapter(page, tmp_path):
     harness.open_chapter(page, "15_particles")
 
     scene = page.locator(f"{LAB} .jupyter-threejs canvas").first
-    scene.scroll_into_view_if_needed()
-    page.wait_for_timeout(800)
+    harness.image_of(scene)
     page.locator(f"{LAB} .anima-play").first.click()
-    page.wait_for_timeout(1500)
-    a = harness.image_of(scene, settle_ms=0)
-    page.wait_for_timeout(600)
-    b = harness.image_of(scene, settle_ms=0)
-    harness.screenshot(scene, tmp_path / "15_fountain_playing.png", settle_ms=0)
+    a = _playing_frame(scene, lambda image: harness.count_drawn_pixels(image) > 1500,
+                       "the fountain to fill with particles")
+    b = harness.wait_for_picture_change(scene, a, MOVED, still=False, what="Play to move the particles")
+    harness.save_image(b, tmp_path / "15_fountain_playing.png")
     page.locator(f"{LAB} .anima-pause").first.click()
-    assert harness.count_drawn_pixels(b) > 1500, "the fountain is empty"
-    assert harness.changed_pixels(a, b) > MOVED, "Play did not move the particles"
+    fountain = harness.count_drawn_pixels(_last_frame(page, scene))
 
     # emission rate x 3.6 (26 presses of 0.1): a denser fountain after Recompute
-    harness.slide(page, f"{LAB} .anima-rate", "ArrowRight", 26, "x >= 3.55")
-    page.wait_for_timeout(600)  # let the slider's last value reach the kernel
-    harness.wait_for_kernel_idle(page)
+    harness.slide(page, f"{LAB} .anima-rate", "ArrowRight", 26, "x >= 3.55")  # the kernel has it
     _recompute(page)
     live = page.locator(f"{LAB} .anima-summary").first.text_content()
     print("dense fountain:", live)
     most = int(re.search(r"up to ([\d,]+) live", live).group(1).replace(",", ""))
     assert most > 15_000, f"emission rate x 3.6 should keep over 15,000 alive: {live}"
-    page.locator(f"{LAB} .anima-play").first.click()
-    page.wait_for_timeout(2100)
-    dense = harness.image_of(scene, settle_ms=0)
-    page.locator(f"{LAB} .anima-pause").first.click()
-    harness.screenshot(scene, tmp_path / "15_fountain_dense.png", settle_ms=0)
-    assert harness.count_drawn_pixels(dense) > harness.count_drawn_pixels(b), \
-        "a higher emission rate should draw more particles"
+    dense = _last_frame(page, scene)
+    harness.save_image(dense, tmp_path / "15_fountain_dense.png")
+    assert harness.count_drawn_pixels(dense) > fountain, \
+        "a higher emission rate should draw more particles (the last frames compared)"
 
     # the fireworks burst: the scene menu recomputes; play to the bursts
     page.locator(f"{LAB} .anima-scene select").first.select_option("fireworks")
@@ -65,25 +73,20 @@ def test_particles_chapter(page, tmp_path):
     page.wait_for_function("el => el.textContent.startsWith('fireworks')",
                            arg=summary.element_handle(), timeout=30000)
     scene = page.locator(f"{LAB} .jupyter-threejs canvas").first
-    scene.scroll_into_view_if_needed()
-    launch = harness.image_of(scene, settle_ms=800)
+    launch = harness.image_of(scene)
     page.locator(f"{LAB} .anima-play").first.click()
-    sparks = 0
-    for _ in range(40):  # the shells burst after about 1.6 s of the clip
-        page.wait_for_timeout(200)
-        burst = harness.image_of(scene, settle_ms=0)
-        if (sparks := harness.changed_pixels(launch, burst)) > 1500:
-            break
+    burst = harness.wait_for_picture_change(scene, launch, 1500, timeout=30, still=False,
+                                            what="the shells to burst (about 1.6 s into the clip)")
     page.locator(f"{LAB} .anima-pause").first.click()
-    harness.screenshot(scene, tmp_path / "15_fireworks.png")
-    assert sparks > 1500, f"no fireworks to be seen ({sparks} px changed)"
+    harness.save_image(burst, tmp_path / "15_fireworks.png")
 
     page.locator(f"{LAB} .anima-scene select").first.select_option("Figure 17.29")
     page.wait_for_function("el => el.textContent.startsWith('Figure 17.29')",
                            arg=summary.element_handle(), timeout=30000)
     scene = page.locator(f"{LAB} .jupyter-threejs canvas").first
+    start = harness.image_of(scene)
     page.locator(f"{LAB} .anima-play").first.click()
-    page.wait_for_timeout(2500)
+    harness.wait_for_picture_change(scene, start, MOVED, still=False, what="Play of Figure 17.29")
     page.locator(f"{LAB} .anima-pause").first.click()
     harness.screenshot(scene, tmp_path / "15_figure_17_29.png")
     harness.screenshot(page.locator(LAB).first, tmp_path / "15_lab.png")

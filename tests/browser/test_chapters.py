@@ -14,8 +14,9 @@ MOVED = 150  # changed pixels that count as "the picture changed"
 def test_welcome_chapter(page, tmp_path):
     harness.open_chapter(page, "00_welcome")
     canvas = page.locator(f"{VISIBLE_PANEL} .jupyter-threejs canvas").first
-    harness.screenshot(canvas, tmp_path / "00_viewer.png")
-    assert harness.canvas_has_drawing(canvas, min_pixels=2000), "the welcome 3D view is empty"
+    image = harness.image_of(canvas)
+    harness.save_image(image, tmp_path / "00_viewer.png")
+    assert harness.count_drawn_pixels(image) >= 2000, "the welcome 3D view is empty"
     harness.assert_play_moves(page, VISIBLE_PANEL, canvas, tmp_path / "00_playing.png", MOVED,
                               what="00: Play")
     harness.assert_clean_console(page)
@@ -36,20 +37,19 @@ def test_keyframing_chapter(page, tmp_path):
         arg=curve.element_handle(), timeout=15000)
     curve_before = harness.image_of(curve)
     scene_before = harness.image_of(scene)
-    harness.screenshot(curve, tmp_path / "02_editor_before.png")
-    harness.screenshot(scene, tmp_path / "02_scene_before.png")
+    harness.save_image(curve_before, tmp_path / "02_editor_before.png")
+    harness.save_image(scene_before, tmp_path / "02_scene_before.png")
     assert harness.count_drawn_pixels(curve_before) > 3000, "the key editor's figure is empty"
     assert harness.count_drawn_pixels(scene_before) > 2000, "the keyframing 3D view is empty"
 
     # Move the tension slider of the selected (middle) key by keyboard: 20 steps of 0.05.
     harness.slide(page, f"{lab} .anima-tcb-slider", "ArrowRight", 20, "x >= 0.99")
-    page.wait_for_timeout(800)
-    curve_after = harness.image_of(curve)
-    scene_after = harness.image_of(scene)
-    harness.screenshot(curve, tmp_path / "02_editor_tension1.png")
-    harness.screenshot(scene, tmp_path / "02_scene_tension1.png")
-    assert harness.changed_pixels(curve_before, curve_after) > MOVED, "tension did not change the plotted curve"
-    assert harness.changed_pixels(scene_before, scene_after) > MOVED, "tension did not change the 3D path"
+    curve_after = harness.wait_for_picture_change(curve, curve_before, MOVED,
+                                                  what="tension to change the plotted curve")
+    scene_after = harness.wait_for_picture_change(scene, scene_before, MOVED,
+                                                  what="tension to change the 3D path")
+    harness.save_image(curve_after, tmp_path / "02_editor_tension1.png")
+    harness.save_image(scene_after, tmp_path / "02_scene_tension1.png")
     message = page.locator(f"{lab} .anima-message").first
     assert message.text_content().strip() == "", f"unexpected message: {message.text_content()}"
 
@@ -83,25 +83,23 @@ def _edit_keys_by_mouse(page, lab, curve, tmp_path):
     _wait_for_label(page, label, "key 2")
     page.wait_for_function("el => !el.textContent.includes('t = 2.000 s')",
                            arg=label.element_handle(), timeout=8000)  # dragged later in time
-    page.wait_for_timeout(800)
-    dragged = harness.image_of(curve)
-    harness.screenshot(curve, tmp_path / "02_editor_dragged.png")
-    assert harness.changed_pixels(before, dragged) > MOVED, "dragging a key did not move the curve"
+    harness.wait_for_kernel_settled(page)  # the whole frame after the drag's quick ones
+    dragged = harness.wait_for_picture_change(curve, before, MOVED, what="dragging a key to move the curve")
+    harness.save_image(dragged, tmp_path / "02_editor_dragged.png")
 
     # between the last two keys (t = 3 and 4 of 0..4), far from both
     page.mouse.dblclick(box["x"] + 0.74 * width, box["y"] + 0.3 * height)
     _wait_for_label(page, label, "key 4")
-    page.wait_for_timeout(800)
-    added = harness.image_of(curve)
-    harness.screenshot(curve, tmp_path / "02_editor_added.png")
-    assert harness.changed_pixels(dragged, added) > MOVED, "the added key did not change the curve"
+    harness.wait_for_kernel_settled(page)
+    added = harness.wait_for_picture_change(curve, dragged, MOVED, what="the added key to change the curve")
+    harness.save_image(added, tmp_path / "02_editor_added.png")
 
     page.locator(f"{lab} .anima-key-editor button", has_text="Delete key").first.click()
     _wait_for_label(page, label, "key 4")  # the old last key moves into the freed index
     page.wait_for_function("el => el.textContent.includes('t = 4.000 s')",
                            arg=label.element_handle(), timeout=8000)
-    page.wait_for_timeout(800)
-    deleted = harness.image_of(curve)
-    assert harness.changed_pixels(added, deleted) > MOVED, "deleting the key did not change the curve"
+    harness.wait_for_kernel_settled(page)
+    deleted = harness.wait_for_picture_change(curve, added, MOVED,
+                                              what="deleting the key to change the curve")
     assert harness.changed_pixels(dragged, deleted) < harness.changed_pixels(dragged, added), \
         "after deleting the added key the curve should be back near the dragged one"

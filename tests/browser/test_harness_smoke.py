@@ -30,6 +30,14 @@ player""",
 MOVED = 150  # changed pixels that count as "the sphere moved" (it covers ~800)
 
 
+def assert_holds_still(page, canvas, image, what: str) -> None:
+    """The picture does not change over the next animation frames: with a clip playing,
+    three.js draws a new position every frame."""
+    for _ in range(10):
+        harness.wait_for_paint(page)
+        assert harness.changed_pixels(image, harness.image_of(canvas, still=False)) == 0, what
+
+
 def test_viewer_and_player_in_the_browser(page, chapters_copy, tmp_path):
     harness.write_notebook(chapters_copy / f"{NOTEBOOK}.ipynb", CELLS)
     harness.open_notebook(page, NOTEBOOK)
@@ -42,18 +50,14 @@ def test_viewer_and_player_in_the_browser(page, chapters_copy, tmp_path):
     harness.screenshot(canvas, tmp_path / "01_first_frame.png")
     drawn = harness.count_drawn_pixels(still_a)
     assert drawn > 2000, f"the 3D view looks empty ({drawn} non-background pixels)"
-    page.wait_for_timeout(400)
-    still_b = harness.image_of(canvas, settle_ms=0)
-    assert harness.changed_pixels(still_a, still_b) == 0, "the scene moves before Play"
+    assert_holds_still(page, canvas, still_a, "the scene moves before Play")
 
     page.locator(f"{VISIBLE_PANEL} .anima-play").first.click()
-    page.wait_for_timeout(400)
-    playing_a = harness.image_of(canvas, settle_ms=0)
-    page.wait_for_timeout(400)
-    playing_b = harness.image_of(canvas, settle_ms=0)
-    harness.screenshot(canvas, tmp_path / "02_playing.png", settle_ms=0)
-    moved = harness.changed_pixels(playing_a, playing_b)
-    assert moved > MOVED, f"Play did not move the sphere ({moved} pixels changed in 0.4 s)"
+    playing_a = harness.wait_for_picture_change(canvas, still_a, MOVED, still=False,
+                                                what="Play to move the sphere")
+    playing_b = harness.wait_for_picture_change(canvas, playing_a, MOVED, still=False,
+                                                what="Play to keep moving the sphere")
+    harness.save_image(playing_b, tmp_path / "02_playing.png")
 
     page.locator(f"{VISIBLE_PANEL} .anima-pause").first.click()
     readout = page.locator(f"{VISIBLE_PANEL} .anima-scrubber .widget-readout").first
@@ -61,11 +65,10 @@ def test_viewer_and_player_in_the_browser(page, chapters_copy, tmp_path):
         "el => parseFloat(el.textContent) > 0", arg=readout.element_handle(), timeout=5000
     )
     paused_at = float(readout.text_content())
-    paused_a = harness.image_of(canvas)
-    page.wait_for_timeout(400)
-    paused_b = harness.image_of(canvas, settle_ms=0)
-    harness.screenshot(canvas, tmp_path / "03_paused.png", settle_ms=0)
-    assert harness.changed_pixels(paused_a, paused_b) == 0, "the sphere moves after Pause"
+    harness.wait_for_kernel_settled(page)  # Pause has drawn the frame where the clip stopped
+    paused_b = harness.image_of(canvas)
+    harness.save_image(paused_b, tmp_path / "03_paused.png")
+    assert_holds_still(page, canvas, paused_b, "the sphere moves after Pause")
 
     # drag the scrubber far from where it paused
     target = 0.1 if paused_at > 1.0 else 0.9
@@ -80,7 +83,7 @@ def test_viewer_and_player_in_the_browser(page, chapters_copy, tmp_path):
         "([el, want]) => Math.abs(parseFloat(el.textContent) - want) < 0.25",
         arg=[readout.element_handle(), 2.0 * target], timeout=5000,
     )
-    page.wait_for_timeout(500)  # one kernel round trip draws the paused frame
+    harness.wait_for_kernel_settled(page)  # the kernel has drawn the paused frame
     scrubbed = harness.image_of(canvas)
     harness.screenshot(canvas, tmp_path / "04_scrubbed.png")
     changed = harness.changed_pixels(paused_b, scrubbed)
@@ -90,3 +93,45 @@ def test_viewer_and_player_in_the_browser(page, chapters_copy, tmp_path):
     )
     harness.assert_no_error_outputs(page)
     harness.assert_clean_console(page)
+
+
+FAILING = "scratch_failing_callbacks"
+FAILING_CELLS = [
+    """\
+import asyncio
+import ipywidgets as ipw
+
+slider = ipw.IntSlider(0, 0, 10, description="fails")
+slider.add_class("anima-failing")
+later = ipw.IntSlider(0, 0, 10, description="fails later")
+later.add_class("anima-failing-later")
+
+def fail(change):
+    raise ZeroDivisionError("raised by a slider callback")
+
+def fail_later(change):
+    asyncio.get_running_loop().call_later(0.05, lambda: 1 / 0)  # as a throttle's trailing call
+
+slider.observe(fail, names="value")
+later.observe(fail_later, names="value")
+ipw.VBox([slider, later])""",
+    'print("FAILING-" + "READY")',
+]
+
+
+def test_kernel_errors_of_widget_callbacks_are_caught(page, chapters_copy):
+    """An exception in a widget callback shows in no cell (Lab logs it aside): the kernel
+    traffic must catch it, whether it is raised in the callback or in a timer it starts."""
+    harness.write_notebook(chapters_copy / f"{FAILING}.ipynb", FAILING_CELLS)
+    harness.open_notebook(page, FAILING)
+    harness.run_all_cells(page, marker="FAILING-READY")
+    harness.assert_no_kernel_errors(page)
+    traffic = harness.kernel_traffic(page)
+    for css, text in (("anima-failing", "raised by a slider callback"),
+                      ("anima-failing-later", "ZeroDivisionError")):
+        since = traffic.mark()
+        harness.slide(page, f"{VISIBLE_PANEL} .{css}", "End", 1, "x === 10")
+        harness.wait_for_kernel_settled(page)
+        errors = traffic.errors(since)
+        assert any(text in error for error in errors), f"{css}: not caught: {errors}"
+    harness.assert_no_error_outputs(page)  # Lab shows them in no cell
