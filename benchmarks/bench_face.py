@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
 from sandbox.face import generic_face  # noqa: E402
-from sandbox.facs import _component_weights, action_unit_displacements, blend  # noqa: E402
+from sandbox.facs import action_unit_displacements, blend, component_weights  # noqa: E402
 
 AUS = (1, 2, 4, 5, 6, 7, 9, 10, 12, 14, 15, 16, 17, 20, 23, 25, 26)
 
@@ -47,7 +47,7 @@ def main(argv=None):
 
     rng = np.random.default_rng(0)
     intensities = {n: float(rng.uniform(0.2, 0.6)) for n in AUS}
-    halves = _component_weights(intensities)
+    halves = component_weights(intensities)
     rows, sizes, fast, slow = [], [], [], []
     for density in (0.5, 0.9, 1.3, 1.8):
         t0 = time.perf_counter()

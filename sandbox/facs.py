@@ -196,7 +196,7 @@ def _intensity(name: str, value, low: float, high: float) -> float:
     return float(check_in_range(name, arr, low, high))
 
 
-def _component_weights(intensities: Mapping, name: str = "au_intensities") -> dict[str, float]:
+def component_weights(intensities: Mapping, name: str = "au_intensities") -> dict[str, float]:
     """Sum a user AU map into per-half intensities, validating keys and the [0, 1] range."""
     if not isinstance(intensities, Mapping):
         raise ValueError(f"`{name}` must be a mapping of AU keys to intensities; got "
@@ -304,7 +304,7 @@ def _mix_emotions(weights, param: str) -> dict[str, float]:
             raise ValueError(f"`{param}` names an unknown emotion {name!r}; expected one of "
                              f"{', '.join(EMOTIONS)}")
         wgt = _intensity(f"{param}[{name!r}]", wgt, 0.0, 1.0)
-        for comp, a in _component_weights(EMOTIONS[name]).items():
+        for comp, a in component_weights(EMOTIONS[name]).items():
             out[comp] = min(1.0, out.get(comp, 0.0) + wgt * a)
     return out
 
@@ -441,7 +441,7 @@ def blend(face: Face, au_intensities: Mapping) -> np.ndarray:
     Taught in: chapters/08_facial_animation.ipynb
     """
     keys, stack = _basis(face)
-    weights = _component_weights(au_intensities)
+    weights = component_weights(au_intensities)
     w = np.zeros(len(keys))
     for k, a in weights.items():
         w[_INDEX[k]] = a
@@ -601,7 +601,7 @@ def pose(
     if not isinstance(face, Face):
         raise ValueError(f"`face` must be a Face (from sandbox.face.generic_face); got "
                          f"{type(face).__name__}")
-    weights = _component_weights({} if action_units is None else action_units, "action_units")
+    weights = component_weights({} if action_units is None else action_units, "action_units")
     for comp, a in _mix_emotions({} if emotions is None else emotions, "emotions").items():
         weights[comp] = min(1.0, weights.get(comp, 0.0) + a)
     opening = _pair("eye_opening", eye_opening, -1.0, 1.0)

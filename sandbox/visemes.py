@@ -33,7 +33,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validation import as_finite_array, check_positive
-from .facs import _component_weights
+from .facs import component_weights
 from .keyframes import Track
 
 __all__ = [
@@ -142,11 +142,11 @@ def viseme_action_units(weights: npt.ArrayLike) -> np.ndarray:
 
 
 def _matrix():
-    comps = sorted({c for v in VISEMES.values() for c in _component_weights(v.action_units)},
+    comps = sorted({c for v in VISEMES.values() for c in component_weights(v.action_units)},
                    key=lambda k: (int(re.sub(r"\D", "", k)), k))
     m = np.zeros((len(VISEME_NAMES), len(comps)))
     for i, v in enumerate(VISEMES.values()):
-        for c, a in _component_weights(v.action_units).items():
+        for c, a in component_weights(v.action_units).items():
             m[i, comps.index(c)] = a
     m.flags.writeable = False
     return tuple(comps), m

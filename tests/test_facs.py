@@ -262,7 +262,7 @@ def test_derivative_of_the_blend_is_the_displacement_field(face, fields):
     base = {"AU6": 0.3, "AU12": 0.4, "AU26": 0.2}
     h = 1e-3
     for comp in ("AU12L", "AU26", "AU6R"):
-        a = facs._component_weights(base)
+        a = facs.component_weights(base)
         b = dict(a)
         b[comp] = a.get(comp, 0.0) + h
         fd = (blend(face, b) - blend(face, a)) / h
@@ -288,7 +288,7 @@ def test_displacement_fields_are_smooth_along_the_skin(face, fields):
 # -- (d) a slow obvious oracle -----------------------------------------------------------
 def test_blend_matches_a_per_vertex_loop(face, fields):
     rng = np.random.default_rng(11)
-    weights = facs._component_weights(random_map(rng, 8))
+    weights = facs.component_weights(random_map(rng, 8))
     slow = np.array(face.vertices)
     for i in range(face.n_vertices):
         for key, a in weights.items():
@@ -323,7 +323,7 @@ def test_basis_for_morph_targets(face, fields):
 # -- emotions ------------------------------------------------------------------------
 def test_mixing_emotions_is_linear_until_it_saturates():
     assert mix_emotions({"sadness": 0.3}) == pytest.approx(
-        {k: 0.3 * v for k, v in facs._component_weights(EMOTIONS["sadness"]).items()})
+        {k: 0.3 * v for k, v in facs.component_weights(EMOTIONS["sadness"]).items()})
     angry_surprise = mix_emotions({"surprise": 1.0, "anger": 0.5})
     assert angry_surprise["AU5L"] == pytest.approx(0.4 + 0.5)
     assert angry_surprise["AU4R"] == pytest.approx(0.5) and angry_surprise["AU26"] == 1.0
