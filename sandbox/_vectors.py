@@ -1,11 +1,12 @@
 """Private helpers shared by the flock and particle modules: checked numbers, 3-vectors and rows.
 
-Nothing here is public API. The helpers validate at the public entries of
+These names are public inside the package (imported by its modules) but not part of the
+chapters' API. The helpers validate at the public entries of
 :mod:`sandbox.boids`, :mod:`sandbox.particles` and the modules they are split into, and do
 the few row-wise vector operations those modules share.
 
 Conventions: a point array ``p`` has shape (n, 3), a vector shape (3,), the last axis holds
-the components x, y, z (y up); a row whose norm is at most ``_EPS`` counts as zero and has
+the components x, y, z (y up); a row whose norm is at most ``EPS`` counts as zero and has
 no direction.
 
 Magnitudes: coordinates, vector components and the lengths, speeds, times and strengths of
@@ -31,16 +32,16 @@ from ._validation import as_finite_array, check_positive, check_rng
 
 __all__: list[str] = []
 
-_EPS = 1e-12
+EPS = 1e-12
 MAX_MAGNITUDE = 1e100
 MIN_MAGNITUDE = 1e-100
 
 
-def _check_rng(rng: Any) -> np.random.Generator:
+def check_rng_arg(rng: Any) -> np.random.Generator:
     return check_rng("rng", rng)
 
 
-def _real(name: str, value: Any, allow_inf: bool = False,
+def bounded_real(name: str, value: Any, allow_inf: bool = False,
           bound: float | None = MAX_MAGNITUDE) -> float:
     """A real scalar (not a bool, complex, string or array), finite unless ``allow_inf``."""
     if isinstance(value, np.ndarray) and value.ndim == 0:
@@ -58,7 +59,7 @@ def _real(name: str, value: Any, allow_inf: bool = False,
     return number
 
 
-def _positive(name: str, value: Any, strict: bool = True, bounded: bool = True) -> float:
+def bounded_positive(name: str, value: Any, strict: bool = True, bounded: bool = True) -> float:
     """A positive (or, with ``strict=False``, non-negative) number; with ``bounded``, in the
     supported range [MIN_MAGNITUDE, MAX_MAGNITUDE] (0 allowed when not strict)."""
     if isinstance(value, np.ndarray) and value.ndim == 0:
@@ -78,15 +79,15 @@ def _positive(name: str, value: Any, strict: bool = True, bounded: bool = True) 
     return number
 
 
-def _in_range(name: str, value: Any, low: float, high: float) -> float:
+def bounded_in_range(name: str, value: Any, low: float, high: float) -> float:
     """A real scalar in the closed interval [low, high]."""
-    number = _real(name, value)
+    number = bounded_real(name, value)
     if not low <= number <= high:
         raise ValueError(f"`{name}` must lie in [{low:g}, {high:g}]; got {number:g}")
     return number
 
 
-def _array(name: str, values: npt.ArrayLike, ndim: Any = None,
+def bounded_array(name: str, values: npt.ArrayLike, ndim: Any = None,
            last_axis: int | None = None, bounded: bool = True) -> np.ndarray:
     """A finite real array (booleans and complex numbers refused); with ``bounded``, within
     ±MAX_MAGNITUDE."""
@@ -106,18 +107,18 @@ def _array(name: str, values: npt.ArrayLike, ndim: Any = None,
     return arr
 
 
-def _points(name: str, values: npt.ArrayLike, n: int | None = None) -> np.ndarray:
-    arr = _array(name, values, ndim=2, last_axis=3)
+def check_points(name: str, values: npt.ArrayLike, n: int | None = None) -> np.ndarray:
+    arr = bounded_array(name, values, ndim=2, last_axis=3)
     if n is not None and arr.shape[0] != n:
         raise ValueError(f"`{name}` must have shape ({n}, 3); got {arr.shape}")
     return arr
 
 
-def _vec3(name: str, value: npt.ArrayLike) -> np.ndarray:
-    return _array(name, value, ndim=1, last_axis=3)
+def check_vec3(name: str, value: npt.ArrayLike) -> np.ndarray:
+    return bounded_array(name, value, ndim=1, last_axis=3)
 
 
-def _norm(x: np.ndarray) -> np.ndarray:
+def row_norms(x: np.ndarray) -> np.ndarray:
     """Euclidean norms of the rows of x, without overflow where a square would overflow.
 
     The plain sum of squares serves every row it can; rows whose squares overflow are
@@ -139,11 +140,11 @@ def _norm(x: np.ndarray) -> np.ndarray:
     return norm
 
 
-def _norm_scaled(x: np.ndarray) -> np.ndarray:
+def row_norms_scaled(x: np.ndarray) -> np.ndarray:
     """Norms of the rows of x with every row scaled by its largest component first.
 
     Neither overflows nor underflows, however large or small the components (a row of
-    1e-200 has norm 1e-200, not 0); slower than :func:`_norm`.
+    1e-200 has norm 1e-200, not 0); slower than :func:`row_norms`.
     """
     scale = np.max(np.abs(x), axis=-1)
     safe = np.where(scale > 0, scale, 1.0)
@@ -151,17 +152,17 @@ def _norm_scaled(x: np.ndarray) -> np.ndarray:
     return scale * np.sqrt(np.einsum("...i,...i->...", unit, unit))
 
 
-def _unit_rows(x: np.ndarray) -> np.ndarray:
+def unit_rows(x: np.ndarray) -> np.ndarray:
     """x / |x| row by row; zero rows stay zero."""
-    norm = _norm(x)
-    return np.divide(x, norm[..., None], out=np.zeros_like(x), where=norm[..., None] > _EPS)
+    norm = row_norms(x)
+    return np.divide(x, norm[..., None], out=np.zeros_like(x), where=norm[..., None] > EPS)
 
 
-def _unit(name: str, value: npt.ArrayLike) -> np.ndarray:
-    vec = _vec3(name, value)
-    length = float(_norm(vec))
-    if length <= _EPS:
-        raise ValueError(f"`{name}` must be a non-zero vector (length above {_EPS:g}); "
+def check_unit(name: str, value: npt.ArrayLike) -> np.ndarray:
+    vec = check_vec3(name, value)
+    length = float(row_norms(vec))
+    if length <= EPS:
+        raise ValueError(f"`{name}` must be a non-zero vector (length above {EPS:g}); "
                          f"got {vec.tolist()}")
     return vec / length
 

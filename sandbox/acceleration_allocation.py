@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._vectors import _EPS, _array, _norm, _norm_scaled, _positive
+from ._vectors import EPS, bounded_array, bounded_positive, row_norms, row_norms_scaled
 
 __all__ = ["allocate_acceleration", "allocation_fractions", "average_urges", "clamp_norm",
            "clamp_speed"]
@@ -50,18 +50,18 @@ def clamp_norm(x: npt.ArrayLike, max_norm: float | npt.ArrayLike) -> np.ndarray:
     >>> clamp_norm([[3.0, 4.0, 0.0], [0.3, 0.4, 0.0]], 1.0).tolist()
     [[0.6000000000000001, 0.8, 0.0], [0.3, 0.4, 0.0]]
     """
-    x = _array("x", x, last_axis=3, bounded=False)
-    limit = _array("max_norm", max_norm, bounded=False)
+    x = bounded_array("x", x, last_axis=3, bounded=False)
+    limit = bounded_array("max_norm", max_norm, bounded=False)
     if limit.size and limit.min() < 0:
         raise ValueError(f"`max_norm` must be non-negative; got {limit.min():g}")
     _check_broadcast("max_norm", limit, x.shape[:-1])
-    return _clamp_norm(x, limit, _norm_scaled)
+    return _clamp_norm(x, limit, row_norms_scaled)
 
 
-def _clamp_norm(x: np.ndarray, max_norm: float | np.ndarray, norm_of=_norm) -> np.ndarray:
+def _clamp_norm(x: np.ndarray, max_norm: float | np.ndarray, norm_of=row_norms) -> np.ndarray:
     norm = norm_of(x)
     scale = np.minimum(1.0, np.divide(max_norm, norm, out=np.ones_like(norm),
-                                      where=norm > _EPS))
+                                      where=norm > EPS))
     return x * scale[..., None]
 
 
@@ -92,19 +92,19 @@ def clamp_speed(v: npt.ArrayLike, min_speed: float, max_speed: float) -> np.ndar
     >>> clamp_speed([[3.0, 0, 0], [0, 0.1, 0], [0, 0, 0]], 1.0, 2.0).tolist()
     [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]]
     """
-    v = _array("v", v, last_axis=3, bounded=False)
-    low = _positive("min_speed", min_speed, strict=False, bounded=False)
-    high = _positive("max_speed", max_speed, strict=False, bounded=False)
+    v = bounded_array("v", v, last_axis=3, bounded=False)
+    low = bounded_positive("min_speed", min_speed, strict=False, bounded=False)
+    high = bounded_positive("max_speed", max_speed, strict=False, bounded=False)
     if low > high:
         raise ValueError(f"`min_speed` must not exceed `max_speed` ({high:g}); got {low:g}")
-    return _clamp_speed(v, low, high, _norm_scaled)
+    return _clamp_speed(v, low, high, row_norms_scaled)
 
 
 def _clamp_speed(v: np.ndarray, min_speed: float, max_speed: float,
-                 norm_of=_norm) -> np.ndarray:
+                 norm_of=row_norms) -> np.ndarray:
     speed = norm_of(v)
     target = np.clip(speed, min_speed, max_speed)
-    scale = np.divide(target, speed, out=np.zeros_like(speed), where=speed > _EPS)
+    scale = np.divide(target, speed, out=np.zeros_like(speed), where=speed > EPS)
     return v * scale[..., None]
 
 
@@ -132,7 +132,7 @@ def allocation_fractions(magnitudes: npt.ArrayLike, budget: float | npt.ArrayLik
     >>> allocation_fractions([3.0, 4.0, 5.0], 5.0).tolist()
     [1.0, 0.5, 0.0]
     """
-    m = _array("magnitudes", magnitudes, bounded=False)
+    m = bounded_array("magnitudes", magnitudes, bounded=False)
     if m.ndim == 0:
         raise ValueError("`magnitudes` must have a leading axis of urges, shape (u, ...); got a "
                          "scalar")
@@ -143,7 +143,7 @@ def allocation_fractions(magnitudes: npt.ArrayLike, budget: float | npt.ArrayLik
 
 
 def _budget(budget: npt.ArrayLike, shape: tuple[int, ...]) -> np.ndarray:
-    b = _array("budget", budget, bounded=False)
+    b = bounded_array("budget", budget, bounded=False)
     if b.size and b.min() < 0:
         raise ValueError(f"`budget` must be non-negative; got {b.min():g}")
     _check_broadcast("budget", b, shape)
@@ -190,12 +190,12 @@ def allocate_acceleration(requests: npt.ArrayLike, budget: float | npt.ArrayLike
     >>> allocate_acceleration([[[3.0, 0, 0]], [[-4.0, 0, 0]]], 5.0).tolist()
     [[1.0, 0.0, 0.0]]
     """
-    r = _array("requests", requests, ndim=3, last_axis=3, bounded=False)
-    return _allocate_acceleration(r, _budget(budget, r.shape[1:2]), _norm_scaled)
+    r = bounded_array("requests", requests, ndim=3, last_axis=3, bounded=False)
+    return _allocate_acceleration(r, _budget(budget, r.shape[1:2]), row_norms_scaled)
 
 
 def _allocate_acceleration(r: np.ndarray, budget: np.ndarray | float,
-                           norm_of=_norm) -> np.ndarray:
+                           norm_of=row_norms) -> np.ndarray:
     f = _allocation_fractions(norm_of(r), budget)
     return np.einsum("un,uni->ni", f, r)
 
@@ -219,8 +219,8 @@ def average_urges(requests: npt.ArrayLike, weights: npt.ArrayLike) -> np.ndarray
     >>> average_urges([[[3.0, 0, 0]], [[-3.0, 0, 0]]], [1.0, 1.0]).tolist()
     [[0.0, 0.0, 0.0]]
     """
-    r = _array("requests", requests, ndim=3, last_axis=3, bounded=False)
-    w = _array("weights", weights, ndim=1, bounded=False)
+    r = bounded_array("requests", requests, ndim=3, last_axis=3, bounded=False)
+    w = bounded_array("weights", weights, ndim=1, bounded=False)
     if w.shape[0] != r.shape[0]:
         raise ValueError(f"`weights` must hold one weight per urge ({r.shape[0]}, the first "
                          f"axis of `requests`); got {w.shape[0]}")

@@ -65,8 +65,8 @@ import numpy.typing as npt
 
 from ._validation import check_choice, check_int
 from ._vectors import (
-    MAX_MAGNITUDE, _check_rng, _in_range, _norm, _points, _positive, _real, _unit, _unit_rows,
-    _vec3,
+    MAX_MAGNITUDE, check_rng_arg, bounded_in_range, row_norms, check_points, bounded_positive, bounded_real, check_unit, unit_rows,
+    check_vec3,
 )
 from .acceleration_allocation import (
     _allocate_acceleration, _average_urges, _clamp_norm, _clamp_speed, allocate_acceleration,
@@ -189,10 +189,10 @@ class FlockParams:
         set_ = object.__setattr__  # frozen dataclass: normalise fields once here
         for name in ("radius", "separation_radius", "cruise_speed", "max_speed", "max_accel",
                      "response_time", "avoid_distance", "avoid_strength", "mass"):
-            set_(self, name, _positive(name, getattr(self, name)))
-        set_(self, "drag", _positive("drag", self.drag, strict=False))
-        set_(self, "fov", _in_range("fov", self.fov, 0.0, 360.0))
-        set_(self, "min_speed", _positive("min_speed", self.min_speed, strict=False))
+            set_(self, name, bounded_positive(name, getattr(self, name)))
+        set_(self, "drag", bounded_positive("drag", self.drag, strict=False))
+        set_(self, "fov", bounded_in_range("fov", self.fov, 0.0, 360.0))
+        set_(self, "min_speed", bounded_positive("min_speed", self.min_speed, strict=False))
         if self.min_speed > self.max_speed:
             raise ValueError(f"`min_speed` must lie in [0, `max_speed` = {self.max_speed:g}]; "
                              f"got {self.min_speed:g}")
@@ -208,7 +208,7 @@ class FlockParams:
         weights = dict(_DEFAULT_WEIGHTS)
         for name, w in dict(self.weights).items():
             check_choice("weights key", name, URGES)
-            weights[name] = _positive(f"weights[{name!r}]", w, strict=False)
+            weights[name] = bounded_positive(f"weights[{name!r}]", w, strict=False)
         set_(self, "weights", MappingProxyType(weights))  # read-only: change via replace()
         if isinstance(self.priorities, str):
             order = [self.priorities]
@@ -238,8 +238,8 @@ class FlockParams:
             if value is not None and not isinstance(value, kind):
                 raise ValueError(f"`{name}` must be None or a {kind.__name__}; "
                                  f"got {type(value).__name__}")
-        set_(self, "gravity", _vec3("gravity", self.gravity))
-        set_(self, "wind", _vec3("wind", self.wind))
+        set_(self, "gravity", check_vec3("gravity", self.gravity))
+        set_(self, "wind", check_vec3("wind", self.wind))
         stopping = self.max_speed**2 / (2 * self.max_accel)
         if self.obstacles and stopping > self.avoid_distance:
             warnings.warn(
@@ -258,8 +258,8 @@ def order_parameter(v: npt.ArrayLike) -> float:
     >>> order_parameter([[1.0, 0, 0], [2.0, 0, 0]]), order_parameter([[1.0, 0, 0], [-1.0, 0, 0]])
     (1.0, 0.0)
     """
-    v = _points("v", v)
-    return float(_norm(_unit_rows(v).sum(axis=0)) / max(v.shape[0], 1))
+    v = check_points("v", v)
+    return float(row_norms(unit_rows(v).sum(axis=0)) / max(v.shape[0], 1))
 
 
 def spread(p: npt.ArrayLike) -> float:
@@ -270,7 +270,7 @@ def spread(p: npt.ArrayLike) -> float:
     >>> spread([[1.0, 0, 0], [-1.0, 0, 0]])
     1.0
     """
-    p = _points("p", p)
+    p = check_points("p", p)
     if p.shape[0] == 0:
         raise ValueError("`p` must hold at least one boid; got shape (0, 3)")
     return float(np.sqrt(np.mean(np.sum((p - p.mean(axis=0)) ** 2, axis=1))))
@@ -322,15 +322,15 @@ class Flock:
         if len(shape) == 2 and shape[0] > MAX_BOIDS:
             raise ValueError(f"`positions`: {shape[0]:,} boids exceed the limit {MAX_BOIDS:,} "
                              "(raise sandbox.boids.MAX_BOIDS on purpose)")
-        p = _points("positions", positions)
+        p = check_points("positions", positions)
         n = p.shape[0]
         if n == 0:
             raise ValueError("`positions` must hold at least one boid; got shape (0, 3)")
         self._p = p
-        self._v = _points("velocities", velocities, n)
+        self._v = check_points("velocities", velocities, n)
         self._a = np.zeros_like(p)
         self.params = params
-        self._rng = _check_rng(rng)
+        self._rng = check_rng_arg(rng)
         self._warned_dt = False
         self.t = 0.0
 
@@ -433,7 +433,7 @@ class Flock:
         out = {}
         for name, value in desired.items():
             check_choice("desired key", name, URGES)
-            out[name] = _points(f"desired[{name!r}]", value, len(self))
+            out[name] = check_points(f"desired[{name!r}]", value, len(self))
         return out
 
     def step(self, dt: float) -> Flock:
@@ -442,7 +442,7 @@ class Flock:
         Semi-implicit Euler: v += a dt, clamped to [min_speed, max_speed], then p += v dt.
         Returns self.
         """
-        dt = _positive("dt", dt)
+        dt = bounded_positive("dt", dt)
         pr = self._params
         if pr.obstacles and pr.max_speed * dt > pr.avoid_distance and not self._warned_dt:
             self._warned_dt = True
@@ -493,7 +493,7 @@ class Flock:
             Bad arguments, more than :data:`MAX_STEPS` steps or :data:`MAX_BOID_STEPS`
             boid-steps, or a clip over 1 GiB; all checked before the first step.
         """
-        dt = _positive("dt", dt)
+        dt = bounded_positive("dt", dt)
         n = len(self)
         steps = check_int("steps", steps, low=1, high=MAX_STEPS,
                           hint=" (raise sandbox.boids.MAX_STEPS on purpose)")
@@ -505,7 +505,7 @@ class Flock:
         if progress is not None and not callable(progress):
             raise ValueError(f"`progress` must be None or a callable(done, total); got "
                              f"{type(progress).__name__}")
-        bank = _real("bank", bank)
+        bank = bounded_real("bank", bank)
         m = steps // record_every + 1
         if m * n * 13 * 8 > 1 << 30:
             raise ValueError(f"a clip of {m:,} frames of {n:,} boids needs over 1 GiB; "
@@ -547,15 +547,15 @@ def random_flock(n: int, rng: np.random.Generator | int, params: FlockParams | N
     """
     n = check_int("n", n, low=1, high=MAX_BOIDS,
                   hint=" (raise sandbox.boids.MAX_BOIDS on purpose)")
-    gen = _check_rng(rng)
+    gen = check_rng_arg(rng)
     params = FlockParams() if params is None else params
     if not isinstance(params, FlockParams):
         raise ValueError(f"`params` must be None or a FlockParams; got {type(params).__name__}")
-    c = _vec3("center", center)
-    size = _positive("size", size)
-    speed = params.cruise_speed if speed is None else _positive("speed", speed)
-    h = _unit("heading", heading)
-    jitter = _positive("jitter", jitter, strict=False)
+    c = check_vec3("center", center)
+    size = bounded_positive("size", size)
+    speed = params.cruise_speed if speed is None else bounded_positive("speed", speed)
+    h = check_unit("heading", heading)
+    jitter = bounded_positive("jitter", jitter, strict=False)
     p = c + gen.uniform(-size / 2, size / 2, (n, 3))
     v = speed * (h + jitter * gen.standard_normal((n, 3)))
     return Flock(p, v, params, gen)
@@ -582,7 +582,7 @@ def obstacle_course(n: int, rng: np.random.Generator | int, combine: str = "allo
                 weights={"cohesion": 0.5, "migration": 0.6, "wander": 0.3})
     base.update(overrides)
     params = FlockParams(**base)
-    gen = _check_rng(rng)
+    gen = check_rng_arg(rng)
     flock = random_flock(n, gen, params, center=(-14.0, 4.0, 0.0), size=max(3.0, n ** (1 / 3)),
                          heading=(1.0, 0.0, 0.0), jitter=0.3)
     return flock
@@ -603,7 +603,7 @@ def turnback_scene(combine: str = "allocate", n_followers: int = 12,
     check_choice("combine", combine, COMBINERS)
     n_followers = check_int("n_followers", n_followers, low=0, high=MAX_BOIDS - 1,
                             hint=" (raise sandbox.boids.MAX_BOIDS on purpose)")
-    gen = _check_rng(rng)
+    gen = check_rng_arg(rng)
     n = n_followers + 1
     direction = np.tile([1.0, 0.0, 0.0], (n, 1))
     direction[0] = (-1.0, 0.0, 0.0)

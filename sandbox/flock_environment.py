@@ -30,7 +30,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validation import check_int
-from ._vectors import _EPS, _array, _norm, _points, _positive, _unit, _unit_rows, _vec3
+from ._vectors import (
+    EPS, bounded_array, bounded_positive, check_points, check_unit, check_vec3, row_norms,
+    unit_rows,
+)
 
 __all__ = ["LeaderGoal", "MigrationGoal", "PathGoal", "PlaneObstacle", "SphereObstacle"]
 
@@ -51,8 +54,8 @@ class SphereObstacle:
     radius: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "center", _vec3("center", self.center))
-        object.__setattr__(self, "radius", _positive("radius", self.radius))
+        object.__setattr__(self, "center", check_vec3("center", self.center))
+        object.__setattr__(self, "radius", bounded_positive("radius", self.radius))
 
     def signed_distance(self, p: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Distance to the surface (negative inside), shape (n,), and outward normals (n, 3).
@@ -63,13 +66,13 @@ class SphereObstacle:
         >>> d.tolist(), normal.tolist()
         ([2.0], [[1.0, 0.0, 0.0]])
         """
-        return self._signed_distance(_points("p", p))
+        return self._signed_distance(check_points("p", p))
 
     def _signed_distance(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         rel = p - self.center
-        r = _norm(rel)
-        normal = _unit_rows(rel)
-        normal[r <= _EPS] = (0.0, 1.0, 0.0)  # at the very centre any way out will do
+        r = row_norms(rel)
+        normal = unit_rows(rel)
+        normal[r <= EPS] = (0.0, 1.0, 0.0)  # at the very centre any way out will do
         return r - self.radius, normal
 
 
@@ -89,8 +92,8 @@ class PlaneObstacle:
     normal: npt.ArrayLike
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "point", _vec3("point", self.point))
-        object.__setattr__(self, "normal", _unit("normal", self.normal))
+        object.__setattr__(self, "point", check_vec3("point", self.point))
+        object.__setattr__(self, "normal", check_unit("normal", self.normal))
 
     def signed_distance(self, p: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Distance to the plane (negative behind it), shape (n,), and normals (n, 3).
@@ -101,7 +104,7 @@ class PlaneObstacle:
         >>> d.tolist(), normal.tolist()
         ([-3.0], [[0.0, 1.0, 0.0]])
         """
-        return self._signed_distance(_points("p", p))
+        return self._signed_distance(check_points("p", p))
 
     def _signed_distance(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return (p - self.point) @ self.normal, np.broadcast_to(self.normal, p.shape)
@@ -129,18 +132,18 @@ class PathGoal:
         if not isinstance(self.closed, (bool, np.bool_)):
             raise ValueError(f"`closed` must be True or False; got {self.closed!r}")
         object.__setattr__(self, "closed", bool(self.closed))
-        pts = _points("points", self.points)
+        pts = check_points("points", self.points)
         if pts.shape[0] < 2:
             raise ValueError(f"`points` must hold at least 2 vertices; got {pts.shape[0]}")
         if self.closed:
             pts = np.vstack([pts, pts[:1]])
         seg = np.diff(pts, axis=0)
-        length = _norm(seg)
-        if np.any(length <= _EPS):
+        length = row_norms(seg)
+        if np.any(length <= EPS):
             raise ValueError(f"`points` must not repeat a vertex; segment {int(np.argmin(length))}"
                              " has zero length")
         object.__setattr__(self, "points", pts)
-        object.__setattr__(self, "lookahead", _positive("lookahead", self.lookahead))
+        object.__setattr__(self, "lookahead", bounded_positive("lookahead", self.lookahead))
         object.__setattr__(self, "_s", np.concatenate([[0.0], np.cumsum(length)]))
 
     @property
@@ -156,7 +159,7 @@ class PathGoal:
         >>> PathGoal([[0, 0, 0], [4, 0, 0]]).project([[1.0, 2.0, 0.0]]).tolist()
         [1.0]
         """
-        return self._project(_points("p", p))
+        return self._project(check_points("p", p))
 
     def _project(self, p: np.ndarray) -> np.ndarray:
         # every point against every segment, in blocks of points so that the (rows, k, 3)
@@ -188,7 +191,7 @@ class PathGoal:
         >>> PathGoal([[0, 0, 0], [4, 0, 0]]).point_at([1.0, 9.0]).tolist()
         [[1.0, 0.0, 0.0], [4.0, 0.0, 0.0]]
         """
-        return self._point_at(_array("s", s))
+        return self._point_at(bounded_array("s", s))
 
     def _point_at(self, s: np.ndarray) -> np.ndarray:
         s = np.mod(s, self.length) if self.closed else np.clip(s, 0.0, self.length)
@@ -207,7 +210,7 @@ class LeaderGoal:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "index", check_int("index", self.index, low=0))
-        object.__setattr__(self, "distance", _positive("distance", self.distance, strict=False))
+        object.__setattr__(self, "distance", bounded_positive("distance", self.distance, strict=False))
 
 
 @dataclass(frozen=True, eq=False)
@@ -226,7 +229,7 @@ class MigrationGoal:
     speed: float | None = None
 
     def __post_init__(self) -> None:
-        d = _array("direction", self.direction, ndim=(1, 2), last_axis=3)
-        object.__setattr__(self, "direction", _unit_rows(d))
+        d = bounded_array("direction", self.direction, ndim=(1, 2), last_axis=3)
+        object.__setattr__(self, "direction", unit_rows(d))
         if self.speed is not None:
-            object.__setattr__(self, "speed", _positive("speed", self.speed))
+            object.__setattr__(self, "speed", bounded_positive("speed", self.speed))

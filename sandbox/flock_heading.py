@@ -23,7 +23,9 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._vectors import _norm, _points, _positive, _real, _unit, _unit_rows, _vec3
+from ._vectors import (
+    bounded_positive, bounded_real, check_points, check_unit, check_vec3, row_norms, unit_rows,
+)
 from .rotation_conversions import quat_from_matrix
 
 __all__ = ["quat_from_heading"]
@@ -79,24 +81,24 @@ def quat_from_heading(
     >>> np.round(q, 6).tolist()
     [[0.707107, 0.0, 0.707107, 0.0]]
     """
-    v = _points("v", v)
-    a = None if acceleration is None else _points("acceleration", acceleration, v.shape[0])
-    bank = _real("bank", bank)
-    g = _positive("gravity", gravity)
-    up = _unit("up", up)
-    fb, ub = _unit("forward", forward), _unit("body_up", body_up)
+    v = check_points("v", v)
+    a = None if acceleration is None else check_points("acceleration", acceleration, v.shape[0])
+    bank = bounded_real("bank", bank)
+    g = bounded_positive("gravity", gravity)
+    up = check_unit("up", up)
+    fb, ub = check_unit("forward", forward), check_unit("body_up", body_up)
     if abs(float(fb @ ub)) > 1e-9:
         raise ValueError(f"`forward` and `body_up` must be orthogonal; got {fb.tolist()} and "
                          f"{ub.tolist()} (unit)")
-    f = _unit_rows(v)
+    f = unit_rows(v)
     moving = f.any(axis=1)
     right = np.cross(f, up)
-    parallel = _norm(right) < 1e-9
+    parallel = row_norms(right) < 1e-9
     if parallel.any():                 # a stand-in axis that is not along v itself: x, else z
         fp = f[parallel]
         stand_in = np.where(np.abs(fp[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 0.0, 1.0]])
         right[parallel] = np.cross(fp, stand_in)
-    right = _unit_rows(right)
+    right = unit_rows(right)
     top = np.cross(right, f)
     if a is not None and bank != 0:
         phi = np.arctan2(bank * np.einsum("ni,ni->n", a, right), g)

@@ -35,7 +35,9 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from ._vectors import _EPS, _check_rng, _norm, _points, _positive, _unit_rows, _vec3
+from ._vectors import (
+    EPS, bounded_positive, check_points, check_rng_arg, check_vec3, row_norms, unit_rows,
+)
 from .acceleration_allocation import _clamp_norm
 from .flock_environment import LeaderGoal, MigrationGoal, PathGoal, PlaneObstacle, SphereObstacle
 from .neighbour_search import Neighbours, check_neighbours
@@ -49,8 +51,8 @@ __all__ = [
 
 def _state(p: npt.ArrayLike | None, v: npt.ArrayLike) -> tuple[np.ndarray | None, np.ndarray]:
     """Checked velocities (n, 3) and, when given, positions of the same shape."""
-    v = _points("v", v)
-    return (None if p is None else _points("p", p, v.shape[0])), v
+    v = check_points("v", v)
+    return (None if p is None else check_points("p", p, v.shape[0])), v
 
 
 def _check_kind(name: str, value: object, kind: type | tuple[type, ...]) -> None:
@@ -93,13 +95,13 @@ def separation_velocity(p: npt.ArrayLike, v: npt.ArrayLike, neighbours: Neighbou
     """
     _, v = _state(p, v)
     nb = check_neighbours(neighbours, v.shape[0])
-    return _separation(v, nb, _positive("separation_radius", separation_radius),
-                       _positive("speed", speed, strict=False))
+    return _separation(v, nb, bounded_positive("separation_radius", separation_radius),
+                       bounded_positive("speed", speed, strict=False))
 
 
 def _separation(v: np.ndarray, nb: Neighbours, rs: float, speed: float) -> np.ndarray:
     d = nb.distance
-    w = np.divide(np.clip(1.0 - d / rs, 0.0, None), d, out=np.zeros_like(d), where=d > _EPS)
+    w = np.divide(np.clip(1.0 - d / rs, 0.0, None), d, out=np.zeros_like(d), where=d > EPS)
     push = -nb._sum(nb.offset * w[:, None])
     return v + speed * push
 
@@ -172,7 +174,7 @@ def cohesion_velocity(p: npt.ArrayLike, v: npt.ArrayLike, neighbours: Neighbours
     """
     _, v = _state(p, v)
     nb = check_neighbours(neighbours, v.shape[0])
-    return _cohesion(v, nb, _positive("radius", radius), _positive("speed", speed, strict=False))
+    return _cohesion(v, nb, bounded_positive("radius", radius), bounded_positive("speed", speed, strict=False))
 
 
 def _cohesion(v: np.ndarray, nb: Neighbours, r: float, speed: float) -> np.ndarray:
@@ -222,8 +224,8 @@ def avoidance_velocity(p: npt.ArrayLike, v: npt.ArrayLike,
     """
     p, v = _state(p, v)
     obstacles = _obstacles(obstacles)
-    return _avoidance(p, v, obstacles, _positive("distance", distance),
-                      _positive("strength", strength), _positive("response_time", response_time))
+    return _avoidance(p, v, obstacles, bounded_positive("distance", distance),
+                      bounded_positive("strength", strength), bounded_positive("response_time", response_time))
 
 
 def _obstacles(obstacles: object) -> tuple[SphereObstacle | PlaneObstacle, ...]:
@@ -264,19 +266,19 @@ def path_velocity(p: npt.ArrayLike, v: npt.ArrayLike, path: PathGoal, speed: flo
     """
     p, v = _state(p, v)
     _check_kind("path", path, PathGoal)
-    return _path(p, path, _positive("speed", speed, strict=False))
+    return _path(p, path, bounded_positive("speed", speed, strict=False))
 
 
 def _path(p: np.ndarray, path: PathGoal, speed: float) -> np.ndarray:
     s = path._project(p) + path.lookahead
     target = path._point_at(s)
     to_target = target - p
-    gap = _norm(to_target)
+    gap = row_norms(to_target)
     if path.closed:
         scale = np.full_like(gap, speed)
     else:
         scale = speed * np.minimum(1.0, gap / path.lookahead)
-    return _unit_rows(to_target) * scale[:, None]
+    return unit_rows(to_target) * scale[:, None]
 
 
 def leader_velocity(p: npt.ArrayLike, v: npt.ArrayLike, leader: LeaderGoal, max_speed: float,
@@ -301,14 +303,14 @@ def leader_velocity(p: npt.ArrayLike, v: npt.ArrayLike, leader: LeaderGoal, max_
     n = p.shape[0]
     if leader.index >= n:
         raise ValueError(f"`leader.index` must be below the flock size {n}; got {leader.index}")
-    return _leader(p, v, leader, _positive("max_speed", max_speed),
-                   _positive("response_time", response_time))
+    return _leader(p, v, leader, bounded_positive("max_speed", max_speed),
+                   bounded_positive("response_time", response_time))
 
 
 def _leader(p: np.ndarray, v: np.ndarray, leader: LeaderGoal, max_speed: float,
             tau: float) -> np.ndarray:
     vl = v[leader.index]
-    slot = p[leader.index] - leader.distance * _unit_rows(vl)
+    slot = p[leader.index] - leader.distance * unit_rows(vl)
     out = _clamp_norm(vl + (slot - p) / tau, max_speed)
     out[leader.index] = vl
     return out
@@ -330,7 +332,7 @@ def migration_velocity(v: npt.ArrayLike, migration: MigrationGoal, speed: float)
     if migration.direction.ndim == 2 and migration.direction.shape[0] != v.shape[0]:
         raise ValueError(f"`migration.direction` must have shape (3,) or ({v.shape[0]}, 3); "
                          f"got {migration.direction.shape}")
-    return _migration(v, migration, _positive("speed", speed, strict=False))
+    return _migration(v, migration, bounded_positive("speed", speed, strict=False))
 
 
 def _migration(v: np.ndarray, migration: MigrationGoal, speed: float) -> np.ndarray:
@@ -355,11 +357,11 @@ def wander_velocity(v: npt.ArrayLike, rng: np.random.Generator | int,
     True
     """
     _, v = _state(None, v)
-    return _wander(v, _check_rng(rng), _positive("speed", speed, strict=False))
+    return _wander(v, check_rng_arg(rng), bounded_positive("speed", speed, strict=False))
 
 
 def _wander(v: np.ndarray, rng: np.random.Generator, speed: float) -> np.ndarray:
-    return v + speed * _unit_rows(rng.standard_normal(v.shape))
+    return v + speed * unit_rows(rng.standard_normal(v.shape))
 
 
 def external_acceleration(v: npt.ArrayLike, gravity: npt.ArrayLike = (0.0, 0.0, 0.0),
@@ -373,8 +375,8 @@ def external_acceleration(v: npt.ArrayLike, gravity: npt.ArrayLike = (0.0, 0.0, 
     [[-1.0, -10.0, 0.0]]
     """
     _, v = _state(None, v)
-    g, w = _vec3("gravity", gravity), _vec3("wind", wind)
-    k = _positive("drag", drag, strict=False) / _positive("mass", mass)
+    g, w = check_vec3("gravity", gravity), check_vec3("wind", wind)
+    k = bounded_positive("drag", drag, strict=False) / bounded_positive("mass", mass)
     return _external(v, g, w, k)
 
 
@@ -393,4 +395,4 @@ def external_velocity(v: npt.ArrayLike, dt: float, gravity: npt.ArrayLike = (0.0
     [[1.0, -5.0, 0.0]]
     """
     _, v = _state(None, v)
-    return v + _positive("dt", dt) * external_acceleration(v, gravity, wind, drag, mass)
+    return v + bounded_positive("dt", dt) * external_acceleration(v, gravity, wind, drag, mass)

@@ -40,7 +40,9 @@ from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist
 
 from ._validation import check_choice, check_int
-from ._vectors import _array, _in_range, _norm, _points, _positive, _unit_rows
+from ._vectors import (
+    bounded_array, bounded_in_range, bounded_positive, check_points, row_norms, unit_rows,
+)
 
 __all__ = ["MAX_PAIRS", "Neighbours", "find_neighbours", "nearest_neighbour_distances"]
 
@@ -95,8 +97,8 @@ class Neighbours:
         m = self.i.shape[0]
         if self.j.shape[0] != m:
             raise ValueError(f"`j` must have one entry per pair ({m}); got {self.j.shape[0]}")
-        set_(self, "offset", _points("offset", self.offset, m))
-        distance = _array("distance", self.distance, ndim=1)
+        set_(self, "offset", check_points("offset", self.offset, m))
+        distance = bounded_array("distance", self.distance, ndim=1)
         if distance.shape[0] != m:
             raise ValueError(f"`distance` must have one entry per pair ({m}); got "
                              f"{distance.shape[0]}")
@@ -123,7 +125,7 @@ class Neighbours:
 
         Returns shape (n,) or (n, c).
         """
-        arr = _array("values", values, ndim=(1, 2))
+        arr = bounded_array("values", values, ndim=(1, 2))
         if arr.shape[0] != self.i.shape[0]:
             raise ValueError(f"`values` must have one row per pair ({self.i.shape[0]}); got "
                              f"shape {arr.shape}")
@@ -230,15 +232,15 @@ def find_neighbours(
     >>> nb.count().tolist()
     [1, 1, 0]
     """
-    p = _points("p", p)
+    p = check_points("p", p)
     n = p.shape[0]
-    radius = _positive("radius", radius)
-    fov = _in_range("fov", fov, 0.0, 360.0)
+    radius = bounded_positive("radius", radius)
+    fov = bounded_in_range("fov", fov, 0.0, 360.0)
     if max_neighbours is not None:
         max_neighbours = check_int("max_neighbours", max_neighbours, low=1)
     check_choice("method", method, ("kdtree", "brute"))
     if v is not None:
-        v = _points("v", v, n)
+        v = check_points("v", v, n)
     elif fov < 360.0:
         raise ValueError("`v` is needed to apply a field of view below 360 degrees")
     tree = None
@@ -261,10 +263,10 @@ def find_neighbours(
         a, b = _brute_pairs(p, radius)
     # np.take and np.compress: several times faster than fancy and boolean indexing here
     half = np.take(p, b, axis=0) - np.take(p, a, axis=0)        # p_b - p_a, pairs a < b
-    half_distance = _norm(half)
+    half_distance = row_norms(half)
     if fov < 360.0:
-        unit = _unit_rows(v)
-        at_rest = _norm(unit) < 0.5                                # no heading: sees all round
+        unit = unit_rows(v)
+        at_rest = row_norms(unit) < 0.5                                # no heading: sees all round
         limit = np.cos(np.radians(fov / 2)) * half_distance - 1e-12
         a_sees_b = np.einsum("mi,mi->m", np.take(unit, a, axis=0), half) >= limit
         b_sees_a = -np.einsum("mi,mi->m", np.take(unit, b, axis=0), half) >= limit
@@ -303,7 +305,7 @@ def nearest_neighbour_distances(p: npt.ArrayLike) -> np.ndarray:
     >>> nearest_neighbour_distances([[0, 0, 0], [1, 0, 0], [3, 0, 0]]).tolist()
     [1.0, 1.0, 2.0]
     """
-    p = _points("p", p)
+    p = check_points("p", p)
     n = p.shape[0]
     if n < 2:
         raise ValueError(f"`p` must hold at least 2 boids; got {n}")

@@ -33,7 +33,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ._vectors import _in_range, _norm, _points, _positive, _unit, _vec3
+from ._vectors import (
+    bounded_in_range, bounded_positive, check_points, check_unit, check_vec3, row_norms,
+)
 
 __all__ = ["PlaneCollider", "SphereCollider"]
 
@@ -69,10 +71,10 @@ class PlaneCollider:
     max_step = math.inf
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "point", _vec3("point", self.point))
-        object.__setattr__(self, "normal", _unit("normal", self.normal))
-        object.__setattr__(self, "restitution", _in_range("restitution", self.restitution, 0, 1))
-        object.__setattr__(self, "friction", _in_range("friction", self.friction, 0, 1))
+        object.__setattr__(self, "point", check_vec3("point", self.point))
+        object.__setattr__(self, "normal", check_unit("normal", self.normal))
+        object.__setattr__(self, "restitution", bounded_in_range("restitution", self.restitution, 0, 1))
+        object.__setattr__(self, "friction", bounded_in_range("friction", self.friction, 0, 1))
 
     def signed_distance(self, p: npt.ArrayLike) -> np.ndarray:
         """Distance of points p (n, 3) from the plane, negative behind it; shape (n,).
@@ -82,7 +84,7 @@ class PlaneCollider:
         >>> PlaneCollider((0, 1, 0), (0, 1, 0)).signed_distance([[0.0, 3.0, 0.0]]).tolist()
         [2.0]
         """
-        return (_points("p", p) - self.point) @ self.normal
+        return (check_points("p", p) - self.point) @ self.normal
 
     def _collide(self, P, V, prev, alive, blk) -> int:
         n, e = self.normal, self.restitution
@@ -157,13 +159,13 @@ class SphereCollider:
     continuous: bool = False
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "center", _vec3("center", self.center))
-        object.__setattr__(self, "radius", _positive("radius", self.radius))
+        object.__setattr__(self, "center", check_vec3("center", self.center))
+        object.__setattr__(self, "radius", bounded_positive("radius", self.radius))
         if not isinstance(self.continuous, (bool, np.bool_)):
             raise ValueError(f"`continuous` must be True or False; got {self.continuous!r}")
         object.__setattr__(self, "continuous", bool(self.continuous))
-        object.__setattr__(self, "restitution", _in_range("restitution", self.restitution, 0, 1))
-        object.__setattr__(self, "friction", _in_range("friction", self.friction, 0, 1))
+        object.__setattr__(self, "restitution", bounded_in_range("restitution", self.restitution, 0, 1))
+        object.__setattr__(self, "friction", bounded_in_range("friction", self.friction, 0, 1))
 
     @property
     def thickness(self) -> float:
@@ -190,7 +192,7 @@ class SphereCollider:
         >>> SphereCollider((0, 0, 0), 1.0).signed_distance([[0.0, 3.0, 0.0]]).tolist()
         [2.0]
         """
-        return _norm(_points("p", p) - self.center) - self.radius
+        return row_norms(check_points("p", p) - self.center) - self.radius
 
     def _collide(self, P, V, prev, alive, blk) -> int:
         c, R, e = self.center, self.radius, self.restitution

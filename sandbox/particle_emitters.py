@@ -33,7 +33,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validation import check_int
-from ._vectors import _array, _check_rng, _in_range, _points, _positive, _real, _unit, _vec3
+from ._vectors import (
+    bounded_array, bounded_in_range, bounded_positive, bounded_real, check_points,
+    check_rng_arg, check_unit, check_vec3,
+)
 
 __all__ = ["MAX_BURST", "BoxEmitter", "ConeEmitter", "Emitter", "PointEmitter", "SphereEmitter"]
 
@@ -48,7 +51,7 @@ mean and variance (the Poisson and negative binomial laws are normal to within 1
 and numpy's samplers refuse means near 1e19)."""
 
 
-def _unit_rows(x: np.ndarray) -> np.ndarray:
+def unit_rows(x: np.ndarray) -> np.ndarray:
     norm = np.sqrt(np.einsum("ni,ni->n", x, x))[:, None]
     return np.divide(x, norm, out=np.zeros_like(x), where=norm > 1e-12)
 
@@ -71,7 +74,7 @@ def _cone_directions(rng: np.random.Generator, axis: np.ndarray, half_angle: flo
     sin_t = np.sqrt(np.maximum(0.0, 1.0 - cos_t**2))
     phi = rng.uniform(0.0, 2 * np.pi, k)
     helper = np.where(np.abs(axis[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-    e1 = _unit_rows(np.cross(axis, helper))
+    e1 = unit_rows(np.cross(axis, helper))
     e2 = np.cross(axis, e1)
     return (cos_t[:, None] * axis + (sin_t * np.cos(phi))[:, None] * e1
             + (sin_t * np.sin(phi))[:, None] * e2)
@@ -132,21 +135,21 @@ class Emitter:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         for name in ("rate", "lifetime_sd", "speed", "speed_sd", "inherit"):
-            set_(self, name, _positive(name, getattr(self, name), strict=False))
-        set_(self, "lifetime", _positive("lifetime", self.lifetime))
+            set_(self, name, bounded_positive(name, getattr(self, name), strict=False))
+        set_(self, "lifetime", bounded_positive("lifetime", self.lifetime))
         if self.variance is not None:
-            set_(self, "variance", _positive("variance", self.variance, strict=False))
+            set_(self, "variance", bounded_positive("variance", self.variance, strict=False))
         set_(self, "burst", check_int("burst", self.burst, low=0, high=MAX_BURST,
                                       hint=" (raise sandbox.particle_emitters.MAX_BURST on "
                                            "purpose)"))
-        start = _positive("start", self.start, strict=False)
-        stop = _real("stop", self.stop, allow_inf=True)
+        start = bounded_positive("start", self.start, strict=False)
+        stop = bounded_real("stop", self.stop, allow_inf=True)
         if not stop > start:
             raise ValueError(f"`stop` must be later than `start` ({start:g}); got {stop:g}")
         set_(self, "start", start)
         set_(self, "stop", stop)
-        set_(self, "velocity", _vec3("velocity", self.velocity))
-        color = _array("color", self.color, ndim=2, last_axis=3)
+        set_(self, "velocity", check_vec3("velocity", self.velocity))
+        color = bounded_array("color", self.color, ndim=2, last_axis=3)
         if color.shape[0] == 0:
             raise ValueError("`color` must hold at least one RGB key; got shape (0, 3)")
         bad = np.flatnonzero((color < 0) | (color > 1))
@@ -154,7 +157,7 @@ class Emitter:
             raise ValueError(f"`color` must lie in [0, 1]; got {color.ravel()[bad[0]]:g} at "
                              f"index {int(bad[0])}")
         set_(self, "color", color)
-        size = _array("size", self.size, ndim=1)
+        size = bounded_array("size", self.size, ndim=1)
         if size.shape[0] == 0 or np.any(size < 0):
             raise ValueError(f"`size` must hold at least one non-negative key; got {size.tolist()}")
         set_(self, "size", size)
@@ -172,7 +175,7 @@ class Emitter:
         >>> PointEmitter(rate=0.0).count(0, 0.1), PointEmitter(rate=50.0).count(0, 0.1) >= 0
         (0, True)
         """
-        return self._count(_check_rng(rng), _positive("dt", dt))
+        return self._count(check_rng_arg(rng), bounded_positive("dt", dt))
 
     def _count(self, rng: np.random.Generator, dt: float) -> int:
         mean = self.rate * dt
@@ -208,11 +211,11 @@ class Emitter:
         >>> p.shape, bool(np.allclose(np.linalg.norm(v, axis=1), 2.0)), life.tolist()
         ((4, 3), True, [2.0, 2.0, 2.0, 2.0])
         """
-        rng = _check_rng(rng)
+        rng = check_rng_arg(rng)
         k = check_int("k", k, low=0, high=MAX_BURST,
                       hint=" (raise sandbox.particle_emitters.MAX_BURST on purpose)")
         if origins is not None:
-            origins = _points("origins", origins, k)
+            origins = check_points("origins", origins, k)
         return self._sample(rng, k, origins)
 
     def _sample(self, rng: np.random.Generator, k: int,
@@ -242,7 +245,7 @@ class PointEmitter(Emitter):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "position", _vec3("position", self.position))
+        object.__setattr__(self, "position", check_vec3("position", self.position))
 
     def _origin(self) -> np.ndarray:
         return self.position
@@ -258,8 +261,8 @@ class ConeEmitter(PointEmitter):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "direction", _unit("direction", self.direction))
-        object.__setattr__(self, "half_angle", _in_range("half_angle", self.half_angle, 0.0,
+        object.__setattr__(self, "direction", check_unit("direction", self.direction))
+        object.__setattr__(self, "half_angle", bounded_in_range("half_angle", self.half_angle, 0.0,
                                                          np.pi))
 
     def _shape(self, rng: np.random.Generator, k: int) -> tuple[np.ndarray, np.ndarray]:
@@ -279,9 +282,9 @@ class SphereEmitter(Emitter):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "center", _vec3("center", self.center))
-        object.__setattr__(self, "radius", _positive("radius", self.radius))
-        object.__setattr__(self, "spread", _in_range("spread", self.spread, 0.0, np.pi))
+        object.__setattr__(self, "center", check_vec3("center", self.center))
+        object.__setattr__(self, "radius", bounded_positive("radius", self.radius))
+        object.__setattr__(self, "spread", bounded_in_range("spread", self.spread, 0.0, np.pi))
 
     def _origin(self) -> np.ndarray:
         return self.center
@@ -303,13 +306,13 @@ class BoxEmitter(Emitter):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "center", _vec3("center", self.center))
-        h = _vec3("half_extents", self.half_extents)
+        object.__setattr__(self, "center", check_vec3("center", self.center))
+        h = check_vec3("half_extents", self.half_extents)
         if np.any(h < 0) or np.count_nonzero(h) < 2:
             raise ValueError(f"`half_extents` must be non-negative with at least two positive; "
                              f"got {h.tolist()}")
         object.__setattr__(self, "half_extents", h)
-        object.__setattr__(self, "spread", _in_range("spread", self.spread, 0.0, np.pi))
+        object.__setattr__(self, "spread", bounded_in_range("spread", self.spread, 0.0, np.pi))
 
     def _origin(self) -> np.ndarray:
         return self.center

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ._vectors import _points, _positive, _real, _vec3
+from ._vectors import bounded_positive, bounded_real, check_points, check_vec3
 
 __all__ = ["Attractor", "Drag", "Gravity", "Wind"]
 
@@ -196,8 +196,8 @@ class _Force:
 
     def acceleration(self, p: npt.ArrayLike, v: npt.ArrayLike) -> np.ndarray:
         """Acceleration (force per unit mass) at positions p with velocities v, shape (n, 3)."""
-        p = _points("p", p)
-        v = _points("v", v, p.shape[0])
+        p = check_points("p", p)
+        v = check_points("v", v, p.shape[0])
         blk = _Block(p.shape[0], np.dtype(float))
         self._accumulate(np.ascontiguousarray(p.T), blk)
         return blk.acceleration(v.T).T.copy()
@@ -213,7 +213,7 @@ class Gravity(_Force):
     g: npt.ArrayLike = (0.0, -9.81, 0.0)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "g", _vec3("g", self.g))
+        object.__setattr__(self, "g", check_vec3("g", self.g))
 
     def _accumulate(self, P, blk):
         blk.add_const(self.g)
@@ -226,7 +226,7 @@ class Drag(_Force):
     k: float = 0.5
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "k", _positive("k", self.k, strict=False))
+        object.__setattr__(self, "k", bounded_positive("k", self.k, strict=False))
 
     def _accumulate(self, P, blk):
         blk.k_const += self.k
@@ -246,14 +246,14 @@ class Wind(_Force):
     k: float = 1.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "velocity", _vec3("velocity", self.velocity))
+        object.__setattr__(self, "velocity", check_vec3("velocity", self.velocity))
         lo, hi = _bound("box_min", self.box_min), _bound("box_max", self.box_max)
         if np.any(lo >= hi):
             raise ValueError(f"`box_min` must be below `box_max` on every axis; got "
                              f"{lo.tolist()} and {hi.tolist()}")
         object.__setattr__(self, "box_min", lo)
         object.__setattr__(self, "box_max", hi)
-        object.__setattr__(self, "k", _positive("k", self.k, strict=False))
+        object.__setattr__(self, "k", bounded_positive("k", self.k, strict=False))
 
     def inside(self, p: npt.ArrayLike) -> np.ndarray:
         """Which of the points p (n, 3) are inside the box, shape (n,).
@@ -264,7 +264,7 @@ class Wind(_Force):
         ...                                                            [2.0, 0.5, 0.5]]).tolist()
         [True, False]
         """
-        p = _points("p", p)
+        p = check_points("p", p)
         return np.all((p >= self.box_min) & (p <= self.box_max), axis=1)
 
     def _tests(self, P) -> list | None:
@@ -333,9 +333,9 @@ class Attractor(_Force):
     softening: float = 0.1
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "position", _vec3("position", self.position))
-        strength = _real("strength", self.strength)
-        softening = _positive("softening", self.softening, bounded=False)
+        object.__setattr__(self, "position", check_vec3("position", self.position))
+        strength = bounded_real("strength", self.strength)
+        softening = bounded_positive("softening", self.softening, bounded=False)
         if softening > _MAX_SOFTENING:
             raise ValueError(f"`softening` must be at most {_MAX_SOFTENING:g}; got {softening!r}")
         eps = max(softening, _MIN_SOFTENING)

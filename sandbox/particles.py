@@ -71,7 +71,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._validation import check_int
-from ._vectors import _check_rng, _norm, _positive
+from ._vectors import bounded_positive, check_rng_arg, row_norms
 from .particle_colliders import PlaneCollider, SphereCollider
 from .particle_emitters import (
     MAX_BURST, BoxEmitter, ConeEmitter, Emitter, PointEmitter, SphereEmitter,
@@ -181,7 +181,7 @@ class ParticleSystem:
                  colliders: Sequence[PlaneCollider | SphereCollider] = (),
                  capacity: int = 10_000, rng: np.random.Generator | int | None = None,
                  dtype: npt.DTypeLike = np.float64) -> None:
-        self._rng = _check_rng(rng)
+        self._rng = check_rng_arg(rng)
         capacity = check_int("capacity", capacity, low=1, high=MAX_CAPACITY,
                              hint=" (raise sandbox.particles.MAX_CAPACITY on purpose)")
         try:
@@ -335,7 +335,7 @@ class ParticleSystem:
 
         ``dt`` is a finite positive time in [1e-100, 1e100] s.
         """
-        dt = _positive("dt", dt)
+        dt = bounded_positive("dt", dt)
         self._births(dt)
         self._deaths()
         A = self._A
@@ -385,7 +385,7 @@ class ParticleSystem:
         reach = min((c.max_step for c in self.colliders), default=math.inf)
         if not np.isfinite(reach) or self.n_alive == 0:
             return math.inf
-        top = float(np.max(_norm(self.velocity[self.alive].astype(float))))
+        top = float(np.max(row_norms(self.velocity[self.alive].astype(float))))
         return math.inf if top == 0 else reach / top
 
     # ------------------------------------------------------------------ attributes over life
@@ -446,7 +446,7 @@ class ParticleSystem:
             slot-steps, or a clip larger than :data:`MAX_CLIP_BYTES`; all checked before the
             first step.
         """
-        dt = _positive("dt", dt)
+        dt = bounded_positive("dt", dt)
         steps = _check_steps("steps", steps, self.capacity)
         record_every = check_int("record_every", record_every, low=1)
         if progress is not None and not callable(progress):
@@ -577,12 +577,12 @@ def tunnelling_demo(dt: float, continuous: bool = False, speed: float = 40.0,
     >>> tunnelling_demo(1 / 480), tunnelling_demo(1 / 30) > 0.3
     (0.0, True)
     """
-    dt = _positive("dt", dt)
+    dt = bounded_positive("dt", dt)
     n = check_int("n", n, low=1, high=MAX_CAPACITY,
                   hint=" (raise sandbox.particles.MAX_CAPACITY on purpose)")
     steps = _check_steps("dt", math.ceil(0.3 / dt), n, f" (0.3 s in steps of dt = {dt:g})")
     beam = ConeEmitter(position=(-3.0, 0.0, 0.0), direction=(1.0, 0.0, 0.0), half_angle=0.0,
-                       burst=n, speed=_positive("speed", speed), speed_sd=0.15 * speed,
+                       burst=n, speed=bounded_positive("speed", speed), speed_sd=0.15 * speed,
                        lifetime=10.0)
     ball = SphereCollider((0.0, 0.0, 0.0), radius, restitution=0.5, continuous=continuous)
     ps = ParticleSystem([beam], [], [ball], n, rng)

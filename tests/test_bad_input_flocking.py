@@ -18,7 +18,7 @@ from memory_use import peak_bytes, refusal_peak
 
 from sandbox import boids as B
 from sandbox import neighbour_search
-from sandbox._vectors import _norm
+from sandbox._vectors import row_norms
 from sandbox.boids import (
     Flock, FlockParams, LeaderGoal, MigrationGoal, Neighbours, PathGoal, PlaneObstacle,
     SphereObstacle, alignment_velocity, allocate_acceleration, allocation_fractions,
@@ -195,7 +195,7 @@ def test_complex_numbers_are_refused_not_cut_to_their_real_part(call, name, z):
 
 def test_norms_of_huge_and_tiny_vectors_neither_overflow_nor_vanish():
     x = np.array([[3e200, 4e200, 0.0], [3.0, 4.0, 0.0], [0.0, 0.0, 0.0]])
-    np.testing.assert_allclose(_norm(x), [5e200, 5.0, 0.0], rtol=1e-15)
+    np.testing.assert_allclose(row_norms(x), [5e200, 5.0, 0.0], rtol=1e-15)
     np.testing.assert_allclose(clamp_speed(x, 1.0, 2.0), [[1.2, 1.6, 0], [1.2, 1.6, 0], [0, 0, 0]])
     np.testing.assert_allclose(clamp_norm(x, 10.0), [[6, 8, 0], [3, 4, 0], [0, 0, 0]])
     tiny = np.array([[[3e-200, 4e-200, 0.0]], [[1.0, 0.0, 0.0]]])
