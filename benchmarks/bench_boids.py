@@ -23,10 +23,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table  # noqa: E402
 
-from sandbox import neighbour_search  # noqa: E402
-from sandbox.boids import (  # noqa: E402
-    Flock, FlockParams, MigrationGoal, PlaneObstacle, find_neighbours,
-)
+from sandbox.flocking import neighbours as neighbour_search  # noqa: E402
+from sandbox.flocking import find_neighbours, Flock, FlockParams, MigrationGoal, PlaneObstacle
 
 RADIUS = 2.0
 NEIGHBOURS = 15.0  # boids per perception ball before the field of view cuts it

@@ -1,4 +1,4 @@
-"""Blending 17 FACS action units on faces of growing size: sandbox.facs.blend against a
+"""Blending 17 FACS action units on faces of growing size: sandbox.face.facs.blend against a
 per-vertex Python loop, in the same process.
 
 Usage: python benchmarks/bench_face.py [--plot scaling.png]
@@ -23,7 +23,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
 from sandbox.face import generic_face  # noqa: E402
-from sandbox.facs import action_unit_displacements, blend, component_weights  # noqa: E402
+from sandbox.face import action_unit_displacements, blend
+from sandbox.face.facs import component_weights  # noqa: E402
 
 AUS = (1, 2, 4, 5, 6, 7, 9, 10, 12, 14, 15, 16, 17, 20, 23, 25, 26)
 

@@ -18,7 +18,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
-from sandbox.keyframes import Track  # noqa: E402
+from sandbox.keyframing import Track  # noqa: E402
 
 
 def naive_evaluate(times, values, incoming, outgoing, samples):

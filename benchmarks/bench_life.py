@@ -5,7 +5,7 @@ Usage: python benchmarks/bench_life.py [--size 4096] [--generations 20] [--plot 
 Both run Conway's B3/S23 with a dead boundary on the same random board (density 0.3) in
 this process, on one core. "cell updates per second" is cells x generations / time.
 ``run`` is the public call (packs the board, steps, unpacks); "engine" is the stepping alone
-(what a long run costs per generation). The baseline is ``sandbox.life.reference_step``:
+(what a long run costs per generation). The baseline is ``sandbox.automata.life.reference_step``:
 eight ``np.roll`` shifts summed in uint8, then the rule, once per generation.
 """
 
@@ -20,8 +20,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
-from sandbox.life import reference_step, run  # noqa: E402
-from sandbox.life_bitpacked import PackedLife  # noqa: E402
+from sandbox.automata import reference_step, run  # noqa: E402
+from sandbox.automata._bitpacked import PackedLife  # noqa: E402
 
 
 def main(argv=None):

@@ -22,9 +22,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
-from sandbox.lsystem import LSystem  # noqa: E402
-from sandbox.lsystem_examples import example  # noqa: E402
-from sandbox.turtle import turtle  # noqa: E402
+from sandbox.lsystems import LSystem  # noqa: E402
+from sandbox.lsystems import example  # noqa: E402
+from sandbox.lsystems import turtle  # noqa: E402
 
 
 def naive_derive(axiom, rules, n):

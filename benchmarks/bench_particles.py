@@ -27,8 +27,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
-from sandbox.particles import (  # noqa: E402
-    Drag, Gravity, ParticleSystem, PlaneCollider, SphereEmitter, Wind, fountain,
+from sandbox.particles import (
+    Drag, fountain, Gravity, ParticleSystem, PlaneCollider, SphereEmitter, Wind,
 )
 
 DT = 1 / 60

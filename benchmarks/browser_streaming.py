@@ -14,10 +14,10 @@ import ipywidgets as ipw
 import numpy as np
 import pythreejs as p3
 
-from sandbox.rotation_conversions import matrix_from_quat
+from sandbox.rotations import matrix_from_quat
 from widgets.flock_views import cone_geometry
 from widgets.particle_views import color_buffer
-from widgets.viewer import Viewer3D
+from widgets.base.viewer import Viewer3D
 
 
 class Streamer(ipw.VBox):

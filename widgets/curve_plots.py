@@ -11,9 +11,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from sandbox.keyframes import Track, printed_tcb_tangents
+from sandbox.keyframing import printed_tcb_tangents, Track
 
-from .static_figure import StaticFigure as Figure
+from .base.static_figure import StaticFigure as Figure
 
 KEY_STYLE = dict(marker="o", linestyle="none", markersize=7, markerfacecolor="white",
                  markeredgewidth=1.6, zorder=5)

@@ -1,6 +1,6 @@
 """Distance-time functions s(t) as controls (§17.2.1): pick or edit one, see s, v and a.
 
-:class:`TimingPicker` turns a menu and a few sliders into one :mod:`sandbox.motion` object
+:class:`TimingPicker` turns a menu and a few sliders into one :mod:`sandbox.motion.distance_time` object
 covering a distance D in a duration T: constant speed, constant acceleration, ease in/out,
 an s(t) edited through keys, or a velocity or an acceleration given by keys and integrated.
 :class:`DistanceTimeLab` plots the picked s(t), v(t) and a(t) together;
@@ -17,12 +17,14 @@ import ipywidgets as ipw
 import numpy as np
 import traitlets
 
-from sandbox.motion import (PROFILES, ConstantAcceleration, ConstantSpeed, DistanceCurve,
-                            DistanceTime, EaseInOut, from_acceleration, from_velocity)
+from sandbox.motion import (
+    ConstantAcceleration, ConstantSpeed, DistanceCurve, DistanceTime, EaseInOut,
+    from_acceleration, from_velocity, PROFILES,
+)
 
-from .messages import MessageLine
-from .static_figure import StaticFigure
-from .view_parts import FigureImage, float_slider
+from .base.messages import MessageLine
+from .base.static_figure import StaticFigure
+from .base.view_parts import FigureImage, float_slider
 
 __all__ = ["KINDS", "DistanceTimeLab", "TimingPicker", "distance_time_figure"]
 

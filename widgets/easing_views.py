@@ -2,7 +2,7 @@
 3D preview of one motion under the chosen easing beside the same motion at constant speed.
 
 Position f(x) and speed f'(x) are drawn together: a speed that does not start or end at 0
-is a motion that starts or stops with a jerk. The values come from :mod:`sandbox.easing`.
+is a motion that starts or stops with a jerk. The values come from :mod:`sandbox.principles.easing`.
 
 Taught in: chapters/01_principles.ipynb
 """
@@ -15,12 +15,20 @@ from collections.abc import Sequence
 import ipywidgets as ipw
 import numpy as np
 
-from sandbox.easing import EASINGS, Easing, cubic_bezier, ease, ease_derivative
+from sandbox.principles import cubic_bezier, ease, ease_derivative, Easing, EASINGS
 
-from .static_figure import StaticFigure
-from .view_parts import (ClipView, FigureImage, colored_mesh, float_slider, label_sprite,
-                         points_object, sample_times, set_points)
-from .viewer import Viewer3D
+from .base.static_figure import StaticFigure
+from .base.view_parts import (
+    ClipView,
+    FigureImage,
+    colored_mesh,
+    float_slider,
+    label_sprite,
+    points_object,
+    sample_times,
+    set_points,
+)
+from .base.viewer import Viewer3D
 
 __all__ = ["BEZIER", "EasingChooser", "easing_figure", "easing_curves"]
 
@@ -40,7 +48,7 @@ def easing_figure(names: Sequence[str | Easing] | None = None, ncols: int = 5) -
     Parameters
     ----------
     names : sequence of str or Easing, optional
-        Default: every easing of :data:`sandbox.easing.EASINGS` and the CSS "ease-in-out"
+        Default: every easing of :data:`sandbox.principles.easing.EASINGS` and the CSS "ease-in-out"
         Bezier ``cubic_bezier(0.42, 0, 0.58, 1)``.
     ncols : int
         Panels per row.

@@ -1,6 +1,6 @@
 """Views of facial animation: a code-built face whose action units are three.js morph targets.
 
-:class:`FaceLab` shows :func:`sandbox.face.generic_face` in a :class:`~widgets.viewer.Viewer3D`
+:class:`FaceLab` shows :func:`sandbox.face.head_mesh.generic_face` in a :class:`~widgets.base.viewer.Viewer3D`
 as one mesh with vertex colours, the eyeballs as two separate meshes, all inside a "head"
 group that turns about the neck pivot. Sliders set FACS action units (grouped brows/eyes,
 nose/cheeks, mouth/jaw; a left and a right slider where FACS scores the sides separately),
@@ -12,21 +12,21 @@ as morph targets: one target per AU with both halves (``"AU12"``) and one per ha
 sided AU (``"AU12L"``, ``"AU12R"``), 49 in all. A slider change sends only the list
 ``Mesh.morphTargetInfluences`` (49 numbers); the browser blends on the GPU. three.js r97 morph
 targets are *absolute* positions (its shader adds ``(target - position) * influence``), so
-each target holds ``neutral + D_k`` with ``D_k`` from :func:`sandbox.facs.action_unit_basis`.
+each target holds ``neutral + D_k`` with ``D_k`` from :func:`sandbox.face.facs.action_unit_basis`.
 A symmetric AU uses its two-sided target, an asymmetric one its two half targets.
 three.js r97 blends at most :data:`MAX_INFLUENCES` = 8 targets at once (the largest 8;
 the rest are silently dropped), so when more than 8 targets would be non-zero (fear is
 1+2+4+5+7+20+26 with uneven sides, say) the view switches to the **blend path**: every
-influence is set to 0 and the positions from the core's :func:`sandbox.facs.pose` (the same
-weighted sum, :func:`sandbox.facs.blend`) are written into the position buffer, with normals
+influence is set to 0 and the positions from the core's :func:`sandbox.face.facs.pose` (the same
+weighted sum, :func:`sandbox.face.facs.blend`) are written into the position buffer, with normals
 recomputed. The readout says which path drew the current frame (:attr:`FaceLab.path`).
 
 :class:`ExpressionKeysView` keys head yaw, eye opening and an emotion weight as
-:class:`sandbox.keyframes.Track` curves (§17.4.1: expressive parameters are keyframed like any
-other), poses the face with :func:`sandbox.facs.pose` at every frame and plays the frames with the
+:class:`sandbox.keyframing.track.Track` curves (§17.4.1: expressive parameters are keyframed like any
+other), poses the face with :func:`sandbox.face.facs.pose` at every frame and plays the frames with the
 same kernel timer as the lip sync: each tick sends a few influences and the head's quaternion.
 
-:class:`LipSyncView` plays a phoneme track (:func:`sandbox.visemes.lip_sync_track`) in 3D:
+:class:`LipSyncView` plays a phoneme track (:func:`sandbox.face.visemes.lip_sync_track`) in 3D:
 the AU intensities of the visemes are sampled at :data:`LIP_SYNC_FPS` as morph influences and
 a kernel timer sends one frame's influences (9 numbers) per tick. A three.js
 ``NumberKeyframeTrack`` on ``"face.morphTargetInfluences[k]"`` run by a ClipPlayer's mixer was
@@ -36,7 +36,7 @@ two neighbouring visemes at a time, so at most 6 targets are active: always the 
 
 Conventions: scene units, y up, the face looking along +z, the subject's left +x; angles on
 sliders in degrees (a UI quantity); quaternions scalar-first in the core, converted only in
-:mod:`widgets.convert`.
+:mod:`widgets.base.convert`.
 
 Taught in: chapters/08_facial_animation.ipynb
 """
@@ -49,16 +49,16 @@ import ipywidgets as ipw
 import numpy as np
 import pythreejs as p3
 
-from sandbox.face import CONFORMATION_RANGES, PRESETS, Face, conform, generic_face, vertex_normals
-from sandbox.facs import ACTION_UNITS, EMOTIONS, action_unit_basis, mix_emotions, pose
-from sandbox.keyframes import Track
-from sandbox.quaternion import quat_from_axis_angle, quat_multiply
-from sandbox.rotation_conversions import matrix_from_quat
-from sandbox.visemes import lip_sync_action_units, lip_sync_track
+from sandbox.face import conform, CONFORMATION_RANGES, Face, generic_face, PRESETS, vertex_normals
+from sandbox.face import action_unit_basis, ACTION_UNITS, EMOTIONS, mix_emotions, pose
+from sandbox.keyframing import Track
+from sandbox.rotations import quat_from_axis_angle, quat_multiply
+from sandbox.rotations import matrix_from_quat
+from sandbox.face import lip_sync_action_units, lip_sync_track
 
-from .convert import float32_array, threejs_quat_tuple
-from .messages import MessageLine
-from .viewer import Viewer3D
+from .base.convert import float32_array, threejs_quat_tuple
+from .base.messages import MessageLine
+from .base.viewer import Viewer3D
 
 __all__ = [
     "AU_GROUPS",
@@ -110,7 +110,7 @@ def morph_influences(weights: Mapping[str, float]) -> tuple[np.ndarray, int]:
     Parameters
     ----------
     weights : mapping of str to float
-        Per-half AU intensities in [0, 1] as :attr:`sandbox.facs.Pose.action_units` gives
+        Per-half AU intensities in [0, 1] as :attr:`sandbox.face.facs.Pose.action_units` gives
         them (``"AU12L"``, ``"AU12R"``, ``"AU26"``); missing keys are 0.
 
     Returns
@@ -144,7 +144,7 @@ def head_transform(face: Face, yaw: float, pitch: float, roll: float) -> tuple[n
 
     Angles in radians: yaw about +y (towards the subject's left), pitch about +x (nodding
     down), roll about +z. A point ``p`` of the head lands at ``R p + position``, which is
-    ``R (p - pivot) + pivot``, the same as :func:`sandbox.facs.pose` with ``head_rotation``.
+    ``R (p - pivot) + pivot``, the same as :func:`sandbox.face.facs.pose` with ``head_rotation``.
     """
     q = quat_multiply(quat_from_axis_angle([0.0, 1.0, 0.0], yaw),
                       quat_multiply(quat_from_axis_angle([1.0, 0.0, 0.0], pitch),
@@ -216,7 +216,7 @@ class FaceLab:
     Parameters
     ----------
     density : float, optional
-        Mesh density for :func:`sandbox.face.generic_face` (0.8: about 4,300 vertices).
+        Mesh density for :func:`sandbox.face.head_mesh.generic_face` (0.8: about 4,300 vertices).
     width, height : int, optional
         Size of the 3D view in CSS pixels.
 
@@ -236,11 +236,11 @@ class FaceLab:
     symmetric : ipywidgets.Checkbox
         When ticked, moving one side of an AU moves the other.
     emotion_sliders : dict of str to ipywidgets.FloatSlider
-        Emotion weights for :func:`sandbox.facs.mix_emotions`; CSS ``anima-emotion-<name>``.
+        Emotion weights for :func:`sandbox.face.facs.mix_emotions`; CSS ``anima-emotion-<name>``.
     eye_opening, gaze_yaw, gaze_pitch, head_yaw, head_pitch, head_roll : ipywidgets.FloatSlider
     conform_sliders : dict of str to ipywidgets.FloatSlider
     preset : ipywidgets.Dropdown
-        ``"generic"`` or one of :data:`sandbox.face.PRESETS`.
+        ``"generic"`` or one of :data:`sandbox.face.head_mesh.PRESETS`.
     path : str
         ``"morph"`` or ``"blend"``: which way the last update drew the face.
     weights : dict of str to float
@@ -579,7 +579,7 @@ class LipSyncView(_TimerPlayback):
 
     Attributes
     ----------
-    clip : sandbox.visemes.LipSync
+    clip : sandbox.face.visemes.LipSync
     keys : tuple of str
         The morph targets the clip animates.
     times, influences : ndarray
@@ -619,7 +619,7 @@ def default_expression_tracks() -> dict[str, Track]:
     ``"head yaw"`` (radians, TCB with the default tension 0: smooth, it may overshoot a
     little), ``"eye opening"`` in [-1, 1] and ``"happiness"`` in [0, 1] (tension 1: flat
     tangents at every key, so the curve never leaves the range of its keys and
-    :func:`sandbox.facs.pose` never sees an intensity outside [0, 1]).
+    :func:`sandbox.face.facs.pose` never sees an intensity outside [0, 1]).
     """
     flat = {"interpolation": "tcb", "tension": 1.0}
     return {
@@ -642,9 +642,9 @@ def expression_frames(face: Face, tracks: Mapping[str, Track], fps: float = LIP_
     Parameters
     ----------
     face : Face
-    tracks : mapping of str to sandbox.keyframes.Track
+    tracks : mapping of str to sandbox.keyframing.track.Track
         ``"head yaw"`` (radians about +y, optional), ``"eye opening"`` (optional, in
-        [-1, 1]) and any emotion names of :data:`sandbox.facs.EMOTIONS` (weights in [0, 1]).
+        [-1, 1]) and any emotion names of :data:`sandbox.face.facs.EMOTIONS` (weights in [0, 1]).
     fps : float
         Frames per second.
 
@@ -653,14 +653,14 @@ def expression_frames(face: Face, tracks: Mapping[str, Track], fps: float = LIP_
     times : ndarray, shape (m,)
         From the earliest key to the latest, both included.
     weights : list of dict
-        Per-half AU intensities of :func:`sandbox.facs.pose` at each frame.
+        Per-half AU intensities of :func:`sandbox.face.facs.pose` at each frame.
     head : ndarray, shape (m, 7)
         Head quaternion [s, x, y, z] and position (:func:`head_transform`) at each frame.
 
     Raises
     ------
     ValueError
-        An unknown track name, or a sampled value :func:`sandbox.facs.pose` refuses (an
+        An unknown track name, or a sampled value :func:`sandbox.face.facs.pose` refuses (an
         eye opening or emotion weight that overshoots its range between keys).
     """
     emotions = [k for k in tracks if k not in ("head yaw", "eye opening")]
@@ -690,9 +690,9 @@ def expression_frames(face: Face, tracks: Mapping[str, Track], fps: float = LIP_
 class ExpressionKeysView(_TimerPlayback):
     """Expressive parameters keyed like any other parameter (§17.4.1), played on the face.
 
-    Head yaw, eye opening and emotion weights are :class:`sandbox.keyframes.Track` objects;
+    Head yaw, eye opening and emotion weights are :class:`sandbox.keyframing.track.Track` objects;
     :func:`expression_frames` samples them at :data:`LIP_SYNC_FPS` and poses the face with
-    :func:`sandbox.facs.pose` at each frame. Play steps the frames from a kernel timer (as
+    :func:`sandbox.face.facs.pose` at each frame. Play steps the frames from a kernel timer (as
     :class:`LipSyncView` does): each tick sends the morph influences of the few AUs in use and
     the head group's quaternion and position.
 

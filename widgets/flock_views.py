@@ -1,6 +1,6 @@
 """Views of a flock: boids as small cones in 3D, sliders for the urges, plots of order.
 
-The flock is computed by :mod:`sandbox.boids` into a :class:`~sandbox.boids.FlockClip`
+The flock is computed by :mod:`sandbox.flocking.flock` into a :class:`~sandbox.flocking.flock.FlockClip`
 (positions and scalar-first heading quaternions per frame); this module only turns the clip
 into vertex buffers and steps through them.
 
@@ -8,7 +8,7 @@ How the motion reaches the browser. A few hundred boids as one pythreejs mesh ea
 mean hundreds of draw calls per frame. Instead the flock is **one** skinned mesh: every boid
 is a five-vertex pyramid (a "cone") bound wholly to a bone of its own, and the clip's
 positions and heading quaternions become one position and one quaternion keyframe track per
-bone, shipped once and played by a :class:`widgets.playback.ClipPlayer`. The browser's
+bone, shipped once and played by a :class:`widgets.base.playback.ClipPlayer`. The browser's
 AnimationMixer interpolates the bones at the display's rate and the GPU places the pyramids
 (skinning, as in chapter 07, with one bone per boid): no kernel round trip per frame, one
 draw call per frame. (Streaming vertex buffers from a kernel timer, the first version,
@@ -17,7 +17,7 @@ display's rate.)
 
 Conventions: y up, scene units, quaternions scalar-first ``[s, x, y, z]`` from the core;
 the cones' local forward axis is +x and their local up +y (pass ``forward=(1, 0, 0),
-body_up=(0, 1, 0)`` to :meth:`sandbox.boids.Flock.run`, as the views here do).
+body_up=(0, 1, 0)`` to :meth:`sandbox.flocking.flock.Flock.run`, as the views here do).
 
 Taught in: chapters/14_flocking.ipynb
 """
@@ -32,15 +32,15 @@ import numpy as np
 import numpy.typing as npt
 import pythreejs as p3
 
-from sandbox._validation import as_finite_array, check_positive
-from sandbox.boids import FlockClip, SphereObstacle, obstacle_course, turnback_scene
+from sandbox.checks import as_finite_array, check_positive
+from sandbox.flocking import FlockClip, obstacle_course, SphereObstacle, turnback_scene
 
-from .convert import float32_array
-from .messages import MessageLine
-from .static_figure import StaticFigure
-from .view_parts import FigureImage, caption
-from .playback import ClipPlayer
-from .viewer import Viewer3D, label_sprite, make_mesh
+from .base.convert import float32_array
+from .base.messages import MessageLine
+from .base.static_figure import StaticFigure
+from .base.view_parts import FigureImage, caption
+from .base.playback import ClipPlayer
+from .base.viewer import Viewer3D, label_sprite, make_mesh
 
 __all__ = [
     "FORWARD", "BODY_UP", "PRIORITY_PRESETS", "FlockLab", "TurnbackComparison", "cone_geometry",
@@ -159,7 +159,7 @@ def urges_figure(p: npt.ArrayLike, desired: dict[str, np.ndarray], v: npt.ArrayL
                  width: float = 7.6) -> StaticFigure:
     """Top view (x right, z down the page) of each urge's desired velocities, one panel each.
 
-    ``desired`` is what :meth:`sandbox.boids.Flock.desired_velocities` returns; the change
+    ``desired`` is what :meth:`sandbox.flocking.flock.Flock.desired_velocities` returns; the change
     each urge asks for, desired minus current velocity ``v``, is drawn as an arrow from each
     boid.
     """
@@ -195,7 +195,7 @@ def _obstacle_meshes(obstacles: Sequence[Any], prefix: str) -> list[p3.Mesh]:
 
 
 class FlockLab(ipw.VBox):
-    """The obstacle course of :func:`sandbox.boids.obstacle_course` with its urges on sliders.
+    """The obstacle course of :func:`sandbox.flocking.flock.obstacle_course` with its urges on sliders.
 
     Change weights, the acceleration budget, the combiner or the priority order, press
     **Recompute** (a progress bar follows the core's run), then Play. Below the scene, the
@@ -346,7 +346,7 @@ class FlockLab(ipw.VBox):
 
 
 class TurnbackComparison(ipw.VBox):
-    """Plain averaging beside allocation on :func:`sandbox.boids.turnback_scene`.
+    """Plain averaging beside allocation on :func:`sandbox.flocking.flock.turnback_scene`.
 
     The leader (red) turns back; its followers (blue) feel "follow the leader" and "keep
     migrating east" equally. Both runs share one scene, side by side (averaging on the left,

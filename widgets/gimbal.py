@@ -8,9 +8,9 @@ after it. With fixed angles (extrinsic, world axes) the ring of θ3 is outermost
 turn is about a world axis and carries the two earlier ones.
 
 Every orientation comes from the core: ring k's quaternion is
-:func:`sandbox.euler_angles.quat_from_euler` of the angles with those of the inner
+:func:`sandbox.rotations.euler.quat_from_euler` of the angles with those of the inner
 rings set to 0, the airplane's is that of all three angles, and the plot is the smallest
-singular value of :func:`~sandbox.euler_angles.euler_rates_jacobian`, whose columns
+singular value of :func:`~sandbox.rotations.euler.euler_rates_jacobian`, whose columns
 are the three ring axes. When the axes of rings 1 and 3 line up the two rings lie in one
 plane, the Jacobian loses rank and one direction of turning (the amber axis) is out of
 reach: the widget says so in words.
@@ -27,17 +27,16 @@ import numpy as np
 import PIL.Image
 import pythreejs as p3
 
-from sandbox._validation import as_finite_array, check_choice
-from sandbox.euler_angles import (EULER_ORDERS, euler_from_quat, euler_rates_jacobian,
-                                  quat_from_euler)
-from sandbox.quaternion import quat_from_axis_angle
-from sandbox.rotation_conversions import matrix_from_quat
+from sandbox.checks import as_finite_array, check_choice
+from sandbox.rotations import euler_from_quat, EULER_ORDERS, euler_rates_jacobian, quat_from_euler
+from sandbox.rotations import quat_from_axis_angle
+from sandbox.rotations import matrix_from_quat
 
-from .convert import threejs_quat_tuple
-from .messages import MessageLine
-from .static_figure import StaticFigure
-from .throttle import Throttle
-from .viewer import Viewer3D, check_object_name, label_sprite
+from .base.convert import threejs_quat_tuple
+from .base.messages import MessageLine
+from .base.static_figure import StaticFigure
+from .base.throttle import Throttle
+from .base.viewer import Viewer3D, check_object_name, label_sprite
 
 __all__ = ["AXIS_COLORS", "LOCKED_SIGMA", "NEAR_LOCK_SIGMA", "GimbalLab",
            "make_airplane", "orders_gallery", "ring_quaternions", "show_gimbal"]
@@ -161,7 +160,7 @@ class GimbalLab(ipw.VBox):
     angles : array-like of 3 floats
         Starting (θ1, θ2, θ3) in degrees (the sliders are in degrees; radians inside).
     order : str
-        One of the 12 orders of :data:`sandbox.euler_angles.EULER_ORDERS`.
+        One of the 12 orders of :data:`sandbox.rotations.euler.EULER_ORDERS`.
     intrinsic : bool
         Euler angles (rotating axes, True) or fixed angles (world axes, False).
     width, height : int

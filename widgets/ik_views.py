@@ -4,19 +4,19 @@
 joint spheres, a target sphere moved by three sliders (or placed by double-clicking the
 figure's plane), a solver menu (``transpose``, ``pinv``, ``dls``, ``ccd``) with a damping
 slider, the residual of every iteration plotted, a status line from the core's
-:class:`sandbox.ik.IKReport`, and the recorded iterations replayed in the browser by a
-:class:`~widgets.playback.ClipPlayer` (a translucent "ghost" chain that walks from the start
+:class:`sandbox.kinematics.ik.IKReport`, and the recorded iterations replayed in the browser by a
+:class:`~widgets.base.playback.ClipPlayer` (a translucent "ghost" chain that walks from the start
 pose to the solution, one iteration per frame). Extra goals hold other effectors where they
 were (two feet planted while a hand reaches).
 
-:class:`FKStackView` steps through the matrix stack of :func:`sandbox.kinematics.forward_kinematics`
+:class:`FKStackView` steps through the matrix stack of :func:`sandbox.kinematics.forward.forward_kinematics`
 (push going down, pop when backtracking). Static figures compare the solvers' residuals, show
 the two elbow solutions of a two-link arm and a continuum of solutions of a three-link arm, and
 draw skeletons from the front.
 
-Every number is computed by the core (:mod:`sandbox.skeleton`, :mod:`sandbox.kinematics`,
-:mod:`sandbox.ik`); this module only converts and draws. Conventions: y up, metres for the demo figure, angles in radians in the
-core; quaternions scalar-first ``[s, x, y, z]`` until :mod:`widgets.convert` reorders them.
+Every number is computed by the core (:mod:`sandbox.kinematics.skeleton`, :mod:`sandbox.kinematics.forward`,
+:mod:`sandbox.kinematics.ik`); this module only converts and draws. Conventions: y up, metres for the demo figure, angles in radians in the
+core; quaternions scalar-first ``[s, x, y, z]`` until :mod:`widgets.base.convert` reorders them.
 
 Taught in: chapters/06_skeletons_ik.ipynb
 """
@@ -31,19 +31,19 @@ import numpy as np
 import numpy.typing as npt
 import pythreejs as p3
 
-from sandbox._validation import as_finite_array, check_choice, check_positive
-from sandbox.ik import METHODS, Goal, IKReport, solve, two_link_ik
+from sandbox.checks import as_finite_array, check_choice, check_positive
+from sandbox.kinematics import Goal, IKReport, METHODS, solve, two_link_ik
 from sandbox.kinematics import forward_kinematics, joint_positions
-from sandbox.skeleton import Skeleton
-from sandbox.skeleton_examples import humanoid, planar_chain
+from sandbox.kinematics import Skeleton
+from sandbox.kinematics import humanoid, planar_chain
 
-from .convert import threejs_quat_tuple, vector_tuple
-from .messages import MessageLine
-from .playback import ClipPlayer
-from .static_figure import StaticFigure
-from .throttle import Throttle
-from .view_parts import FigureImage
-from .viewer import Viewer3D
+from .base.convert import threejs_quat_tuple, vector_tuple
+from .base.messages import MessageLine
+from .base.playback import ClipPlayer
+from .base.static_figure import StaticFigure
+from .base.throttle import Throttle
+from .base.view_parts import FigureImage
+from .base.viewer import Viewer3D
 
 __all__ = [
     "METHOD_COLOURS", "FKStackView", "IKLab", "SkeletonDrawing", "bone_frames", "status_html",
@@ -201,7 +201,7 @@ class IKLab(ipw.VBox):
     Parameters
     ----------
     skeleton : Skeleton, optional
-        Default :func:`sandbox.skeleton_examples.humanoid`.
+        Default :func:`sandbox.kinematics.examples.humanoid`.
     effector, root : str
         The chain being solved (its root's parent stays put). Default the left arm, from
         the shoulder to the hand.
@@ -215,11 +215,11 @@ class IKLab(ipw.VBox):
         is in the start pose) or ``{effector: (root, position)}``:
         ``{"l_ankle": "l_hip", "r_ankle": "r_hip"}`` plants two feet.
     method : str
-        Initial solver, one of :data:`sandbox.ik.METHODS`.
+        Initial solver, one of :data:`sandbox.kinematics.ik.METHODS`.
     damping : float
         λ of damped least squares.
     max_iter, tol : int, float
-        Passed to :func:`sandbox.ik.solve`.
+        Passed to :func:`sandbox.kinematics.ik.solve`.
     show_iterations : bool
         Show the ghost chain that replays the iterations.
 
@@ -391,7 +391,7 @@ class IKLab(ipw.VBox):
         return np.array([s.value for s in self.sliders])
 
     def goals(self) -> list[Goal]:
-        """What :func:`sandbox.ik.solve` is asked: the target, then the planted effectors."""
+        """What :func:`sandbox.kinematics.ik.solve` is asked: the target, then the planted effectors."""
         return [Goal(self.effector, self.target, root=self.root), *self._planted_goals]
 
     def set_target(self, x: float | None = None, y: float | None = None, z: float | None = None) -> None:
@@ -606,7 +606,7 @@ class FKStackView(ipw.VBox):
 
 def solver_comparison(skeleton: Skeleton, start: npt.ArrayLike, goals, methods=METHODS,
                       **options) -> dict[str, tuple[np.ndarray, IKReport]]:
-    """``{method: (pose, report)}`` of :func:`sandbox.ik.solve` for each method, same start."""
+    """``{method: (pose, report)}`` of :func:`sandbox.kinematics.ik.solve` for each method, same start."""
     return {m: solve(skeleton, start, goals, method=m, **options) for m in methods}
 
 

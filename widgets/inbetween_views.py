@@ -3,9 +3,9 @@ pose (keys, then interpolation) or straight ahead (each frame from the one befor
 
 :class:`ArcsView` moves two heads between the same two poses, one on a straight line and
 one dipping on an arc, both timed by the same ease-in/ease-out along their own arc length
-(:func:`sandbox.motion.reparameterize`). :class:`PoseToPoseView` sends one ball through key
-poses by interpolation (:class:`sandbox.keyframes.Track`) and another frame after frame, a
-damped spring chasing the next pose (:func:`sandbox.principles.spring_chain` with one mass):
+(:func:`sandbox.motion.distance_time.reparameterize`). :class:`PoseToPoseView` sends one ball through key
+poses by interpolation (:class:`sandbox.keyframing.track.Track`) and another frame after frame, a
+damped spring chasing the next pose (:func:`sandbox.principles.principles.spring_chain` with one mass):
 lively, but it reaches the poses late and overshoots them.
 
 Taught in: chapters/01_principles.ipynb
@@ -16,15 +16,25 @@ from __future__ import annotations
 import ipywidgets as ipw
 import numpy as np
 
-from sandbox.arclength import ArcLengthTable
-from sandbox.keyframes import Track
+from sandbox.motion import ArcLengthTable
+from sandbox.keyframing import Track
 from sandbox.motion import EaseInOut, reparameterize
 from sandbox.principles import spring_chain
 
 from .principles_views import FPS, _yaw
-from .view_parts import (ClipView, caption, colored_mesh, float_slider, head_group, label_sprite,
-                         points_object, polyline_object, sample_times, set_points)
-from .viewer import Viewer3D
+from .base.view_parts import (
+    ClipView,
+    caption,
+    colored_mesh,
+    float_slider,
+    head_group,
+    label_sprite,
+    points_object,
+    polyline_object,
+    sample_times,
+    set_points,
+)
+from .base.viewer import Viewer3D
 
 __all__ = ["ArcsView", "PoseToPoseView"]
 
@@ -118,10 +128,10 @@ class ArcsView(ClipView):
 class PoseToPoseView(ClipView):
     """Pose to pose against straight ahead, through the same five key poses.
 
-    Bottom: pose to pose, a Catmull-Rom :class:`~sandbox.keyframes.Track` through the poses:
+    Bottom: pose to pose, a Catmull-Rom :class:`~sandbox.keyframing.track.Track` through the poses:
     the ball is on each pose at its key time. Top: straight ahead, each frame computed
     from the previous one by a damped spring pulling the ball toward the next pose (one
-    mass of :func:`sandbox.principles.spring_chain`, driven by the poses held in turn). It
+    mass of :func:`sandbox.principles.principles.spring_chain`, driven by the poses held in turn). It
     moves freely but reaches each pose late, if at all. Dots: the poses; rings of small
     dots: where each ball is at the key times.
 

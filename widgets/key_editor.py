@@ -3,7 +3,7 @@ per-key tension, continuity and bias sliders.
 
 Mouse: drag a key to move it (in time and value); double-click empty space to add a key
 there; select a key and press "Delete key" to remove it. Every edit goes through the core
-(:mod:`sandbox.keysets`, :class:`sandbox.keyframes.Track`); the editor only draws.
+(:mod:`sandbox.keyframing.keysets`, :class:`sandbox.keyframing.track.Track`); the editor only draws.
 Other views follow the ``track`` trait (``editor.observe(fn, "track")``).
 """
 
@@ -14,13 +14,13 @@ import numpy as np
 import traitlets
 from matplotlib.figure import Figure
 
-from sandbox.keyframes import END_CONDITIONS, INTERPOLATIONS, Keys, Track
-from sandbox.keysets import delete_key, insert_key, move_key
+from sandbox.keyframing import END_CONDITIONS, INTERPOLATIONS, Keys, Track
+from sandbox.keyframing import delete_key, insert_key, move_key
 
-from .blit_canvas import BlitCanvas
+from .base.blit_canvas import BlitCanvas
 from .curve_plots import CURVE_COLOR, KEY_STYLE, SPEED_COLOR
-from .messages import MessageLine
-from .throttle import Throttle
+from .base.messages import MessageLine
+from .base.throttle import Throttle
 
 __all__ = ["KeyEditor", "show_curve"]
 
@@ -29,7 +29,7 @@ COMPONENT_NAMES = ("x", "y", "z", "w")
 
 
 class KeyEditor(ipw.VBox):
-    """Edit the keys of a :class:`~sandbox.keyframes.Track` with the mouse and sliders.
+    """Edit the keys of a :class:`~sandbox.keyframing.track.Track` with the mouse and sliders.
 
     Parameters
     ----------
@@ -59,7 +59,7 @@ class KeyEditor(ipw.VBox):
     def __init__(self, track: Track, samples: int = 300, throttle: float = 0.04,
                  figsize=(7.2, 4.4)) -> None:
         if not isinstance(track, Track):
-            raise ValueError(f"`track` must be a sandbox.keyframes.Track; got {type(track).__name__}")
+            raise ValueError(f"`track` must be a sandbox.keyframing.track.Track; got {type(track).__name__}")
         super().__init__()
         self.samples = int(samples)
         self.message = MessageLine()

@@ -5,7 +5,7 @@ the key marks and, while paused, the ball's position at once: a few small messag
 3D view follows a slider drag as fast as the figure. The playback clip (many widget models
 to replace) is rebuilt once the edits settle (:data:`CLIP_SETTLE` seconds after the last
 one) or when Play is pressed; playback itself runs in the browser
-(:class:`widgets.playback.ClipPlayer`).
+(:class:`widgets.base.playback.ClipPlayer`).
 """
 
 from __future__ import annotations
@@ -14,13 +14,13 @@ import ipywidgets as ipw
 import numpy as np
 import pythreejs as p3
 
-from sandbox.keyframes import Track
+from sandbox.keyframing import Track
 
-from .convert import float32_array
+from .base.convert import float32_array
 from .key_editor import KeyEditor
-from .playback import ClipPlayer
-from .throttle import Debounce
-from .viewer import Viewer3D, make_mesh, points_geometry
+from .base.playback import ClipPlayer
+from .base.throttle import Debounce
+from .base.viewer import Viewer3D, make_mesh, points_geometry
 
 __all__ = ["KeyframeLab", "keyframe_lab"]
 

@@ -2,15 +2,15 @@
 
 :class:`LifeBoard` is an ipympl figure built without pyplot (as :mod:`widgets.key_editor`):
 click or drag on the board to toggle cells; Play/Pause/Step run the automaton from a
-kernel timer (one whole-board step per frame through :func:`sandbox.life.run`, then one
+kernel timer (one whole-board step per frame through :func:`sandbox.automata.life.run`, then one
 blitted image; never a message per cell); a speed slider, Clear and Random; a rule menu
 and a typed rule; the boundary; a pattern menu; an RLE text box to paste a pattern from the
 web or export the board; and the population over time under the board. Refused input
 (a malformed rule or RLE, a pattern that does not fit) shows as a one-line message.
 
 :func:`board_figure` and :func:`population_figure` are static figures (PNG);
-:class:`CloudView` shows frames of :mod:`sandbox.automata3d` as point clouds in a
-:class:`~widgets.viewer.Viewer3D` and plays them with :class:`~widgets.playback.ClipPlayer`.
+:class:`CloudView` shows frames of :mod:`sandbox.automata.clouds` as point clouds in a
+:class:`~widgets.base.viewer.Viewer3D` and plays them with :class:`~widgets.base.playback.ClipPlayer`.
 """
 
 from __future__ import annotations
@@ -24,17 +24,17 @@ import pythreejs as p3
 from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap
 
-from sandbox.automata3d import voxel_points
-from sandbox.life import RULES, check_board, parse_rule, run
-from sandbox.life_patterns import PATTERNS, pattern, place
-from sandbox.life_rle import parse_rle, to_rle
+from sandbox.automata import voxel_points
+from sandbox.automata import check_board, parse_rule, RULES, run
+from sandbox.automata import pattern, PATTERNS, place
+from sandbox.automata import parse_rle, to_rle
 
-from .convert import float32_array
-from .blit_canvas import BlitCanvas
-from .messages import MessageLine
-from .playback import ClipPlayer
-from .static_figure import StaticFigure
-from .viewer import Viewer3D
+from .base.convert import float32_array
+from .base.blit_canvas import BlitCanvas
+from .base.messages import MessageLine
+from .base.playback import ClipPlayer
+from .base.static_figure import StaticFigure
+from .base.viewer import Viewer3D
 
 __all__ = ["CloudView", "LifeBoard", "board_figure", "population_figure", "show_life"]
 
@@ -71,7 +71,7 @@ class LifeBoard(ipw.VBox):
     board : array-like of bool, shape (h, w), optional
         Starting cells (default: a glider on an empty 48 x 72 board).
     rule : str, optional
-        B/S notation or a name from :data:`sandbox.life.RULES`.
+        B/S notation or a name from :data:`sandbox.automata.life.RULES`.
     boundary : {"dead", "torus"}, optional
     speed : float, optional
         Generations per second while playing.
@@ -420,7 +420,7 @@ class CloudView:
     Parameters
     ----------
     frames : ndarray, shape (k, nx, ny, nz)
-        Cloud density at k moments (:func:`sandbox.automata3d.cloud_run`).
+        Cloud density at k moments (:func:`sandbox.automata.clouds.cloud_run`).
     seconds_per_frame : float, optional
     threshold, spacing : float, optional
         Voxels thinner than ``threshold`` are not drawn; ``spacing`` is the voxel size in

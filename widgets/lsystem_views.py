@@ -1,13 +1,13 @@
 """Views of L-systems: each derivation step drawn in 2D, and a plant lab in 3D.
 
 :func:`derivation_figure` draws the strings of a derivation side by side with the turtle
-(:func:`sandbox.turtle.turtle`), the non-terminals written where they will grow, as in
+(:func:`sandbox.lsystems.interpretation.turtle`), the non-terminals written where they will grow, as in
 Figure 17.27 of the chapter. :func:`plant_objects` turns a 3D turtle drawing into pythreejs
 objects: the branches as one ``LineSegments`` coloured from trunk to twig, the leaves as
 one mesh of small leaf-shaped quads oriented by the turtle's frame. :class:`PlantLab` is the
 editor: axiom, productions, angle, steps and seed typed in, the plant redrawn, a malformed
 grammar explained in one line; every derivation step becomes a younger plant, and growth
-plays in the browser through :class:`~widgets.playback.ClipPlayer` (scale tracks: each
+plays in the browser through :class:`~widgets.base.playback.ClipPlayer` (scale tracks: each
 step appears, swells and hands over to the next).
 """
 
@@ -18,15 +18,15 @@ import numpy as np
 import pythreejs as p3
 from matplotlib.collections import LineCollection
 
-from sandbox.lsystem import LSystem, parse_stages
-from sandbox.lsystem_examples import EXAMPLES
-from sandbox.turtle import TurtleDrawing, turtle
+from sandbox.lsystems import LSystem, parse_stages
+from sandbox.lsystems import EXAMPLES
+from sandbox.lsystems import turtle, TurtleDrawing
 
-from .convert import float32_array
-from .messages import MessageLine
-from .playback import ClipPlayer
-from .static_figure import StaticFigure
-from .viewer import Viewer3D
+from .base.convert import float32_array
+from .base.messages import MessageLine
+from .base.playback import ClipPlayer
+from .base.static_figure import StaticFigure
+from .base.viewer import Viewer3D
 
 __all__ = ["PlantLab", "derivation_figure", "plant_objects", "show_plant"]
 
@@ -140,7 +140,7 @@ class PlantLab:
     Parameters
     ----------
     example : str, optional
-        A key of :data:`sandbox.lsystem_examples.EXAMPLES` to start from.
+        A key of :data:`sandbox.lsystems.examples.EXAMPLES` to start from.
     seed : int, optional
         Seed for stochastic grammars (the *seed* box).
     seconds_per_step : float, optional
@@ -149,7 +149,7 @@ class PlantLab:
     Attributes
     ----------
     axiom, productions : ipywidgets.Text, ipywidgets.Textarea
-        The grammar (the notation of :mod:`sandbox.lsystem`, one production per line, and
+        The grammar (the notation of :mod:`sandbox.lsystems.lsystem`, one production per line, and
         ``from step k:`` lines for productions that change with age); edited text applies
         when the box loses focus.
     angle : ipywidgets.FloatSlider

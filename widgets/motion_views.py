@@ -2,8 +2,8 @@
 and its accuracy, and the chapter's Figure 17.7 as a widget, ticks every Δt along one path
 under three timings, played in 3D.
 
-Every number drawn here comes from :mod:`sandbox.arclength` and :mod:`sandbox.motion`
-(p(t) = p(u(s(t))) through :func:`sandbox.motion.reparameterize`); this module draws.
+Every number drawn here comes from :mod:`sandbox.motion.arclength` and :mod:`sandbox.motion.distance_time`
+(p(t) = p(u(s(t))) through :func:`sandbox.motion.distance_time.reparameterize`); this module draws.
 
 Taught in: chapters/03_motion_control.ipynb
 """
@@ -17,15 +17,24 @@ import ipywidgets as ipw
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.arclength import ArcLengthTable, arc_length
-from sandbox.keyframes import Track
+from sandbox.motion import arc_length, ArcLengthTable
+from sandbox.keyframing import Track
 from sandbox.motion import ConstantSpeed, from_velocity, reparameterize
 
 from .distance_time_views import TimingPicker
-from .static_figure import StaticFigure
-from .view_parts import (ClipView, caption, colored_mesh, float_slider, label_sprite,
-                         points_object, polyline_object, sample_times, set_points)
-from .viewer import Viewer3D
+from .base.static_figure import StaticFigure
+from .base.view_parts import (
+    ClipView,
+    caption,
+    colored_mesh,
+    float_slider,
+    label_sprite,
+    points_object,
+    polyline_object,
+    sample_times,
+    set_points,
+)
+from .base.viewer import Viewer3D
 
 __all__ = [
     "DEFAULT_PATH_KEYS", "DEFAULT_PATH_TIMES", "KeysOnlyView", "TicksAlongPath",
@@ -45,8 +54,8 @@ DEFAULT_PATH_KEYS = np.array([[-2.4, 0.0, 0.45], [-1.95, 0.22, -0.25], [-0.55, 0
 def chapter_motions() -> dict[str, Any]:
     """The chapter's two motions meeting the keys (0 s, 0 m) and (10 s, 20 m).
 
-    ``"jerky"``: 11 m/s for 1 s, then 1 m/s for 9 s (:func:`sandbox.motion.from_velocity`);
-    ``"uniform"``: 2 m/s throughout (:class:`sandbox.motion.ConstantSpeed`).
+    ``"jerky"``: 11 m/s for 1 s, then 1 m/s for 9 s (:func:`sandbox.motion.distance_time.from_velocity`);
+    ``"uniform"``: 2 m/s throughout (:class:`sandbox.motion.distance_time.ConstantSpeed`).
     """
     return {"jerky": from_velocity(lambda t: np.where(t < 1.0, 11.0, 1.0), np.arange(11.0)),
             "uniform": ConstantSpeed(2.0, 10.0)}
@@ -249,7 +258,7 @@ def arc_length_accuracy_figure(curve: Any, u0: float, u1: float,
 class TicksAlongPath(ClipView):
     """One path, three timings, a dot every Δt (the chapter's Figure 17.7, in 3D).
 
-    The path is a keyframe :class:`~sandbox.keyframes.Track` through position keys (the
+    The path is a keyframe :class:`~sandbox.keyframing.track.Track` through position keys (the
     black squares), drawn three times, one row per timing:
 
     * top, **uniform speed**: p(u(s(t))) with s(t) = L t / T;

@@ -1,10 +1,10 @@
 """Views of particle systems: tens of thousands of points in 3D, emitter sliders, a scene menu.
 
-The core (:mod:`sandbox.particles`) runs a scene into a :class:`~sandbox.particles.ParticleClip`
+The core (:mod:`sandbox.particles.system`) runs a scene into a :class:`~sandbox.particles.system.ParticleClip`
 (float32 positions, live masks and colours per frame). This module turns every frame into a
 pythreejs ``Points`` cloud of that frame's live particles (12 bytes of position and 3 of
-normalised uint8 colour each) and plays them as a flipbook (:mod:`widgets.flipbook`): all
-frames are shipped once, and a :class:`~widgets.playback.ClipPlayer` shows one at a time at
+normalised uint8 colour each) and plays them as a flipbook (:mod:`widgets.base.flipbook`): all
+frames are shipped once, and a :class:`~widgets.base.playback.ClipPlayer` shows one at a time at
 the display's rate, with no kernel round trip per frame. Recompute ships a new set.
 
 Point size is one value per scene (``PointsMaterial.size``, linked to a slider in the browser
@@ -24,17 +24,17 @@ import numpy as np
 import pythreejs as p3
 
 from sandbox.particles import (
-    ParticleClip, ParticleSystem, SphereCollider, Wind, figure_17_29, fireworks, fountain, smoke,
-    tunnelling_demo,
+    figure_17_29, fireworks, fountain, ParticleClip, ParticleSystem, smoke, SphereCollider,
+    tunnelling_demo, Wind,
 )
 
-from .convert import float32_array
-from .flipbook import PARKED, Flipbook, flipbook_duration
-from .messages import MessageLine
-from .playback import ClipPlayer
-from .static_figure import StaticFigure
-from .view_parts import FigureImage, caption
-from .viewer import Viewer3D, make_mesh
+from .base.convert import float32_array
+from .base.flipbook import PARKED, Flipbook, flipbook_duration
+from .base.messages import MessageLine
+from .base.playback import ClipPlayer
+from .base.static_figure import StaticFigure
+from .base.view_parts import FigureImage, caption
+from .base.viewer import Viewer3D, make_mesh
 
 __all__ = ["SCENES", "ParticleLab", "TunnellingDemo", "color_buffer", "frame_geometries",
            "scale_emitters"]
@@ -77,7 +77,7 @@ def frame_geometries(clip: ParticleClip) -> list[p3.BufferGeometry]:
 
     Each has a float32 ``position`` (live, 3) and a normalised uint8 ``color`` (live, 3)
     attribute. A frame with no live particle holds one black point at
-    :data:`widgets.flipbook.PARKED` (never in view).
+    :data:`widgets.base.flipbook.PARKED` (never in view).
     """
     if clip.position is None or clip.alive is None or clip.color is None:
         raise ValueError("`clip` must record the fields ('position', 'alive', 'color')")
@@ -280,7 +280,7 @@ class TunnellingDemo(ipw.VBox):
 
     The dt slider picks a step; a step longer than the radius R can already tunnel (a
     particle found past the centre is pushed out of the far side), one longer than 2R can
-    jump the ball altogether. The plot shows :func:`sandbox.particles.tunnelling_demo` for
+    jump the ball altogether. The plot shows :func:`sandbox.particles.system.tunnelling_demo` for
     discrete and continuous collisions over a range of steps, with the chosen one marked.
     """
 

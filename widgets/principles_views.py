@@ -1,13 +1,13 @@
 """3D views of the principles of animation (§17.1): timing, squash and stretch, anticipation
 with follow-through and exaggeration, and overlapping action in a spring-chain ponytail.
 
-Each view is a :class:`widgets.view_parts.ClipView`: its sliders go to one core computation
-(:mod:`sandbox.easing`, :mod:`sandbox.motion`, :mod:`sandbox.principles`), whose frames are
-shipped once to the browser and played there by a :class:`~widgets.playback.ClipPlayer`.
+Each view is a :class:`widgets.base.view_parts.ClipView`: its sliders go to one core computation
+(:mod:`sandbox.principles.easing`, :mod:`sandbox.motion.distance_time`, :mod:`sandbox.principles.principles`), whose frames are
+shipped once to the browser and played there by a :class:`~widgets.base.playback.ClipPlayer`.
 Sliders are bounded to values the core accepts; a combination it refuses shows a sentence.
 
 Conventions: y up, scene units (metres in the captions), seconds, quaternions scalar-first
-``[s, x, y, z]`` (three.js order is made in :mod:`widgets.convert`).
+``[s, x, y, z]`` (three.js order is made in :mod:`widgets.base.convert`).
 
 Taught in: chapters/01_principles.ipynb
 """
@@ -18,16 +18,28 @@ import ipywidgets as ipw
 import numpy as np
 import pythreejs as p3
 
-from sandbox.easing import ease
+from sandbox.principles import ease
 from sandbox.motion import ConstantAcceleration
-from sandbox.principles import (bouncing_ball, exaggerate, quat_aligning_y, spring_chain,
-                                spring_chain_max_dt, squash_stretch, three_phase_motion)
-from sandbox.quaternion import quat_from_axis_angle, quat_multiply, quat_rotate
+from sandbox.principles import (
+    bouncing_ball, exaggerate, quat_aligning_y, spring_chain, spring_chain_max_dt, squash_stretch,
+    three_phase_motion,
+)
+from sandbox.rotations import quat_from_axis_angle, quat_multiply, quat_rotate
 
-from .static_figure import StaticFigure
-from .view_parts import (ClipView, FigureImage, caption, colored_mesh, float_slider, head_group,
-                         label_sprite, polyline_object, sample_times, set_points)
-from .viewer import Viewer3D
+from .base.static_figure import StaticFigure
+from .base.view_parts import (
+    ClipView,
+    FigureImage,
+    caption,
+    colored_mesh,
+    float_slider,
+    head_group,
+    label_sprite,
+    polyline_object,
+    sample_times,
+    set_points,
+)
+from .base.viewer import Viewer3D
 
 __all__ = [
     "AnticipationView", "FollowThroughView", "SquashStretchView", "TimingView",
@@ -53,7 +65,7 @@ class TimingView(ClipView):
     Bottom: a force F pushes each box for ``PUSH_TIME`` s, then friction stops it. With
     a = F / m the heavy box starts slowly and soon stops; the light one shoots off: we read
     weight from acceleration. Each push and each slide is a
-    :class:`sandbox.motion.ConstantAcceleration`.
+    :class:`sandbox.motion.distance_time.ConstantAcceleration`.
 
     Attributes
     ----------
@@ -172,8 +184,8 @@ def playback_stretch_rotations(Q: np.ndarray) -> np.ndarray:
 class SquashStretchView(ClipView):
     """A bouncing ball that stretches along its velocity and squashes on contact (§17.1.3).
 
-    The trajectory is :func:`sandbox.principles.bouncing_ball` (exact parabolas, one contact
-    frame per impact); the scales and rotations are :func:`sandbox.principles.squash_stretch`
+    The trajectory is :func:`sandbox.principles.principles.bouncing_ball` (exact parabolas, one contact
+    frame per impact); the scales and rotations are :func:`sandbox.principles.principles.squash_stretch`
     of its velocities. The volume s_x s_y s_z stays 1 on every frame (the readout shows the
     largest deviation); "rigid" keeps the ball round. The clip opens paused just before the
     first impact, the fastest frame, so the stretch shows before Play.
@@ -254,8 +266,8 @@ class AnticipationView(ClipView):
     """An arm swing without and with anticipation and follow-through, and an exaggeration gain.
 
     Left arm: the plain swing, eased from the start pose to the target in the action time.
-    Right arm: :func:`sandbox.principles.three_phase_motion` (wind up, swing past the target,
-    settle), then :func:`sandbox.principles.exaggerate` about the plain swing with the gain
+    Right arm: :func:`sandbox.principles.principles.three_phase_motion` (wind up, swing past the target,
+    settle), then :func:`sandbox.principles.principles.exaggerate` about the plain swing with the gain
     (0 gives the plain swing back, above 1 exaggerates the wind-up and the overshoot).
     The plot shows both angles and the three phases.
 
@@ -376,7 +388,7 @@ class AnticipationView(ClipView):
 # -- overlapping action: a ponytail on a spring chain ------------------------------------------
 class FollowThroughView(ClipView):
     """Two heads turn and stop; on the left the ponytail is rigid, on the right it is a damped
-    spring chain (:func:`sandbox.principles.spring_chain`) dragged by the back of the head.
+    spring chain (:func:`sandbox.principles.principles.spring_chain`) dragged by the back of the head.
 
     The spring hair lags behind the turn and keeps swinging after the head has stopped
     (follow-through and overlapping action, §17.1.2); the rigid one stops dead with it. The

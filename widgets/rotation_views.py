@@ -1,17 +1,17 @@
 """Views of interpolating orientations: five methods side by side, and the collapsing matrix.
 
 :class:`InterpolationRace` flies one airplane per method through the same orientation keys in
-one 3D view, played in the browser by a single :class:`~widgets.playback.ClipPlayer`, with the
+one 3D view, played in the browser by a single :class:`~widgets.base.playback.ClipPlayer`, with the
 angular speed of each method plotted under it. :class:`MatrixLerpDemo` blends two rotation
 matrices entry by entry and applies the blend to a mesh's vertices, so the object visibly
 flattens. Static figures show the chapter's 2D example, slerp against nlerp, and the 4D chord
 that nlerp projects back onto the sphere.
 
-Every orientation is sampled by the core (:mod:`sandbox.quaternion_interpolation`,
-:mod:`sandbox.quaternion_track`, :mod:`sandbox.rotation_conversions`,
-:mod:`sandbox.euler_angles`, :class:`sandbox.keyframes.Track`); this module only converts
+Every orientation is sampled by the core (:mod:`sandbox.rotations.interpolation`,
+:mod:`sandbox.rotations.quaternion_track`, :mod:`sandbox.rotations.conversions`,
+:mod:`sandbox.rotations.euler`, :class:`sandbox.keyframing.track.Track`); this module only converts
 and draws. Quaternions are scalar-first ``[s, x, y, z]`` here, as in the core;
-three.js order is made in :mod:`widgets.convert`.
+three.js order is made in :mod:`widgets.base.convert`.
 
 Taught in: chapters/04_rotations.ipynb
 """
@@ -26,20 +26,20 @@ import numpy as np
 import numpy.typing as npt
 import pythreejs as p3
 
-from sandbox._validation import as_finite_array, check_choice, check_in_range, check_positive
-from sandbox.euler_angles import EULER_ORDERS, euler_from_quat, quat_from_euler
-from sandbox.keyframes import Track
-from sandbox.quaternion import quat_angle_between, quat_from_axis_angle, quat_multiply
-from sandbox.quaternion_interpolation import align_keys, quat_de_casteljau, quat_nlerp, quat_slerp
-from sandbox.quaternion_track import QuaternionTrack
-from sandbox.rotation_conversions import matrix_from_quat, matrix_lerp, quat_from_matrix
+from sandbox.checks import as_finite_array, check_choice, check_in_range, check_positive
+from sandbox.rotations import euler_from_quat, EULER_ORDERS, quat_from_euler
+from sandbox.keyframing import Track
+from sandbox.rotations import quat_angle_between, quat_from_axis_angle, quat_multiply
+from sandbox.rotations import align_keys, quat_de_casteljau, quat_nlerp, quat_slerp
+from sandbox.rotations import QuaternionTrack
+from sandbox.rotations import matrix_from_quat, matrix_lerp, quat_from_matrix
 
-from .convert import float32_array, threejs_quat_tuple
+from .base.convert import float32_array, threejs_quat_tuple
 from .gimbal import label_sprite, make_airplane
-from .messages import MessageLine
-from .playback import ClipPlayer
-from .static_figure import StaticFigure
-from .viewer import Viewer3D
+from .base.messages import MessageLine
+from .base.playback import ClipPlayer
+from .base.static_figure import StaticFigure
+from .base.viewer import Viewer3D
 
 __all__ = [
     "DEFAULT_METHODS", "METHODS", "InterpolationRace", "MatrixLerpDemo", "airplane_edges",
@@ -82,7 +82,7 @@ def sample_method(method: str, times: npt.ArrayLike, Q: npt.ArrayLike, t: npt.Ar
     * ``"slerp"``, ``"nlerp"``, ``"squad"``: :class:`QuaternionTrack` with that interpolation.
     * ``"euler"``: the keys' Euler angles (:func:`euler_from_quat`, intrinsic ``order``,
       unwrapped so that no angle jumps by more than 180° between keys, as an animator keys
-      them) interpolated linearly by :class:`sandbox.keyframes.Track`, then
+      them) interpolated linearly by :class:`sandbox.keyframing.track.Track`, then
       :func:`quat_from_euler`.
     * ``"matrix"``: the keys' rotation matrices interpolated entry by entry (a linear
       :class:`Track` on the 9 entries: :func:`matrix_lerp` on each segment). The blend is not

@@ -1,12 +1,12 @@
 """Views of skinning: a tube arm skinned rigidly and smoothly, side by side, as the elbow bends.
 
-:class:`SkinningLab` shows the same tube arm (:func:`sandbox.skinning.tube_arm`) twice in one 3D
-view: on the left every vertex rides with its nearest bone (:func:`sandbox.skinning.rigid_skin`),
+:class:`SkinningLab` shows the same tube arm (:func:`sandbox.kinematics.skinning.tube_arm`) twice in one 3D
+view: on the left every vertex rides with its nearest bone (:func:`sandbox.kinematics.skinning.rigid_skin`),
 on the right the joints' transforms are blended with weights from distance falloff
-(:func:`sandbox.skinning.linear_blend_skin`). The weights are painted as vertex colours (blue
+(:func:`sandbox.kinematics.skinning.linear_blend_skin`). The weights are painted as vertex colours (blue
 upper arm, orange forearm, green hand; mixtures in the blend zones). Sliders bend the elbow and
 twist the wrist (degrees, a UI quantity) and set the falloff width; a toggle applies the core's
-:func:`sandbox.skinning.corrective_bulge` at the elbow. Each change replaces the meshes' position
+:func:`sandbox.kinematics.skinning.corrective_bulge` at the elbow. Each change replaces the meshes' position
 buffers in place; a readout gives how thick the elbow and the wrist stay.
 
 Static figures plot the weights along the arm and the thickness at the elbow and the wrist
@@ -26,18 +26,19 @@ import numpy as np
 import numpy.typing as npt
 import pythreejs as p3
 
-from sandbox._validation import check_in_range, check_positive
+from sandbox.checks import check_in_range, check_positive
 from sandbox.kinematics import forward_kinematics_vectorized
-from sandbox.skinning import (TubeArm, bone_distances, corrective_bulge, dense_weights,
-                              distance_weights, linear_blend_skin, nearest_joint, rigid_skin,
-                              tube_arm)
+from sandbox.kinematics import (
+    bone_distances, corrective_bulge, dense_weights, distance_weights, linear_blend_skin,
+    nearest_joint, rigid_skin, tube_arm, TubeArm,
+)
 
-from .convert import float32_array
-from .messages import MessageLine
-from .static_figure import StaticFigure
-from .throttle import Throttle
-from .view_parts import label_sprite
-from .viewer import Viewer3D
+from .base.convert import float32_array
+from .base.messages import MessageLine
+from .base.static_figure import StaticFigure
+from .base.throttle import Throttle
+from .base.view_parts import label_sprite
+from .base.viewer import Viewer3D
 
 __all__ = ["JOINT_COLOURS", "SkinningLab", "arm_pose", "show_skinning", "skin_thickness",
            "thickness_figure", "weight_colours", "weights_figure"]
@@ -89,11 +90,11 @@ class SkinningLab(ipw.VBox):
     Parameters
     ----------
     arm : TubeArm, optional
-        Default :func:`sandbox.skinning.tube_arm`.
+        Default :func:`sandbox.kinematics.skinning.tube_arm`.
     elbow, twist : float
         Starting elbow bend (0 to 150°) and wrist twist (±180°), degrees.
     falloff : float
-        Width of the blend zone of :func:`sandbox.skinning.distance_weights` (m).
+        Width of the blend zone of :func:`sandbox.kinematics.skinning.distance_weights` (m).
     bulge : bool
         Start with the corrective bulge on.
 

@@ -6,7 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import check_int, check_rng
+from ..checks import check_int, check_rng
+
+# The chapters' API is the result type; the helpers below are for the checkers of this package.
+__all__ = ["CheckResult"]
 
 MAX_CASES = 10_000
 """Most cases a checker runs in one call; raise it (``sandbox.exercises.checking.MAX_CASES``)
@@ -30,7 +33,6 @@ class CheckResult:
         return ("PASSED: " if self.passed else "NOT YET: ") + self.message
 
 
-
 def check_function(name: str, fn: object) -> None:
     """Refuse a student's "function" that cannot be called (a number, say)."""
     if not callable(fn):
@@ -40,12 +42,23 @@ def check_function(name: str, fn: object) -> None:
 def check_cases(name: str, cases: object, low: int = 1) -> int:
     """The number of cases to run: an integer >= ``low`` (a checker that compares nothing
     must not pass) and at most :data:`MAX_CASES`."""
-    return check_int(name, cases, low=low, high=MAX_CASES,
-                     hint="; raise sandbox.exercises.checking.MAX_CASES to allow more")
+    return check_int(
+        name,
+        cases,
+        low=low,
+        high=MAX_CASES,
+        hint="; raise sandbox.exercises.checking.MAX_CASES to allow more",
+    )
 
 
-def check_arguments(fn: object, cases: object, seed: object, low: int = 1,
-                    fn_name: str = "fn", cases_name: str = "cases"):
+def check_arguments(
+    fn: object,
+    cases: object,
+    seed: object,
+    low: int = 1,
+    fn_name: str = "fn",
+    cases_name: str = "cases",
+):
     """The shared entry checks of a checker: (cases, a Generator from ``seed``)."""
     check_function(fn_name, fn)
     return check_cases(cases_name, cases, low), check_rng("seed", seed)
@@ -56,14 +69,17 @@ def call_student(fn, *args):
     try:
         raw = np.asarray(fn(*args))
         if raw.dtype.kind == "c":
-            return None, CheckResult(False, "your function returned complex numbers; the answer "
-                                            "is real")
+            return None, CheckResult(
+                False, "your function returned complex numbers; the answer is real"
+            )
         return raw.astype(float), None
     except Exception as exc:  # a student's bug must not end the lesson
         return None, CheckResult(False, f"your function raised {type(exc).__name__}: {exc}")
 
 
-def first_difference(got: np.ndarray, expected: np.ndarray, rtol: float = 1e-8, atol: float = 1e-10):
+def first_difference(
+    got: np.ndarray, expected: np.ndarray, rtol: float = 1e-8, atol: float = 1e-10
+):
     """Index of the first entry where two arrays differ beyond tolerance, or None."""
     if got.shape != expected.shape:
         return "shape"

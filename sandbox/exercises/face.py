@@ -9,15 +9,15 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..face import generic_face
-from ..facs import action_unit_displacements, blend
+from ..face.facs import action_unit_displacements, blend
+from ..face.head_mesh import generic_face
 from .checking import CheckResult, call_student, check_arguments, first_difference
 
 __all__ = ["check_blend"]
 
 
 def check_blend(fn: Callable, cases: int = 8, seed: int = 0, density: float = 0.5) -> CheckResult:
-    """Compare ``fn(neutral, fields, weights) -> vertices`` with :func:`sandbox.facs.blend`.
+    """Compare ``fn(neutral, fields, weights) -> vertices`` with :func:`sandbox.face.facs.blend`.
 
     ``neutral`` has shape (V, 3); ``fields`` maps AU names (``"AU12"``) to displacement
     fields of shape (V, 3); ``weights`` maps some of those names to intensities in [0, 1]
@@ -47,8 +47,10 @@ def check_blend(fn: Callable, cases: int = 8, seed: int = 0, density: float = 0.
         if where is None:
             continue
         if where == "shape":
-            return CheckResult(False, f"case {case}: return the vertices, shape {expected.shape}; "
-                                      f"got shape {got.shape}")
+            return CheckResult(
+                False,
+                f"case {case}: return the vertices, shape {expected.shape}; got shape {got.shape}",
+            )
         hint = ""
         if not weights:
             hint = " With no weights the face must stay neutral."
@@ -57,7 +59,12 @@ def check_blend(fn: Callable, cases: int = 8, seed: int = 0, density: float = 0.
         elif np.allclose(got, neutral + sum(fields[k] for k in weights)):
             hint = " Each field must be multiplied by its intensity."
         return CheckResult(
-            False, f"case {case} (weights {weights}): vertex {where[0]} axis {where[1]} is "
-                   f"{got[where]:.6g}, expected {expected[where]:.6g}.{hint}")
-    return CheckResult(True, f"your blend matches sandbox.facs.blend on {cases} AU mixes "
-                             f"({face.vertices.shape[0]} vertices).")
+            False,
+            f"case {case} (weights {weights}): vertex {where[0]} axis {where[1]} is "
+            f"{got[where]:.6g}, expected {expected[where]:.6g}.{hint}",
+        )
+    return CheckResult(
+        True,
+        f"your blend matches sandbox.face.facs.blend on {cases} AU mixes "
+        f"({face.vertices.shape[0]} vertices).",
+    )

@@ -9,7 +9,12 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..boids import allocate_acceleration, average_urges, find_neighbours, separation_velocity
+from ..flocking.flock import (
+    allocate_acceleration,
+    average_urges,
+    find_neighbours,
+    separation_velocity,
+)
 from .checking import CheckResult, call_student, check_arguments, first_difference
 
 __all__ = ["check_allocation", "check_separation"]
@@ -17,7 +22,7 @@ __all__ = ["check_allocation", "check_separation"]
 
 def check_separation(fn: Callable, cases: int = 12, seed: int = 0) -> CheckResult:
     """Compare ``fn(p, v, separation_radius, speed) -> desired (n, 3)`` with
-    :func:`sandbox.boids.separation_velocity` (every mate visible, no field of view).
+    :func:`sandbox.flocking.flock.separation_velocity` (every mate visible, no field of view).
 
     Each mate j closer than r_s pushes boid i along the unit vector from j to i with
     strength ``speed (1 - d / r_s)``; the desired velocity is v plus the pushes.
@@ -37,8 +42,11 @@ def check_separation(fn: Callable, cases: int = 12, seed: int = 0) -> CheckResul
         if where is None:
             continue
         if where == "shape":
-            return CheckResult(False, "return one desired velocity per boid, shape "
-                                      f"{expected.shape}; got shape {got.shape}")
+            return CheckResult(
+                False,
+                "return one desired velocity per boid, shape "
+                f"{expected.shape}; got shape {got.shape}",
+            )
         i = where[0]
         hint = ""
         pushes = expected - v
@@ -46,15 +54,18 @@ def check_separation(fn: Callable, cases: int = 12, seed: int = 0) -> CheckResul
             hint = " Your pushes point the wrong way: away from the mate is p_i - p_j."
         elif np.allclose(got, pushes):
             hint = " You returned only the push: the desired velocity is v plus the push."
-        return CheckResult(False, f"case {case} ({n} boids, r_s={rs:.3f}, speed={speed:.3f}): "
-                                  f"boid {i} should want {np.round(expected[i], 4).tolist()}, "
-                                  f"yours is {np.round(got[i], 4).tolist()}.{hint}")
+        return CheckResult(
+            False,
+            f"case {case} ({n} boids, r_s={rs:.3f}, speed={speed:.3f}): "
+            f"boid {i} should want {np.round(expected[i], 4).tolist()}, "
+            f"yours is {np.round(got[i], 4).tolist()}.{hint}",
+        )
     return CheckResult(True, f"your separation matches the sandbox on {cases} random flocks.")
 
 
 def check_allocation(fn: Callable, cases: int = 20, seed: int = 0) -> CheckResult:
     """Compare ``fn(requests (u, n, 3), budget) -> acceleration (n, 3)`` with
-    :func:`sandbox.boids.allocate_acceleration`: requests served fully in priority order
+    :func:`sandbox.flocking.flock.allocate_acceleration`: requests served fully in priority order
     (row 0 first) until the budget of acceleration magnitude runs out, the one that
     exhausts it in part, the rest not at all.
     """
@@ -63,7 +74,7 @@ def check_allocation(fn: Callable, cases: int = 20, seed: int = 0) -> CheckResul
         u, n = int(rng.integers(1, 5)), int(rng.integers(1, 6))
         requests = rng.normal(scale=3.0, size=(u, n, 3))
         if case % 4 == 1:
-            requests[0] = 0.0   # an urge with nothing to ask
+            requests[0] = 0.0  # an urge with nothing to ask
         budget = 0.0 if case == 2 else float(rng.uniform(0.5, 8.0))
         expected = allocate_acceleration(requests, budget)
         got, failure = call_student(fn, requests.copy(), budget)
@@ -73,8 +84,10 @@ def check_allocation(fn: Callable, cases: int = 20, seed: int = 0) -> CheckResul
         if where is None:
             continue
         if where == "shape":
-            return CheckResult(False, f"return one acceleration per boid, shape {expected.shape}; "
-                                      f"got shape {got.shape}")
+            return CheckResult(
+                False,
+                f"return one acceleration per boid, shape {expected.shape}; got shape {got.shape}",
+            )
         i = where[0]
         hint = ""
         norms = np.linalg.norm(got, axis=1)
@@ -82,10 +95,17 @@ def check_allocation(fn: Callable, cases: int = 20, seed: int = 0) -> CheckResul
             hint = " That is plain averaging; hand the budget out in priority order instead."
         elif norms.max() > budget + 1e-9:
             k = int(np.argmax(norms))
-            hint = (f" Boid {k}'s acceleration has length {norms[k]:.4f}, over the budget "
-                    f"{budget:g}.")
-        return CheckResult(False, f"case {case} ({u} urges, budget {budget:.3f}): boid {i} "
-                                  f"should get {np.round(expected[i], 4).tolist()}, yours is "
-                                  f"{np.round(got[i], 4).tolist()}.{hint}")
-    return CheckResult(True, f"your allocation matches the sandbox on {cases} random cases "
-                             "(including an empty budget and an urge with nothing to ask).")
+            hint = (
+                f" Boid {k}'s acceleration has length {norms[k]:.4f}, over the budget {budget:g}."
+            )
+        return CheckResult(
+            False,
+            f"case {case} ({u} urges, budget {budget:.3f}): boid {i} "
+            f"should get {np.round(expected[i], 4).tolist()}, yours is "
+            f"{np.round(got[i], 4).tolist()}.{hint}",
+        )
+    return CheckResult(
+        True,
+        f"your allocation matches the sandbox on {cases} random cases "
+        "(including an empty budget and an urge with nothing to ask).",
+    )

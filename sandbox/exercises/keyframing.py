@@ -9,7 +9,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..keyframes import hermite_segment, printed_tcb_tangents, tcb_tangents
+from ..keyframing.track import hermite_segment, printed_tcb_tangents, tcb_tangents
 from .checking import CheckResult, call_student, check_arguments, first_difference
 
 __all__ = ["check_hermite_segment", "check_tcb_tangents"]
@@ -29,7 +29,7 @@ def _random_cases(rng: np.random.Generator, count: int, uniform_first: int = 3):
 
 def check_tcb_tangents(fn: Callable, cases: int = 25, seed: int = 0) -> CheckResult:
     """Compare ``fn(times, values, tension, continuity, bias) -> (incoming, outgoing)``
-    with :func:`sandbox.keyframes.tcb_tangents` at the interior keys.
+    with :func:`sandbox.keyframing.track.tcb_tangents` at the interior keys.
 
     ``fn`` receives 1-D arrays of shape (n,) and returns two arrays of shape (n,);
     only entries 1 .. n-2 are compared (the end keys depend on an end condition).
@@ -41,8 +41,11 @@ def check_tcb_tangents(fn: Callable, cases: int = 25, seed: int = 0) -> CheckRes
         if failure is not None:
             return failure
         if got.ndim != 2 or got.shape[0] != 2 or got.shape[1] != times.shape[0]:
-            return CheckResult(False, f"return (incoming, outgoing), each of shape ({times.shape[0]},); "
-                                      f"got an array of shape {got.shape}")
+            return CheckResult(
+                False,
+                f"return (incoming, outgoing), each of shape ({times.shape[0]},); "
+                f"got an array of shape {got.shape}",
+            )
         expected = np.array(tcb_tangents(times, values, t, c, b, ends="chord"))
         where = first_difference(got[:, 1:-1], expected[:, 1:-1])
         if where is None:
@@ -51,8 +54,10 @@ def check_tcb_tangents(fn: Callable, cases: int = 25, seed: int = 0) -> CheckRes
         hint = ""
         printed = np.array(printed_tcb_tangents(times, values, t, c, b))
         if first_difference(got[:, 1:-1], printed[:, 1:-1]) is None:
-            hint = (" Your tangents match the formula as printed in the chapter: check which chord "
-                    "the (1 + b) factor multiplies (bias near +1 should lean on the left neighbour).")
+            hint = (
+                " Your tangents match the formula as printed in the chapter: check which chord "
+                "the (1 + b) factor multiplies (bias near +1 should lean on the left neighbour)."
+            )
         elif case >= 3:
             hint = " Uniform keys passed; remember the adjustment for uneven key spacing."
         return CheckResult(
@@ -79,10 +84,15 @@ def check_hermite_segment(fn: Callable, cases: int = 25, seed: int = 0) -> Check
         expected = hermite_segment(p0, p1, m0, m1, x)
         where = first_difference(got, expected)
         if where == "shape":
-            return CheckResult(False, f"return one value per x, shape {x.shape}; got shape {got.shape}")
+            return CheckResult(
+                False, f"return one value per x, shape {x.shape}; got shape {got.shape}"
+            )
         if where is not None:
             i = where[0]
-            return CheckResult(False, f"case {case}: at x = {x[i]:g} you return {got[i]:.6g}, "
-                                      f"expected {expected[i]:.6g} (p0={p0:.3g}, p1={p1:.3g}, "
-                                      f"m0={m0:.3g}, m1={m1:.3g}).")
+            return CheckResult(
+                False,
+                f"case {case}: at x = {x[i]:g} you return {got[i]:.6g}, "
+                f"expected {expected[i]:.6g} (p0={p0:.3g}, p1={p1:.3g}, "
+                f"m0={m0:.3g}, m1={m1:.3g}).",
+            )
     return CheckResult(True, f"your Hermite segment matches on {cases} random segments.")

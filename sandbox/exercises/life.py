@@ -9,7 +9,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..life import Rule, neighbour_counts, parse_rule
+from ..automata.life import Rule, neighbour_counts, parse_rule
 from .checking import CheckResult, call_student, check_arguments, check_function
 
 __all__ = ["check_cell_rule", "check_neighbour_counts"]
@@ -27,8 +27,11 @@ def check_cell_rule(fn: Callable, rule: str | Rule = "B3/S23") -> CheckResult:
             try:
                 got = fn(alive, n)
             except Exception as exc:  # a student's bug must not end the lesson
-                return CheckResult(False, f"your function raised {type(exc).__name__}: {exc} "
-                                          f"(alive={alive}, neighbours={n})")
+                return CheckResult(
+                    False,
+                    f"your function raised {type(exc).__name__}: {exc} "
+                    f"(alive={alive}, neighbours={n})",
+                )
             try:
                 got = bool(got)
             except Exception:  # noqa: BLE001 - an array or other odd value
@@ -37,9 +40,12 @@ def check_cell_rule(fn: Callable, rule: str | Rule = "B3/S23") -> CheckResult:
             if got != expected:
                 state = "A live" if alive else "A dead"
                 verdict = {True: "be alive", False: "be dead"}
-                return CheckResult(False, f"{state} cell with {n} live neighbours should "
-                                          f"{verdict[expected]} next under {r}; your function says "
-                                          f"{'alive' if got else 'dead'}.")
+                return CheckResult(
+                    False,
+                    f"{state} cell with {n} live neighbours should "
+                    f"{verdict[expected]} next under {r}; your function says "
+                    f"{'alive' if got else 'dead'}.",
+                )
     return CheckResult(True, f"your rule matches {r} in all 18 cases (2 states x 0-8 neighbours).")
 
 
@@ -58,7 +64,9 @@ def check_neighbour_counts(fn: Callable, cases: int = 20, seed: int = 0) -> Chec
             return failure
         expected = neighbour_counts(board, "dead")
         if got.shape != expected.shape:
-            return CheckResult(False, f"return one count per cell, shape {expected.shape}; got shape {got.shape}")
+            return CheckResult(
+                False, f"return one count per cell, shape {expected.shape}; got shape {got.shape}"
+            )
         bad = np.argwhere(got != expected)
         if bad.size:
             i, j = (int(v) for v in bad[0])
@@ -67,6 +75,9 @@ def check_neighbour_counts(fn: Callable, cases: int = 20, seed: int = 0) -> Chec
                 hint = " Your counts wrap around the edges (np.roll does): pad the board with dead cells first."
             elif np.array_equal(got, expected + board):
                 hint = " You count the cell itself too: leave out the offset (0, 0)."
-            return CheckResult(False, f"case {case} ({shape[0]}x{shape[1]} board): cell ({i}, {j}) has "
-                                      f"{int(expected[i, j])} live neighbours; you count {got[i, j]:g}.{hint}")
+            return CheckResult(
+                False,
+                f"case {case} ({shape[0]}x{shape[1]} board): cell ({i}, {j}) has "
+                f"{int(expected[i, j])} live neighbours; you count {got[i, j]:g}.{hint}",
+            )
     return CheckResult(True, f"your neighbour counts match on {cases} random boards.")

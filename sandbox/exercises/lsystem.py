@@ -9,8 +9,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..lsystem import LSystem
-from ..turtle import turtle
+from ..lsystems.interpretation import turtle
+from ..lsystems.lsystem import LSystem
 from .checking import CheckResult, check_arguments
 
 __all__ = ["check_rewrite", "check_turtle_end"]
@@ -43,8 +43,11 @@ def check_rewrite(fn: Callable, cases: int = 30, seed: int = 0) -> CheckResult:
         else:
             alphabet = list("ABF+-[]")
             string = "".join(rng.choice(alphabet, int(rng.integers(1, 12))))
-            rules = {s: "".join(rng.choice(alphabet, int(rng.integers(0, 5))))
-                     for s in "ABF" if rng.random() < 0.7}
+            rules = {
+                s: "".join(rng.choice(alphabet, int(rng.integers(0, 5))))
+                for s in "ABF"
+                if rng.random() < 0.7
+            }
         got, failure = _call(fn, string, dict(rules))
         if failure is not None:
             return failure
@@ -53,10 +56,14 @@ def check_rewrite(fn: Callable, cases: int = 30, seed: int = 0) -> CheckResult:
             continue
         hint = ""
         if got == _sequential(string, rules):
-            hint = (" You applied the rules one after another, so a symbol written by one rule was "
-                    "rewritten again by the next: every symbol must be replaced at the same time, "
-                    "from the old string.")
-        return CheckResult(False, f"rewriting {string!r} with {rules}: expected {expected!r}, got {got!r}.{hint}")
+            hint = (
+                " You applied the rules one after another, so a symbol written by one rule was "
+                "rewritten again by the next: every symbol must be replaced at the same time, "
+                "from the old string."
+            )
+        return CheckResult(
+            False, f"rewriting {string!r} with {rules}: expected {expected!r}, got {got!r}.{hint}"
+        )
     return CheckResult(True, f"your rewriting step matches on {cases} grammars and strings.")
 
 
@@ -76,7 +83,9 @@ def check_turtle_end(fn: Callable, cases: int = 25, seed: int = 0) -> CheckResul
             string = "".join(rng.choice(list("FF+-"), int(rng.integers(1, 14))))
             if rng.random() < 0.5:
                 cut = int(rng.integers(0, len(string) + 1))
-                string = string[:cut] + "[" + "".join(rng.choice(list("F+-"), 4)) + "]" + string[cut:]
+                string = (
+                    string[:cut] + "[" + "".join(rng.choice(list("F+-"), 4)) + "]" + string[cut:]
+                )
         got, failure = _call(fn, string, angle)
         if failure is not None:
             return failure
@@ -88,10 +97,21 @@ def check_turtle_end(fn: Callable, cases: int = 25, seed: int = 0) -> CheckResul
         expected = drawing.segments[-1, 0]
         if not np.allclose(got, expected, atol=1e-9):
             hint = ""
-            if np.allclose(got, turtle(string.replace("+", "x").replace("-", "+").replace("x", "-") + "F",
-                                       angle, degrees=True, dims=2).segments[-1, 0], atol=1e-9):
+            if np.allclose(
+                got,
+                turtle(
+                    string.replace("+", "x").replace("-", "+").replace("x", "-") + "F",
+                    angle,
+                    degrees=True,
+                    dims=2,
+                ).segments[-1, 0],
+                atol=1e-9,
+            ):
                 hint = " Your turns go the wrong way: + turns left (counter-clockwise)."
-            return CheckResult(False, f"{string!r} at {angle:g} degrees should end at "
-                                      f"({expected[0]:.4f}, {expected[1]:.4f}); you end at "
-                                      f"({got[0]:.4f}, {got[1]:.4f}).{hint}")
+            return CheckResult(
+                False,
+                f"{string!r} at {angle:g} degrees should end at "
+                f"({expected[0]:.4f}, {expected[1]:.4f}); you end at "
+                f"({got[0]:.4f}, {got[1]:.4f}).{hint}",
+            )
     return CheckResult(True, f"your turtle ends in the right place for {cases} strings.")

@@ -3,14 +3,8 @@ frame count each, printing their tables and drawing their figures (no rate is as
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
-
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
-from test_benchmarks import BROWSER_BENCHMARKS, run_benchmark  # noqa: E402
+from benchmark_runs import BROWSER_BENCHMARKS, run_benchmark
 
 SMALL_RUNS = {
     "bench_slider_latency.py": ["--changes", "3"],

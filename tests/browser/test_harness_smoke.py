@@ -15,8 +15,8 @@ NOTEBOOK = "scratch_smoke"
 CELLS = [
     """\
 import numpy as np
-from widgets.playback import ClipPlayer
-from widgets.viewer import Viewer3D, make_mesh
+from widgets.base.playback import ClipPlayer
+from widgets.base.viewer import Viewer3D, make_mesh
 
 viewer = Viewer3D(width=480, height=320)
 ball = make_mesh("sphere", "ball")

@@ -1,0 +1,81 @@
+"""Facial animation (section 17.4.1): a generic face built in code, conformation into
+individuals, FACS action units and emotions, and lip sync with visemes.
+
+Taught in: chapters/08_facial_animation.ipynb.
+"""
+
+from .facs import (
+    ACTION_UNITS,
+    EMOTION_CODES,
+    EMOTIONS,
+    INTENSITY_LETTERS,
+    ActionUnit,
+    Pose,
+    action_unit_basis,
+    action_unit_displacements,
+    blend,
+    canonical_key,
+    feature_weights,
+    mix_emotions,
+    parse_facs,
+    pose,
+)
+from .head_mesh import (
+    CONFORMATION_RANGES,
+    PRESETS,
+    EyeMesh,
+    Face,
+    conform,
+    generic_face,
+    mesh_report,
+    vertex_normals,
+)
+from .visemes import (
+    COMPONENTS,
+    MIN_DURATION,
+    PHONEMES,
+    VISEME_NAMES,
+    VISEMES,
+    LipSync,
+    Viseme,
+    lip_sync_action_units,
+    lip_sync_track,
+    phoneme_to_viseme,
+    viseme_action_units,
+)
+
+__all__ = [
+    "action_unit_basis",
+    "action_unit_displacements",
+    "ACTION_UNITS",
+    "ActionUnit",
+    "blend",
+    "canonical_key",
+    "COMPONENTS",
+    "conform",
+    "CONFORMATION_RANGES",
+    "EMOTION_CODES",
+    "EMOTIONS",
+    "EyeMesh",
+    "Face",
+    "feature_weights",
+    "generic_face",
+    "INTENSITY_LETTERS",
+    "lip_sync_action_units",
+    "lip_sync_track",
+    "LipSync",
+    "mesh_report",
+    "MIN_DURATION",
+    "mix_emotions",
+    "parse_facs",
+    "phoneme_to_viseme",
+    "PHONEMES",
+    "Pose",
+    "pose",
+    "PRESETS",
+    "vertex_normals",
+    "Viseme",
+    "viseme_action_units",
+    "VISEME_NAMES",
+    "VISEMES",
+]

@@ -1,0 +1,47 @@
+"""The principles of animation as computations (section 17.1): easing, squash and stretch,
+a bouncing ball, follow-through with a spring chain, anticipation and exaggeration.
+
+Taught in: chapters/01_principles.ipynb.
+"""
+
+from .easing import (
+    EASINGS,
+    CubicBezierEasing,
+    Easing,
+    cubic_bezier,
+    ease,
+    ease_derivative,
+)
+from .principles import (
+    BallTrajectory,
+    StabilityWarning,
+    ThreePhaseMotion,
+    bouncing_ball,
+    deformation_matrix,
+    exaggerate,
+    quat_aligning_y,
+    spring_chain,
+    spring_chain_max_dt,
+    squash_stretch,
+    three_phase_motion,
+)
+
+__all__ = [
+    "BallTrajectory",
+    "bouncing_ball",
+    "cubic_bezier",
+    "CubicBezierEasing",
+    "deformation_matrix",
+    "ease",
+    "ease_derivative",
+    "Easing",
+    "EASINGS",
+    "exaggerate",
+    "quat_aligning_y",
+    "spring_chain",
+    "spring_chain_max_dt",
+    "squash_stretch",
+    "StabilityWarning",
+    "three_phase_motion",
+    "ThreePhaseMotion",
+]

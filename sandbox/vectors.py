@@ -1,0 +1,176 @@
+"""Private helpers shared by the flock and particle modules: checked numbers, 3-vectors and rows.
+
+These names are public inside the package (imported by its modules) but not part of the
+chapters' API. The helpers validate at the public entries of
+:mod:`sandbox.flocking.flock`, :mod:`sandbox.particles.system` and the modules they are split into, and do
+the few row-wise vector operations those modules share.
+
+Conventions: a point array ``p`` has shape (n, 3), a vector shape (3,), the last axis holds
+the components x, y, z (y up); a row whose norm is at most ``EPS`` counts as zero and has
+no direction.
+
+Magnitudes: coordinates, vector components and the lengths, speeds, times and strengths of
+the parameters are finite real numbers of magnitude at most ``MAX_MAGNITUDE`` (1e100), and
+strictly positive ones are at least ``MIN_MAGNITUDE`` (1e-100). Inside that range the
+squares, products and quotients a step forms stay finite floats; beyond it they would
+overflow or underflow, so the entries refuse such input with a clear message. Booleans and
+complex numbers are refused wherever a real number is expected.
+
+Taught in: chapters/14_flocking.ipynb, chapters/15_particles.ipynb
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .checks import as_finite_array, check_positive, check_rng
+
+__all__: list[str] = []
+
+EPS = 1e-12
+MAX_MAGNITUDE = 1e100
+MIN_MAGNITUDE = 1e-100
+
+
+def check_rng_arg(rng: Any) -> np.random.Generator:
+    return check_rng("rng", rng)
+
+
+def bounded_real(
+    name: str, value: Any, allow_inf: bool = False, bound: float | None = MAX_MAGNITUDE
+) -> float:
+    """A real scalar (not a bool, complex, string or array), finite unless ``allow_inf``."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise ValueError(f"`{name}` must be a real number; got {value!r}")
+    try:
+        number = float(value)
+    except OverflowError:
+        raise ValueError(f"`{name}` must be a finite real number; got {value!r}") from None
+    if math.isnan(number) or (math.isinf(number) and not allow_inf):
+        raise ValueError(f"`{name}` must be a finite real number; got {value!r}")
+    if bound is not None and math.isfinite(number) and abs(number) > bound:
+        raise ValueError(f"`{name}` must have a magnitude of at most {bound:g}; got {value!r}")
+    return number
+
+
+def bounded_positive(name: str, value: Any, strict: bool = True, bounded: bool = True) -> float:
+    """A positive (or, with ``strict=False``, non-negative) number; with ``bounded``, in the
+    supported range [MIN_MAGNITUDE, MAX_MAGNITUDE] (0 allowed when not strict)."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, np.ndarray) or not isinstance(value, numbers.Real):
+        raise ValueError(f"`{name}` must be a real number; got {value!r}")
+    try:
+        number = check_positive(name, value, strict)
+    except OverflowError:
+        raise ValueError(f"`{name}` must be a finite real number; got {value!r}") from None
+    if not bounded:
+        return number
+    if number > MAX_MAGNITUDE:
+        raise ValueError(f"`{name}` must be at most {MAX_MAGNITUDE:g}; got {value!r}")
+    if strict and number < MIN_MAGNITUDE:
+        raise ValueError(f"`{name}` must be at least {MIN_MAGNITUDE:g}; got {value!r}")
+    return number
+
+
+def bounded_in_range(name: str, value: Any, low: float, high: float) -> float:
+    """A real scalar in the closed interval [low, high]."""
+    number = bounded_real(name, value)
+    if not low <= number <= high:
+        raise ValueError(f"`{name}` must lie in [{low:g}, {high:g}]; got {number:g}")
+    return number
+
+
+def bounded_array(
+    name: str,
+    values: npt.ArrayLike,
+    ndim: Any = None,
+    last_axis: int | None = None,
+    bounded: bool = True,
+) -> np.ndarray:
+    """A finite real array (booleans and complex numbers refused); with ``bounded``, within
+    ±MAX_MAGNITUDE."""
+    if isinstance(values, (bool, np.bool_)) or (
+        isinstance(values, np.ndarray) and values.dtype == bool
+    ):
+        raise ValueError(f"`{name}` must hold real numbers; got booleans")
+    arr = as_finite_array(name, values, ndim=ndim, last_axis=last_axis)
+    if arr.size and not isinstance(values, np.ndarray) and np.asarray(values).dtype == bool:
+        raise ValueError(f"`{name}` must hold real numbers; got booleans")
+    if bounded and arr.size:
+        top = float(np.max(np.abs(arr)))
+        if top > MAX_MAGNITUDE:
+            index = np.unravel_index(int(np.argmax(np.abs(arr))), arr.shape)
+            where = index[0] if len(index) == 1 else tuple(int(i) for i in index)
+            raise ValueError(
+                f"`{name}` must lie within ±{MAX_MAGNITUDE:g}; got {arr[index]:g} at index {where}"
+            )
+    return arr
+
+
+def check_points(name: str, values: npt.ArrayLike, n: int | None = None) -> np.ndarray:
+    arr = bounded_array(name, values, ndim=2, last_axis=3)
+    if n is not None and arr.shape[0] != n:
+        raise ValueError(f"`{name}` must have shape ({n}, 3); got {arr.shape}")
+    return arr
+
+
+def check_vec3(name: str, value: npt.ArrayLike) -> np.ndarray:
+    return bounded_array(name, value, ndim=1, last_axis=3)
+
+
+def row_norms(x: np.ndarray) -> np.ndarray:
+    """Euclidean norms of the rows of x, without overflow where a square would overflow.
+
+    The plain sum of squares serves every row it can; rows whose squares overflow are
+    scaled by their largest component first (|x| = m |x / m|).
+    """
+    with np.errstate(over="ignore"):
+        norm = np.sqrt(np.einsum("...i,...i->...", x, x))
+    if x.ndim == 1:
+        if np.isinf(norm):
+            scale = np.max(np.abs(x))
+            norm = scale * np.sqrt(np.sum((x / scale) ** 2))
+        return np.asarray(norm)
+    big = np.isinf(norm)
+    if big.any():
+        rows = x[big]
+        scale = np.max(np.abs(rows), axis=-1, keepdims=True)
+        unit = rows / scale
+        norm[big] = scale[..., 0] * np.sqrt(np.einsum("...i,...i->...", unit, unit))
+    return norm
+
+
+def row_norms_scaled(x: np.ndarray) -> np.ndarray:
+    """Norms of the rows of x with every row scaled by its largest component first.
+
+    Neither overflows nor underflows, however large or small the components (a row of
+    1e-200 has norm 1e-200, not 0); slower than :func:`row_norms`.
+    """
+    scale = np.max(np.abs(x), axis=-1)
+    safe = np.where(scale > 0, scale, 1.0)
+    unit = x / safe[..., None]
+    return scale * np.sqrt(np.einsum("...i,...i->...", unit, unit))
+
+
+def unit_rows(x: np.ndarray) -> np.ndarray:
+    """x / |x| row by row; zero rows stay zero."""
+    norm = row_norms(x)
+    return np.divide(x, norm[..., None], out=np.zeros_like(x), where=norm[..., None] > EPS)
+
+
+def check_unit(name: str, value: npt.ArrayLike) -> np.ndarray:
+    vec = check_vec3(name, value)
+    length = float(row_norms(vec))
+    if length <= EPS:
+        raise ValueError(
+            f"`{name}` must be a non-zero vector (length above {EPS:g}); got {vec.tolist()}"
+        )
+    return vec / length

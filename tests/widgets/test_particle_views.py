@@ -1,0 +1,112 @@
+"""Particle views headless: the flipbook frames equal the core's clip, the scene menu and the
+emitter sliders rebuild through the core, and extreme settings become messages."""
+
+import numpy as np
+import pytest
+
+from sandbox.particles import fountain, tunnelling_demo
+from widgets.base.flipbook import PARKED
+from widgets.particle_views import (
+    SCENES,
+    ParticleLab,
+    TunnellingDemo,
+    color_buffer,
+    frame_geometries,
+    scale_emitters,
+)
+
+
+@pytest.fixture(scope="module")
+def lab():
+    return ParticleLab("fountain", capacity=3000, steps=20, dt=1 / 30, seed=4)
+
+
+def test_flipbook_frames_are_the_cores_live_particles(lab):
+    expected = scale_emitters(fountain(4, capacity=16), capacity=3000, rng=4).run(
+        20, 1 / 30, fields=("position", "alive", "color"))
+    np.testing.assert_array_equal(lab.clip.position, expected.position)  # same seed, same run
+    assert len(lab.frames) == 21
+    assert not expected.alive[0].any()  # nothing born yet at t = 0: one parked point
+    np.testing.assert_array_equal(lab.frames[0].geometry.attributes["position"].array, [PARKED])
+    for k in (1, 9, 20):
+        alive = expected.alive[k]
+        shipped = lab.frames[k].geometry.attributes["position"].array
+        assert shipped.dtype == np.float32 and shipped.shape == (alive.sum(), 3)
+        np.testing.assert_array_equal(shipped, expected.position[k][alive])
+        colours = lab.frames[k].geometry.attributes["color"].array
+        assert colours.dtype == np.uint8
+        np.testing.assert_allclose(colours / 255, expected.color[k][alive], atol=0.5 / 255)
+    names = {track.name for track in lab.player.tracks}
+    assert names == {f"{frame.name}.position" for frame in lab.frames}
+    assert lab.player.interpolation == "step"
+    assert lab.player.duration == pytest.approx(21 / 30)
+    assert lab.clip.alive[-1].sum() > 100 and lab.message.widget.value == ""
+
+
+def test_frame_geometries_oracle_on_a_tiny_clip():
+    clip = fountain(0, capacity=60, rate=100.0).run(3, 0.1, fields=("position", "alive", "color"))
+    assert 0 < clip.alive[-1].sum() < 60
+    clip.alive[0] = False  # an empty frame holds one parked point
+    geometries = frame_geometries(clip)
+    np.testing.assert_array_equal(geometries[0].attributes["position"].array, [PARKED])
+    for k in range(1, 4):
+        pos = geometries[k].attributes["position"].array
+        col = geometries[k].attributes["color"].array
+        rows = [i for i in range(60) if clip.alive[k, i]]  # slow and obvious
+        assert pos.shape == (len(rows), 3)
+        for row, i in enumerate(rows):
+            np.testing.assert_array_equal(pos[row], clip.position[k, i].astype(np.float32))
+            assert np.all(np.abs(col[row] / 255 - clip.color[k, i]) <= 0.5 / 255 + 1e-9)
+    np.testing.assert_array_equal(color_buffer(np.array([[-1.0, 0.5, 2.0]])), [[0, 128, 255]])
+
+
+def test_sliders_scale_the_top_level_emitters_only():
+    base = SCENES["fireworks"]["build"](0, capacity=16)
+    scaled = scale_emitters(base, rate=2.0, speed=0.5, lifetime=3.0, capacity=99)
+    for a, b in zip(base.emitters, scaled.emitters):
+        assert b.rate == 2 * a.rate and b.speed == 0.5 * a.speed and b.lifetime == 3 * a.lifetime
+        assert b.on_death is a.on_death  # sparks keep their own parameters
+    assert scaled.capacity == 99
+
+
+def test_rate_slider_and_scene_menu_recompute(lab):
+    born = lab.system.born
+    lab.rate.value = 2.0
+    lab.recompute()
+    assert lab.system.born > 1.6 * born
+    lab.rate.value = 1.0
+    lab.recompute()
+    assert lab.message.widget.value == ""
+    for name in SCENES:
+        lab.scene.value = name
+        assert lab.message.widget.value == "", name
+        assert lab.viewer.widget in lab.children and lab.clip.t.shape == (21,)
+        assert lab.player.controls in lab.children and len(lab.frames) == 21
+    names = lab.viewer.names
+    assert "collider0" in names and "wind0" in names  # Figure 17.29: the ball and the wind box
+    assert lab.point_size.value == SCENES["Figure 17.29"]["size"]
+
+
+def test_extreme_settings_show_messages(lab):
+    lab.scene.value = "fountain"
+    lab.capacity.value = 500
+    lab.rate.value = 4.0
+    lab.recompute()
+    assert "capacity 500 is full" in lab.message.widget.value
+    assert lab.clip.alive.shape[1] == 500  # it still plays what fitted
+    lab.steps = 10**6  # a clip over the memory guard: an error, and the old clip stays
+    before = lab.clip
+    lab.recompute()
+    assert "MiB" in lab.message.widget.value and lab.clip is before
+    lab.steps = 20
+
+
+def test_tunnelling_demo_view_matches_the_core_and_warns():
+    view = TunnellingDemo()
+    assert view.discrete == [tunnelling_demo(d) for d in view.DTS]
+    assert max(view.continuous) == 0.0 and view.discrete[-1] > 0.3
+    assert "tunnel" in view.message.widget.value  # 1/30 s: 40 x 1/30 > 0.5
+    view.dt.value = 1 / 120  # a step of 0.33 < 2R but > R: a caught particle can be past the centre
+    assert "radius" in view.message.widget.value and view.discrete[3] > 0
+    view.dt.value = 1 / 960
+    assert view.message.widget.value == "" and "<b>0%</b> pass" in view.readout.value

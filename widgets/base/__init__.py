@@ -1,0 +1,14 @@
+"""The kit every view is built from.
+
+- :mod:`~widgets.base.viewer`: the 3D preview (a pythreejs scene with grid, axes, lights,
+  orbit camera) and its meshes.
+- :mod:`~widgets.base.playback`: a precomputed clip played by three.js keyframe tracks.
+- :mod:`~widgets.base.flipbook`: precomputed frames shown one at a time.
+- :mod:`~widgets.base.blit_canvas`: an ipympl figure that repaints only its moving artists.
+- :mod:`~widgets.base.static_figure`: a matplotlib figure shown as a PNG.
+- :mod:`~widgets.base.view_parts`: labelled sliders, figures that redraw, labels, point clouds.
+- :mod:`~widgets.base.convert`: core arrays to pythreejs values (the only place the
+  quaternion order changes).
+- :mod:`~widgets.base.messages`: the message line that shows bad input as a sentence.
+- :mod:`~widgets.base.throttle`: coalescing of slider storms and drags.
+"""
