@@ -1,9 +1,9 @@
-"""Private helpers shared by the flock and particle modules: checked numbers, 3-vectors and rows.
+"""Checked numbers, 3-vectors and rows shared by several packages of the core.
 
-These names are public inside the package (imported by its modules) but not part of the
-chapters' API. The helpers validate at the public entries of
-:mod:`sandbox.flocking.flock`, :mod:`sandbox.particles.system` and the modules they are split into, and do
-the few row-wise vector operations those modules share.
+These are the helpers the packages share (the flock and particle systems above all): checked
+real numbers and 3-vectors, row norms and unit rows, one ``EPS``, and the one blocking helper
+the fast kernels use to bound their temporaries. They are public names of a shared module,
+not part of any chapter's API (``__all__`` is empty).
 
 Conventions: a point array ``p`` has shape (n, 3), a vector shape (3,), the last axis holds
 the components x, y, z (y up); a row whose norm is at most ``EPS`` counts as zero and has
@@ -16,13 +16,13 @@ squares, products and quotients a step forms stay finite floats; beyond it they 
 overflow or underflow, so the entries refuse such input with a clear message. Booleans and
 complex numbers are refused wherever a real number is expected.
 
-Taught in: chapters/14_flocking.ipynb, chapters/15_particles.ipynb
-"""
+Taught in: chapters/14_flocking.ipynb, chapters/15_particles.ipynb"""
 
 from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -35,6 +35,36 @@ __all__: list[str] = []
 EPS = 1e-12
 MAX_MAGNITUDE = 1e100
 MIN_MAGNITUDE = 1e-100
+
+BLOCK_BYTES = 1 << 18
+"""Bytes of temporaries a blocked kernel keeps alive at once (256 KiB): small enough to stay
+in a core's cache, large enough that numpy's cost per call is spread over many rows."""
+
+
+def row_blocks(n_rows: int, row_bytes: int, budget: int = BLOCK_BYTES) -> Iterator[slice]:
+    """Slices that cover ``range(n_rows)`` in blocks of about ``budget`` bytes of temporaries.
+
+    A block holds ``max(1, budget // row_bytes)`` rows, so a kernel whose temporaries take
+    ``row_bytes`` per row stays within ``budget`` whatever the batch size.
+
+    Parameters
+    ----------
+    n_rows : int
+        Rows to cover.
+    row_bytes : int
+        Bytes of temporaries the kernel keeps per row (for example 10 float64 arrays of
+        4 columns: ``10 * 4 * 8``).
+    budget : int, optional
+        Bytes per block; default :data:`BLOCK_BYTES`.
+
+    Examples
+    --------
+    >>> [(b.start, b.stop) for b in row_blocks(10, row_bytes=8, budget=32)]
+    [(0, 4), (4, 8), (8, 10)]
+    """
+    step = max(1, int(budget) // max(1, int(row_bytes)))
+    for start in range(0, int(n_rows), step):
+        yield slice(start, min(start + step, int(n_rows)))
 
 
 def check_rng_arg(rng: Any) -> np.random.Generator:

@@ -9,7 +9,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..flocking.flock import (
+from ..flocking import (
     allocate_acceleration,
     average_urges,
     find_neighbours,

@@ -5,43 +5,43 @@ Taught in: chapters/08_facial_animation.ipynb.
 """
 
 from .facs import (
-    ACTION_UNITS,
-    EMOTION_CODES,
-    EMOTIONS,
-    INTENSITY_LETTERS,
-    ActionUnit,
-    Pose,
     action_unit_basis,
     action_unit_displacements,
+    ACTION_UNITS,
+    ActionUnit,
     blend,
     canonical_key,
+    EMOTION_CODES,
+    EMOTIONS,
     feature_weights,
+    INTENSITY_LETTERS,
     mix_emotions,
     parse_facs,
+    Pose,
     pose,
 )
 from .head_mesh import (
+    conform,
     CONFORMATION_RANGES,
-    PRESETS,
     EyeMesh,
     Face,
-    conform,
     generic_face,
     mesh_report,
+    PRESETS,
     vertex_normals,
 )
 from .visemes import (
     COMPONENTS,
-    MIN_DURATION,
-    PHONEMES,
-    VISEME_NAMES,
-    VISEMES,
-    LipSync,
-    Viseme,
     lip_sync_action_units,
     lip_sync_track,
+    LipSync,
+    MIN_DURATION,
     phoneme_to_viseme,
+    PHONEMES,
+    Viseme,
     viseme_action_units,
+    VISEME_NAMES,
+    VISEMES,
 )
 
 __all__ = [

@@ -20,7 +20,6 @@ from .environment import (
 )
 from .flock import (
     COMBINERS,
-    URGES,
     Flock,
     FlockClip,
     FlockParams,
@@ -29,14 +28,15 @@ from .flock import (
     random_flock,
     spread,
     turnback_scene,
+    URGES,
 )
 from .heading import (
     quat_from_heading,
 )
 from .neighbours import (
-    Neighbours,
     find_neighbours,
     nearest_neighbour_distances,
+    Neighbours,
 )
 from .urges import (
     alignment_velocity,

@@ -16,17 +16,17 @@ from .keysets import (
     nearest_key,
 )
 from .track import (
+    check_keys,
     END_CONDITIONS,
     EXTRAPOLATIONS,
+    frame_times,
+    hermite_segment,
     INTERPOLATIONS,
     KeyedSpan,
     Keys,
-    Track,
-    check_keys,
-    frame_times,
-    hermite_segment,
     printed_tcb_tangents,
     tcb_tangents,
+    Track,
 )
 
 __all__ = [

@@ -10,31 +10,30 @@ from .examples import (
     serial_chain,
 )
 from .forward import (
-    MIN_STEP,
-    FKStep,
     finite_difference_jacobian,
+    FKStep,
     forward_kinematics,
     forward_kinematics_vectorized,
     jacobian,
     joint_positions,
     local_transforms,
+    MIN_STEP,
 )
 from .ik import (
-    METHODS,
     Goal,
     IKReport,
-    TwoLinkSolution,
+    METHODS,
     solve,
     two_link_ik,
+    TwoLinkSolution,
 )
 from .skeleton import (
-    JOINT_TYPES,
-    Skeleton,
     check_skeleton,
+    JOINT_TYPES,
     rotvec_from_matrix,
+    Skeleton,
 )
 from .skinning import (
-    TubeArm,
     bone_distances,
     corrective_bulge,
     dense_weights,
@@ -46,6 +45,7 @@ from .skinning import (
     rigid_skin,
     skinning_matrices,
     tube_arm,
+    TubeArm,
 )
 
 __all__ = [

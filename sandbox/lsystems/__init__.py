@@ -7,12 +7,12 @@ Taught in: chapters/13_lsystems.ipynb.
 from .examples import (
     CHAPTER_CHOICES,
     CHAPTER_PRINTED,
-    EXAMPLES,
     example,
+    EXAMPLES,
 )
 from .interpretation import (
-    TurtleDrawing,
     turtle,
+    TurtleDrawing,
 )
 from .lsystem import (
     LSystem,
@@ -20,11 +20,11 @@ from .lsystem import (
     parse_stages,
 )
 from .notation import (
-    Module,
-    Production,
     format_modules,
+    Module,
     parse_modules,
     parse_production,
+    Production,
 )
 
 __all__ = [

@@ -22,11 +22,11 @@ from .forces import (
     Wind,
 )
 from .system import (
-    ParticleClip,
-    ParticleSystem,
     figure_17_29,
     fireworks,
     fountain,
+    ParticleClip,
+    ParticleSystem,
     smoke,
     tunnelling_demo,
 )

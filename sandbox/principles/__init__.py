@@ -5,17 +5,16 @@ Taught in: chapters/01_principles.ipynb.
 """
 
 from .easing import (
-    EASINGS,
-    CubicBezierEasing,
-    Easing,
     cubic_bezier,
+    CubicBezierEasing,
     ease,
     ease_derivative,
+    Easing,
+    EASINGS,
+    smoothstep,
 )
 from .principles import (
     BallTrajectory,
-    StabilityWarning,
-    ThreePhaseMotion,
     bouncing_ball,
     deformation_matrix,
     exaggerate,
@@ -23,7 +22,9 @@ from .principles import (
     spring_chain,
     spring_chain_max_dt,
     squash_stretch,
+    StabilityWarning,
     three_phase_motion,
+    ThreePhaseMotion,
 )
 
 __all__ = [
@@ -38,6 +39,7 @@ __all__ = [
     "EASINGS",
     "exaggerate",
     "quat_aligning_y",
+    "smoothstep",
     "spring_chain",
     "spring_chain_max_dt",
     "squash_stretch",

@@ -32,6 +32,7 @@ __all__ = [
     "cubic_bezier",
     "ease",
     "ease_derivative",
+    "smoothstep",
 ]
 
 _ArrayFn = Callable[[np.ndarray], np.ndarray]
@@ -110,6 +111,36 @@ def _in_out(f_in: _ArrayFn, df_in: _ArrayFn) -> tuple[_ArrayFn, _ArrayFn]:
     return value, slope
 
 
+def smoothstep(x: npt.ArrayLike) -> np.ndarray:
+    """The smoothstep easing, clamped: 0 below 0, 1 above 1, and in between
+
+    .. math::
+
+        f(x) = 3x^2 - 2x^3, \\qquad f'(0) = f'(1) = 0.
+
+    The one home of this cubic: skinning weights and the face's smooth ramps use it too.
+
+    Parameters
+    ----------
+    x : array-like, any shape
+        Normalised time (or any parameter to ease).
+
+    Returns
+    -------
+    numpy.ndarray, the shape of ``x``
+        Eased values in [0, 1].
+
+    Examples
+    --------
+    >>> smoothstep([-1.0, 0.25, 0.5, 2.0]).tolist()
+    [0.0, 0.15625, 0.5, 1.0]
+
+    Taught in: chapters/01_principles.ipynb
+    """
+    x = np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
 def _make_registry() -> Mapping[str, Easing]:
     half_pi = 0.5 * np.pi
     table = {
@@ -125,7 +156,7 @@ def _make_registry() -> Mapping[str, Easing]:
             lambda x: np.sin(half_pi * x) ** 2,
             lambda x: half_pi * np.sin(np.pi * np.minimum(x, 1 - x)),  # exact 0 at both ends
         ),
-        "smoothstep": (lambda x: x * x * (3 - 2 * x), lambda x: 6 * x * (1 - x)),
+        "smoothstep": (smoothstep, lambda x: 6 * x * (1 - x)),
     }
     return MappingProxyType({name: Easing(name, *fns) for name, fns in table.items()})
 

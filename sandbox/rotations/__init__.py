@@ -14,12 +14,12 @@ from .conversions import (
     quat_from_matrix,
 )
 from .euler import (
-    EULER_ORDERS,
-    GIMBAL_LOCK_TOL,
-    GimbalLockWarning,
     euler_from_matrix,
     euler_from_quat,
+    EULER_ORDERS,
     euler_rates_jacobian,
+    GIMBAL_LOCK_TOL,
+    GimbalLockWarning,
     matrix_from_euler,
     quat_from_euler,
 )
@@ -33,7 +33,6 @@ from .interpolation import (
     squad_control_points,
 )
 from .quaternion import (
-    ZERO_NORM,
     axis_angle_from_quat,
     check_quat,
     quat_angle_between,
@@ -50,6 +49,7 @@ from .quaternion import (
     quat_normalize,
     quat_rotate,
     random_quat,
+    ZERO_NORM,
 )
 from .quaternion_track import (
     EXTRAPOLATIONS,
