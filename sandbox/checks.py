@@ -30,7 +30,9 @@ __all__ = [
 def preview(values: npt.ArrayLike, limit: int = 6) -> str:
     """Short printable form of an array for error messages."""
     flat = np.asarray(values).ravel()
-    shown = ", ".join(f"{v:g}" if np.isscalar(v) and np.isreal(v) else str(v) for v in flat[:limit])
+    shown = ", ".join(
+        format(v, "g") if np.isscalar(v) and np.isreal(v) else str(v) for v in flat[:limit]
+    )
     return shown + (", ..." if flat.size > limit else "")
 
 

@@ -889,9 +889,17 @@ def canvas_has_drawing(locator: Any, min_pixels: int = 500, tolerance: int = 24)
 
 
 def changed_pixels(before: np.ndarray, after: np.ndarray, tolerance: int = 24) -> int:
-    """Number of pixels whose colour changed by more than ``tolerance`` between two images."""
+    """Number of pixels whose colour changed by more than ``tolerance`` between two images.
+
+    Two screenshots of one element can differ by a pixel row or column (its box lies on a
+    fractional pixel, and the rounding follows the layout); they are compared over the part
+    they share. A larger difference in size is a different element, and an error.
+    """
     if before.shape != after.shape:
-        raise ValueError(f"images differ in shape: {before.shape} and {after.shape}")
+        if max(abs(a - b) for a, b in zip(before.shape[:2], after.shape[:2], strict=True)) > 2:
+            raise ValueError(f"images differ in shape: {before.shape} and {after.shape}")
+        rows, cols = min(before.shape[0], after.shape[0]), min(before.shape[1], after.shape[1])
+        before, after = before[:rows, :cols], after[:rows, :cols]
     diff = np.abs(before.astype(np.int16) - after.astype(np.int16)).max(axis=-1)
     return int(np.count_nonzero(diff > tolerance))
 

@@ -95,8 +95,10 @@ def test_face_chapter(page, tmp_path):
     lips.locator(".anima-play").first.click()
     page.wait_for_function("el => parseFloat(el.textContent) > 0.1", arg=readout.element_handle(),
                            timeout=10000)  # the kernel timer runs and moves the timeline
+    # ... to the end of the clip: 1.56 s of kernel timer ticks, which a loaded machine can
+    # stretch several times over, so the bound is generous (it is a state, not a time)
     page.wait_for_function("el => parseFloat(el.textContent) >= 1.56", arg=readout.element_handle(),
-                           timeout=15000)  # ... to the end of the clip
+                           timeout=60000)
     harness.slide(page, scrubber, "Home", 1, "x === 0")  # back to the closed mouth
     harness.wait_for_kernel_idle(page)
     harness.assert_slider_changes(page, scrubber, mouth, tmp_path / "08_lips_ow.png", times=16,

@@ -8,11 +8,8 @@ drawn), and gives each frame a step-interpolated position track: during its own 
 it sits at the origin; the rest of the time it is parked far below the scene, where three.js
 culls it by its bounding sphere, so a hidden frame costs no draw call. A
 :class:`widgets.base.playback.ClipPlayer` then steps through the frames at the display's rate
-with no kernel round trip per frame. In headless Chromium with software WebGL, a flipbook
-of 20,000 particles at 30 frames a second showed 28 new frames per second, against 15-21 for
-the same frames streamed from a kernel timer (``benchmarks/bench_browser_fps.py``). Drawing
-a frame for the first time (its upload) is the expensive part there: at 60 frames a second
-the first pass through a clip fell to 14 new frames per second, the later ones rose to 34.
+with no kernel round trip per frame. (The frame rates measured for this design are in
+docs/design-notes/widgets-base.md.)
 
 The price is memory: all frames live in the browser at once (for particles about 15 bytes
 per live particle per frame), which is why views keep clips to a few seconds.

@@ -7,22 +7,9 @@ one ``AnimationClip``, and three.js interpolates between them at the display's f
 The kernel is involved only when a control is used (one message per press or scrub step),
 never per frame.
 
-How the pieces behave in pythreejs 2.4.2 (three.js r97), measured in JupyterLab 4:
-
-* ``AnimationAction.play()`` / ``pause()`` / ``stop()`` are custom messages the browser
-  model handles; ``play`` hooks the mixer update to the scene's render loop, ``pause`` and
-  ``stop`` unhook it and push the action's ``time`` back to the kernel.
-* A ``play`` sent before a view of the renderer exists is lost, so the player waits for
-  the renderer's ``_view_count`` to become positive before it starts anything.
-* The scrubber is ``jslink``-ed to the action's ``time`` trait, so dragging it sets the
-  browser-side time with no kernel; while playing, the running mixer picks it up on the
-  next frame. While paused the mixer is not running, so the player also sends one
-  ``play``+``pause`` pair from the kernel to draw the frame at that time, with
-  ``timeScale`` 0 so that a frame rendered between the two messages does not move the time
-  on. (A kernel ``exec_three_obj_method`` on an AnimationAction fails: its message
-  handler passes unknown types on incorrectly.)
-* The slider does not follow the playhead while playing (pythreejs never syncs ``time``
-  during playback); on pause it jumps to where the clip stopped.
+The player waits for a view of the renderer before it starts, links the scrubber to the
+action's time in the browser, and draws a paused frame with one play+pause pair; why, with
+what was measured in pythreejs 2.4.2, is in docs/design-notes/widgets-base.md.
 """
 
 from __future__ import annotations
