@@ -15,24 +15,26 @@ targets are *absolute* positions (its shader adds ``(target - position) * influe
 each target holds ``neutral + D_k`` with ``D_k`` from :func:`sandbox.face.facs.action_unit_basis`.
 A symmetric AU uses its two-sided target, an asymmetric one its two half targets.
 three.js r97 blends at most :data:`MAX_INFLUENCES` = 8 targets at once (the largest 8;
-the rest are silently dropped), so when more than 8 targets would be non-zero (fear is
-1+2+4+5+7+20+26 with uneven sides, say) the view switches to the **blend path**: every
-influence is set to 0 and the positions from the core's :func:`sandbox.face.facs.pose` (the same
-weighted sum, :func:`sandbox.face.facs.blend`) are written into the position buffer, with normals
-recomputed. The readout says which path drew the current frame (:attr:`FaceLab.path`).
+the rest are silently dropped), so when more than 8 targets would be non-zero the view
+switches to the **blend path**: every influence is set to 0 and the positions from the
+core's :func:`sandbox.face.facs.pose` (the same weighted sum, :func:`sandbox.face.facs.blend`)
+are written into the position buffer, with normals recomputed. The readout says which path
+drew the current frame (:attr:`FaceLab.path`). The head turns as a group about the neck
+pivot, placed by the core's :func:`sandbox.face.facs.head_transform`.
 
 :class:`ExpressionKeysView` keys head yaw, eye opening and an emotion weight as
-:class:`sandbox.keyframing.track.Track` curves (§17.4.1: expressive parameters are keyframed like any
-other), poses the face with :func:`sandbox.face.facs.pose` at every frame and plays the frames with the
-same kernel timer as the lip sync: each tick sends a few influences and the head's quaternion.
+:class:`sandbox.keyframing.track.Track` curves (§17.4.1: expressive parameters are keyframed
+like any other), poses the face with :func:`sandbox.face.facs.pose` at every frame and plays
+the frames with a :class:`widgets.base.timer_player.TimerPlayer`: each tick sends a few
+influences and the head's quaternion.
 
-:class:`LipSyncView` plays a phoneme track (:func:`sandbox.face.visemes.lip_sync_track`) in 3D:
-the AU intensities of the visemes are sampled at :data:`LIP_SYNC_FPS` as morph influences and
-a kernel timer sends one frame's influences (9 numbers) per tick. A three.js
-``NumberKeyframeTrack`` on ``"face.morphTargetInfluences[k]"`` run by a ClipPlayer's mixer was
-measured first: the clip played but the mesh did not move, so the timer is the path used.
-Visemes use only midline AUs and symmetric AU10/AU20, and a TCB track with tension 1 mixes
-two neighbouring visemes at a time, so at most 6 targets are active: always the morph path.
+:class:`LipSyncView` plays a phoneme track (:func:`sandbox.face.visemes.lip_sync_track`) in
+3D: the AU intensities of the visemes are sampled at :data:`LIP_SYNC_FPS` as morph
+influences and a :class:`~widgets.base.timer_player.TimerPlayer` sends one frame's
+influences per tick (morph influences cannot be played from a three.js clip in pythreejs
+2.4.2; the evidence is in docs/design-notes/face.md). Visemes use only midline AUs and
+symmetric AU10/AU20, and a TCB track with tension 1 mixes two neighbouring visemes at a
+time, so at most 6 targets are active: always the morph path.
 
 Conventions: scene units, y up, the face looking along +z, the subject's left +x; angles on
 sliders in degrees (a UI quantity); quaternions scalar-first in the core, converted only in
@@ -50,14 +52,13 @@ import numpy as np
 import pythreejs as p3
 
 from sandbox.face import conform, CONFORMATION_RANGES, Face, generic_face, PRESETS, vertex_normals
-from sandbox.face import action_unit_basis, ACTION_UNITS, EMOTIONS, mix_emotions, pose
-from sandbox.keyframing import Track
-from sandbox.rotations import quat_from_axis_angle, quat_multiply
-from sandbox.rotations import matrix_from_quat
+from sandbox.face import action_unit_basis, ACTION_UNITS, EMOTIONS, head_transform, mix_emotions, pose
 from sandbox.face import lip_sync_action_units, lip_sync_track
+from sandbox.keyframing import Track
 
 from .base.convert import float32_array, threejs_quat_tuple
 from .base.messages import MessageLine
+from .base.timer_player import TimerPlayer
 from .base.viewer import Viewer3D
 
 __all__ = [
@@ -72,7 +73,6 @@ __all__ = [
     "default_expression_tracks",
     "expression_frames",
     "face_mesh",
-    "head_transform",
     "lip_sync_influences",
     "morph_influences",
 ]
@@ -137,20 +137,6 @@ def morph_influences(weights: Mapping[str, float]) -> tuple[np.ndarray, int]:
         else:
             infl[_INDEX[f"AU{n}"]] = float(weights.get(f"AU{n}", 0.0))
     return infl, int(np.count_nonzero(infl))
-
-
-def head_transform(face: Face, yaw: float, pitch: float, roll: float) -> tuple[np.ndarray, np.ndarray]:
-    """Quaternion [s, x, y, z] and position of a head group turning about the neck pivot.
-
-    Angles in radians: yaw about +y (towards the subject's left), pitch about +x (nodding
-    down), roll about +z. A point ``p`` of the head lands at ``R p + position``, which is
-    ``R (p - pivot) + pivot``, the same as :func:`sandbox.face.facs.pose` with ``head_rotation``.
-    """
-    q = quat_multiply(quat_from_axis_angle([0.0, 1.0, 0.0], yaw),
-                      quat_multiply(quat_from_axis_angle([1.0, 0.0, 0.0], pitch),
-                                    quat_from_axis_angle([0.0, 0.0, 1.0], roll)))
-    pivot = np.asarray(face.anchors["neck_pivot"], dtype=float)
-    return q, pivot - matrix_from_quat(q) @ pivot
 
 
 def face_mesh(face: Face, name: str = _FACE_NAME, keys: Sequence[str] = MORPH_KEYS) -> p3.Mesh:
@@ -264,6 +250,22 @@ class FaceLab:
         self.path = "morph"
         self.weights: dict[str, float] = {}
 
+        self._setting = False  # set while the lab moves its own sliders
+        self.readout = ipw.HTML()
+        self.readout.add_class("anima-face-readout")
+        tabs = ipw.Tab(children=[
+            self._au_panel(), self._emotion_panel(), self._eyes_and_head_panel(),
+            self._individual_panel(),
+        ], titles=("action units", "emotions", "eyes, head", "individual"))
+        tabs.layout.width = "400px"
+        self.widget = ipw.VBox([
+            ipw.HBox([self.viewer.widget, tabs]), self.readout, self.message.widget])
+        self.widget.add_class("anima-face-lab")
+        self._update()
+
+    # -- the control panels ---------------------------------------------------------------
+    def _au_panel(self) -> ipw.VBox:
+        """A left and a right slider per sided AU (one per midline AU), in :data:`AU_GROUPS`."""
         self.symmetric = ipw.Checkbox(value=True, description="move left and right together",
                                       indent=False)
         self.au_sliders: dict[str, ipw.FloatSlider] = {}
@@ -276,26 +278,30 @@ class FaceLab:
                 keys = [f"AU{n}L", f"AU{n}R"] if au.sided else [f"AU{n}"]
                 row = []
                 for key in keys:
-                    label = {"L": "left", "R": "right"}.get(key[-1], "both") if au.sided else "intensity"
+                    label = {"L": "left", "R": "right"}[key[-1]] if au.sided else "intensity"
                     s = _slider(label, 0.0, 1.0, css=f"anima-au-{key.lower()}", width="185px")
                     s.observe(self._on_au(key), names="value")
                     self.au_sliders[key] = s
                     row.append(s)
                 rows.append(ipw.HBox(row))
             groups.append(ipw.VBox(rows))
-        au_panel = ipw.VBox([self.symmetric, ipw.Accordion(
+        return ipw.VBox([self.symmetric, ipw.Accordion(
             children=groups, titles=tuple(AU_GROUPS), selected_index=2)])
 
+    def _emotion_panel(self) -> ipw.VBox:
+        """A weight slider per emotion, and a row of moods that set several at once."""
         self.emotion_sliders = {
             name: _slider(name, 0.0, 1.0, css=f"anima-emotion-{name}")
             for name in EMOTIONS if name != "neutral"}
         for s in self.emotion_sliders.values():
             s.observe(self._update, names="value")
-        presets = ipw.ToggleButtons(options=["neutral", "slightly sad", "angrily surprised",
-                                             "happy"], value=None, style={"button_width": "120px"})
-        presets.observe(self._on_mood, names="value")
-        self.mood = presets
+        self.mood = ipw.ToggleButtons(options=["neutral", "slightly sad", "angrily surprised",
+                                               "happy"], value=None, style={"button_width": "120px"})
+        self.mood.observe(self._on_mood, names="value")
+        return ipw.VBox([self.mood, *self.emotion_sliders.values()])
 
+    def _eyes_and_head_panel(self) -> ipw.VBox:
+        """Eye opening, gaze, and the head's turn, nod and tilt (degrees on the sliders)."""
         self.eye_opening = _slider("eye opening", -1.0, 1.0, css="anima-eye-opening")
         self.gaze_yaw = _slider("gaze left/right", -0.6, 0.6, step=0.02)
         self.gaze_pitch = _slider("gaze up/down", -0.45, 0.45, step=0.02)
@@ -306,7 +312,10 @@ class FaceLab:
                       self.head_yaw, self.head_pitch, self.head_roll]
         for s in expressive:
             s.observe(self._update, names="value")
+        return ipw.VBox(expressive)
 
+    def _individual_panel(self) -> ipw.VBox:
+        """The preset individuals and a slider per conformational parameter."""
         self.preset = ipw.Dropdown(options=["generic", *PRESETS], value="generic",
                                    description="individual")
         self.preset.add_class("anima-face-preset")
@@ -315,24 +324,10 @@ class FaceLab:
         for name, (low, high) in CONFORMATION_RANGES.items():
             s = _slider(name.replace("_", " "), low, high, value=1.0, step=0.01,
                         css=f"anima-conform-{name}")
-            s.continuous_update = False  # a new face re-warps every field (about 0.5 s)
+            s.continuous_update = False  # a new face re-warps every field: on release only
             s.observe(self._on_conform, names="value")
             self.conform_sliders[name] = s
-        self._setting = False
-
-        self.readout = ipw.HTML()
-        self.readout.add_class("anima-face-readout")
-        tabs = ipw.Tab(children=[
-            au_panel,
-            ipw.VBox([presets, *self.emotion_sliders.values()]),
-            ipw.VBox(expressive),
-            ipw.VBox([self.preset, *self.conform_sliders.values()]),
-        ], titles=("action units", "emotions", "eyes, head", "individual"))
-        tabs.layout.width = "400px"
-        self.widget = ipw.VBox([
-            ipw.HBox([self.viewer.widget, tabs]), self.readout, self.message.widget])
-        self.widget.add_class("anima-face-lab")
-        self._update()
+        return ipw.VBox([self.preset, *self.conform_sliders.values()])
 
     # -- callbacks ----------------------------------------------------------------------
     def _on_au(self, key: str):
@@ -488,88 +483,12 @@ def lip_sync_influences(clip, keys: Sequence[str], fps: float = LIP_SYNC_FPS):
     return t, np.stack(cols, axis=1)
 
 
-class _TimerPlayback:
-    """Play, pause and a scrubber stepping precomputed frames (:attr:`times`) from a kernel timer.
-
-    A subclass sets ``times`` (m,) and implements ``show_time(t)``; each tick of the asyncio
-    loop that runs the kernel moves the scrubber to the elapsed time, whose observer shows
-    that frame (so the timeline follows the playback), and sends only what changed.
-    """
-
-    fps: float = LIP_SYNC_FPS
-    times: np.ndarray
-
-    def _controls(self) -> ipw.HBox:
-        self.message = MessageLine()
-        self.play_button = ipw.Button(description="Play", icon="play", layout=ipw.Layout(width="auto"))
-        self.pause_button = ipw.Button(description="Pause", icon="pause", layout=ipw.Layout(width="auto"))
-        self.play_button.add_class("anima-play")
-        self.pause_button.add_class("anima-pause")
-        self.time_slider = _slider("t (s)", 0.0, float(self.times[-1]), step=1.0 / self.fps,
-                                   css="anima-scrubber", width="340px")
-        self.play_button.on_click(self.message.guard(lambda _b: self.play()))
-        self.pause_button.on_click(self.message.guard(lambda _b: self.pause()))
-        self.time_slider.observe(lambda change: self.show_time(change["new"]), names="value")
-        self._task = None
-        return ipw.HBox([self.play_button, self.pause_button, self.time_slider])
-
-    def frame(self, t: float) -> int:
-        """Index of the sampled frame shown at time ``t`` (s), clamped to the clip."""
-        return int(np.clip(np.searchsorted(self.times, t - 0.5 / self.fps), 0, self.times.size - 1))
-
-    def show_time(self, t: float) -> None:  # pragma: no cover - overridden
-        raise NotImplementedError
-
-    def seek(self, t: float) -> None:
-        """Move the scrubber to time ``t`` (s, clamped to the clip) and show that frame."""
-        t = float(np.clip(t, 0.0, self.times[-1]))
-        if self.time_slider.value == t:
-            self.show_time(t)  # the observer fires only on a change
-        else:
-            self.time_slider.value = t
-
-    def play(self) -> None:
-        """Play from the start (needs the kernel's event loop; without one, shows the end)."""
-        import asyncio
-
-        self.pause()
-        try:
-            loop = asyncio.get_running_loop()
-        except RuntimeError:
-            self.seek(float(self.times[-1]))
-            return
-        self._task = loop.create_task(self._run())
-
-    def pause(self) -> None:
-        """Stop playing where the face is."""
-        if self._task is not None:
-            self._task.cancel()
-            self._task = None
-
-    async def _run(self) -> None:
-        import asyncio
-        import time
-
-        start = time.monotonic()
-        while (t := time.monotonic() - start) <= self.times[-1]:
-            self.seek(t)
-            await asyncio.sleep(1.0 / self.fps)
-        self.seek(float(self.times[-1]))
-        self._task = None
-
-    def _repr_mimebundle_(self, **kwargs):
-        return self.widget._repr_mimebundle_(**kwargs)
-
-
-class LipSyncView(_TimerPlayback):
+class LipSyncView:
     """A phoneme track played on the face in 3D, with play, pause and a scrubber.
 
     The clip is sampled once at :data:`LIP_SYNC_FPS` as morph influences (:attr:`influences`);
-    Play steps through those frames from a kernel timer, sending one short list
-    (``Mesh.morphTargetInfluences``, ``len(keys)`` numbers) per frame; the GPU blends. (A
-    three.js ``NumberKeyframeTrack`` on ``"face.morphTargetInfluences[k]"`` played by an
-    ``AnimationMixer`` was measured in JupyterLab 4 with pythreejs 2.4.2: the clip ran but the
-    mesh did not change, so the kernel timer is used.)
+    :attr:`player` steps through those frames from a kernel timer, sending one short list
+    (``Mesh.morphTargetInfluences``, ``len(keys)`` numbers) per frame; the GPU blends.
 
     Parameters
     ----------
@@ -584,10 +503,9 @@ class LipSyncView(_TimerPlayback):
         The morph targets the clip animates.
     times, influences : ndarray
         The frames: (m,) seconds and (m, len(keys)).
-    play_button, pause_button : ipywidgets.Button
-        CSS classes ``anima-play`` and ``anima-pause``.
-    time_slider : ipywidgets.FloatSlider
-        The scrubber (``anima-scrubber``).
+    player : widgets.base.timer_player.TimerPlayer
+        Play, Pause and the scrubber; ``player.seek(t)`` shows the mouth at ``t`` seconds.
+    message : MessageLine
     widget : ipywidgets.VBox
     """
 
@@ -602,15 +520,19 @@ class LipSyncView(_TimerPlayback):
         for s, c in zip(("left", "right"), self.face.eye_centers):
             self.viewer.add(_eye_mesh(self.face, f"eye-{s}", c))
         self.times, self.influences = lip_sync_influences(self.clip, self.keys)
-        controls = self._controls()
+        self.message = MessageLine()
+        self.player = TimerPlayer(self.times, self.show_frame, LIP_SYNC_FPS, message=self.message)
         words = " ".join(p for p, _, _ in phonemes)
         caption = ipw.HTML(f"phonemes: <code>{words}</code> · visemes: {' '.join(self.clip.visemes)}")
-        self.widget = ipw.VBox([self.viewer.widget, controls, caption, self.message.widget])
+        self.widget = ipw.VBox([self.viewer.widget, self.player.widget, caption, self.message.widget])
         self.widget.add_class("anima-lipsync")
 
-    def show_time(self, t: float) -> None:
-        """Show the mouth at time ``t`` (s)."""
-        self.mesh.morphTargetInfluences = [float(x) for x in self.influences[self.frame(t)]]
+    def show_frame(self, i: int) -> None:
+        """Show the mouth of frame ``i`` (at ``times[i]``)."""
+        self.mesh.morphTargetInfluences = [float(x) for x in self.influences[i]]
+
+    def _repr_mimebundle_(self, **kwargs):
+        return self.widget._repr_mimebundle_(**kwargs)
 
 
 def default_expression_tracks() -> dict[str, Track]:
@@ -655,7 +577,8 @@ def expression_frames(face: Face, tracks: Mapping[str, Track], fps: float = LIP_
     weights : list of dict
         Per-half AU intensities of :func:`sandbox.face.facs.pose` at each frame.
     head : ndarray, shape (m, 7)
-        Head quaternion [s, x, y, z] and position (:func:`head_transform`) at each frame.
+        Head quaternion [s, x, y, z] and position (:func:`sandbox.face.facs.head_transform`)
+        at each frame.
 
     Raises
     ------
@@ -687,14 +610,14 @@ def expression_frames(face: Face, tracks: Mapping[str, Track], fps: float = LIP_
     return times, weights, head
 
 
-class ExpressionKeysView(_TimerPlayback):
+class ExpressionKeysView:
     """Expressive parameters keyed like any other parameter (§17.4.1), played on the face.
 
     Head yaw, eye opening and emotion weights are :class:`sandbox.keyframing.track.Track` objects;
     :func:`expression_frames` samples them at :data:`LIP_SYNC_FPS` and poses the face with
-    :func:`sandbox.face.facs.pose` at each frame. Play steps the frames from a kernel timer (as
-    :class:`LipSyncView` does): each tick sends the morph influences of the few AUs in use and
-    the head group's quaternion and position.
+    :func:`sandbox.face.facs.pose` at each frame. :attr:`player` steps the frames from a kernel
+    timer (as in :class:`LipSyncView`): each tick sends the morph influences of the few AUs in
+    use and the head group's quaternion and position.
 
     Parameters
     ----------
@@ -712,7 +635,9 @@ class ExpressionKeysView(_TimerPlayback):
     head_frames : ndarray, shape (m, 7)
         Head quaternion [s, x, y, z] and position per frame.
     mesh, head : pythreejs.Mesh, pythreejs.Group
-    play_button, pause_button, time_slider : as for :class:`LipSyncView`
+    player : widgets.base.timer_player.TimerPlayer
+        As for :class:`LipSyncView`.
+    message : MessageLine
     widget : ipywidgets.VBox
     """
 
@@ -736,18 +661,20 @@ class ExpressionKeysView(_TimerPlayback):
                 for s, c in zip(("left", "right"), self.face.eye_centers)]
         self.head = p3.Group(children=[self.mesh, *eyes], name="head")
         self.viewer.add(self.head)
-        controls = self._controls()
+        self.message = MessageLine()
+        self.player = TimerPlayer(self.times, self.show_frame, LIP_SYNC_FPS, message=self.message)
         names = ", ".join(f"{k} ({tr.keys.times.size} keys)" for k, tr in self.tracks.items())
         caption = ipw.HTML(f"keyed: {names} · morph targets: {' '.join(self.keys)}")
-        self.widget = ipw.VBox([self.viewer.widget, controls, caption, self.message.widget])
+        self.widget = ipw.VBox([self.viewer.widget, self.player.widget, caption, self.message.widget])
         self.widget.add_class("anima-expression-keys")
-        self.show_time(0.0)
+        self.show_frame(0)
 
-    def show_time(self, t: float) -> None:
-        """Show the face at time ``t`` (s): influences and head turn of the nearest frame."""
-        i = self.frame(t)
-        q = self.head_frames[i, :4]
+    def show_frame(self, i: int) -> None:
+        """Show frame ``i`` (at ``times[i]``): its influences and head turn."""
         with self.head.hold_sync():
-            self.head.quaternion = threejs_quat_tuple(q)
+            self.head.quaternion = threejs_quat_tuple(self.head_frames[i, :4])
             self.head.position = tuple(map(float, self.head_frames[i, 4:]))
         self.mesh.morphTargetInfluences = [float(x) for x in self.influences[i]]
+
+    def _repr_mimebundle_(self, **kwargs):
+        return self.widget._repr_mimebundle_(**kwargs)

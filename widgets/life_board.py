@@ -106,8 +106,25 @@ class LifeBoard(ipw.VBox):
         self._last_cell: tuple[int, int] | None = None
         self._rng = np.random.default_rng(seed)
         self.message = MessageLine()
+        self._make_controls(speed, boundary)
+        self._connect_controls()
+        self._make_figure(figsize)
+        self.children = [
+            ipw.HBox([self.play_button, self.pause_button, self.step_button, self.speed,
+                      self.clear_button, self.random_button]),
+            ipw.HBox([self.rule_menu, self.rule_text, self.boundary]),
+            self.canvas,
+            self.status,
+            ipw.HBox([self.pattern_menu, self.place_button]),
+            ipw.HBox([self.rle, ipw.VBox([self.load_button, self.export_button])]),
+            self.message.widget,
+        ]
+        self.add_class("anima-life-board")
+        self._redraw(full=True)
 
-        # -- controls --
+    # -- building the board ----------------------------------------------------------------------
+    def _make_controls(self, speed: float, boundary: str) -> None:
+        """Buttons, the speed slider, the rule menu and text, the boundary, patterns and RLE."""
         button = dict(layout=ipw.Layout(width="auto"))
         self.play_button = ipw.Button(description="Play", icon="play", **button)
         self.pause_button = ipw.Button(description="Pause", icon="pause", **button)
@@ -140,6 +157,7 @@ class LifeBoard(ipw.VBox):
         self.status = ipw.HTML()
         self.status.add_class("anima-life-status")
 
+    def _connect_controls(self) -> None:
         self.play_button.on_click(lambda _b: self.play())
         self.pause_button.on_click(lambda _b: self.pause())
         self.step_button.on_click(lambda _b: self.advance(1))
@@ -152,7 +170,8 @@ class LifeBoard(ipw.VBox):
         self.rule_text.observe(self._on_rule_text, "value")
         self.boundary.observe(lambda _c: self._show_status(), "value")
 
-        # -- figure: the board above, the population below --
+    def _make_figure(self, figsize) -> None:
+        """The board above, the population below; the mouse draws on the board."""
         fig = StaticFigure(figsize=figsize, dpi=100)
         self._ax_board, self._ax_pop = fig.subplots(2, 1, gridspec_kw={"height_ratios": [4, 1]})
         self._image, self._cell_lines = _draw_board(self._ax_board, self.board, animated=True)
@@ -169,19 +188,6 @@ class LifeBoard(ipw.VBox):
         self.canvas.mpl_connect("button_press_event", self._on_press)
         self.canvas.mpl_connect("motion_notify_event", self._on_motion)
         self.canvas.mpl_connect("button_release_event", self._on_release)
-
-        self.children = [
-            ipw.HBox([self.play_button, self.pause_button, self.step_button, self.speed,
-                      self.clear_button, self.random_button]),
-            ipw.HBox([self.rule_menu, self.rule_text, self.boundary]),
-            self.canvas,
-            self.status,
-            ipw.HBox([self.pattern_menu, self.place_button]),
-            ipw.HBox([self.rle, ipw.VBox([self.load_button, self.export_button])]),
-            self.message.widget,
-        ]
-        self.add_class("anima-life-board")
-        self._redraw(full=True)
 
     # -- the automaton -------------------------------------------------------------------------
     def advance(self, generations: int = 1) -> None:

@@ -14,21 +14,21 @@ from .clouds import (
 )
 from .life import (
     BOUNDARIES,
+    RULES,
+    Rule,
     check_board,
     history,
     neighbour_counts,
     parse_rule,
     period,
     reference_step,
-    Rule,
-    RULES,
     run,
     settled_at,
     step,
 )
 from .patterns import (
-    pattern,
     PATTERNS,
+    pattern,
     place,
 )
 from .rle import (

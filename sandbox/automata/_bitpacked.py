@@ -18,7 +18,8 @@ a count of 8) and the cell's own state. :func:`compile_rule` turns it into a sho
 word operations by Shannon expansion (a multiplexer tree over the count bits, with
 constants folded and shared sub-trees merged), trying every variable order and keeping the
 shortest; Conway's B3/S23 becomes ``~n2 & n1 & (n0 | alive)``. Rows are processed in blocks
-small enough for the temporaries to stay in the CPU cache.
+(:func:`sandbox.vectors.row_blocks`) small enough for the temporaries to stay in the CPU
+cache.
 
 Boundaries: ``"dead"`` keeps a frame of dead cells (a zero word on each side of every row
 and a zero row above and below); ``"torus"`` copies the opposite rows into that frame and
@@ -40,6 +41,7 @@ from itertools import permutations
 import numpy as np
 
 from ..checks import check_int
+from ..vectors import row_blocks
 
 __all__ = [
     "GENERATION_COST",
@@ -62,7 +64,7 @@ costs a fixed run of numpy calls, about as long as updating a 100 x 100 board.""
 
 _U = np.uint64
 _ONE, _63 = _U(1), _U(63)
-_BLOCK_WORDS = 8192  # words per row block: about ten 64 KiB temporaries stay in cache
+_TEMPORARY_BYTES = 1 << 16  # each temporary of a row block: 8192 words (about 17 of them)
 
 
 def check_updates(
@@ -108,7 +110,8 @@ def check_updates(
         )
         raise ValueError(
             f"{generations:,} generations of a {h} x {w} board are {work:.3g} cell updates{note}, "
-            f"more than the limit {limit:.3g}; {hint or f'pass max_updates={work:.3g} to run it anyway'}"
+            f"more than the limit {limit:.3g}; "
+            f"{hint or f'pass max_updates={work:.3g} to run it anyway'}"
         )
     return work
 
@@ -347,6 +350,7 @@ def compile_rule(birth: frozenset, survival: frozenset) -> tuple[tuple, list]:
         _nodes(expr, seen)
         if best is None or len(seen) < len(best[1]):
             best = (expr, list(seen))
+    assert best is not None  # six orders were tried
     return best
 
 
@@ -392,8 +396,9 @@ class PackedLife:
         self._tail_bit = _U(tail - 1)
         self.expression, self._program = compile_rule(frozenset(birth), frozenset(survival))
         self.generation = 0
-        rows = max(1, min(self.height, _BLOCK_WORDS // self.nw))
-        self._rows = rows
+        # blocks of rows sized by one temporary (8 bytes a word), the same for every step
+        self._blocks = list(row_blocks(self.height, 8 * self.nw, _TEMPORARY_BYTES))
+        rows = self._blocks[0].stop - self._blocks[0].start
         shape_pad, shape = (rows + 2, self.nw), (rows, self.nw)
         self._wide = [np.empty(shape_pad, _U) for _ in range(6)]  # W E t0 t1 s0 s1
         self._narrow = [np.empty(shape, _U) for _ in range(5)]  # x y c n0 n1
@@ -454,8 +459,8 @@ class PackedLife:
             if self.torus:
                 grid[0] = grid[h]
                 grid[h + 1] = grid[1]
-            for r0 in range(0, h, self._rows):
-                r1 = min(r0 + self._rows, h)
+            for block in self._blocks:
+                r0, r1 = block.start, block.stop
                 self._block(grid, r0, r1, nxt[r0 + 1 : r1 + 1, 1:-1])
             if self._tail_mask is not None:
                 nxt[1:-1, -2] &= self._tail_mask

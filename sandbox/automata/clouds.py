@@ -59,7 +59,8 @@ __all__ = [
 ]
 
 MAX_VOXELS = 4_000_000
-"""Largest grid accepted (for example 160^3); raise ``sandbox.automata.clouds.MAX_VOXELS`` on purpose."""
+"""Largest grid accepted (for example 160^3); raise ``sandbox.automata.clouds.MAX_VOXELS`` on
+purpose."""
 MAX_VOXEL_UPDATES = 10**8
 """Largest number of voxel updates one :func:`cloud_run` (``steps`` times the voxels) or one
 :func:`random_vapour` (``smoothing`` times the voxels) does, a step counting at least
@@ -274,7 +275,7 @@ def cloud_step(
     --------
     >>> v = np.full((4, 3, 4), 0.5); c = np.zeros((4, 3, 4))
     >>> v2, c2 = cloud_step(v, c, saturation_profile(3, 1.0, 0.2, inversion=1.0), buoyancy=0.0)
-    >>> round(float(c2[0, 2, 0]), 6), round(float((v2 + c2).sum()), 6)   # top layer: (0.5 - 0.2) / 2
+    >>> round(float(c2[0, 2, 0]), 6), round(float((v2 + c2).sum()), 6)  # top: (0.5 - 0.2) / 2
     (0.15, 24.0)
 
     Taught in: chapters/12_cellular_automata.ipynb
@@ -294,7 +295,7 @@ def _check_fields(
     shape: tuple, saturation: npt.ArrayLike, source: npt.ArrayLike | None
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """The saturation level and the source, checked and broadcast to the grid."""
-    out = []
+    out: list[np.ndarray | None] = []
     for name, value, meaning in (
         ("saturation", saturation, "vapour a voxel holds"),
         ("source", source, "vapour added per step"),
@@ -312,7 +313,9 @@ def _check_fields(
         if (arr < 0).any():
             raise ValueError(f"`{name}` must be >= 0 ({meaning}); got minimum {arr.min():g}")
         out.append(arr)
-    return out[0], out[1]
+    saturation_arr, source_arr = out
+    assert saturation_arr is not None  # only the source may be absent
+    return saturation_arr, source_arr
 
 
 def _check_rates(
@@ -438,7 +441,7 @@ def cloud_run(
             f"unknown rate(s) {', '.join(sorted(unknown))}; cloud_step takes vapour_diffusion, "
             "cloud_diffusion, buoyancy, condensation and evaporation"
         )
-    defaults = {k: v for k, v in cloud_step.__kwdefaults__.items() if k != "source"}
+    defaults = {k: v for k, v in (cloud_step.__kwdefaults__ or {}).items() if k != "source"}
     checked = _check_rates(**{**defaults, **rates})
     limit = (
         MAX_VOXEL_UPDATES
@@ -502,7 +505,8 @@ def random_vapour(
         or len(shape) != 3
     ):
         raise ValueError(f"`shape` must be (nx, ny, nz), three integers; got {shape!r}")
-    shape = tuple(check_int(f"shape[{i}]", s, low=1) for i, s in enumerate(shape))
+    nx, ny, nz = (check_int(f"shape[{i}]", s, low=1) for i, s in enumerate(shape))
+    shape = (nx, ny, nz)
     _check_size("shape", shape)
     mean = check_positive("mean", mean, strict=False)
     smoothing = check_int("smoothing", smoothing, low=0)

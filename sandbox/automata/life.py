@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -272,7 +272,8 @@ def check_board(board: npt.ArrayLike, name: str = "board") -> np.ndarray:
     if arr.size > MAX_CELLS:
         raise ValueError(
             f"`{name}` has {arr.size:,} cells ({arr.shape[0]} x {arr.shape[1]}), more than the "
-            f"limit MAX_CELLS = {MAX_CELLS:,}; set sandbox.automata.life.MAX_CELLS higher on purpose "
+            f"limit MAX_CELLS = {MAX_CELLS:,}; set sandbox.automata.life.MAX_CELLS higher on "
+            "purpose "
             "if you have the memory (about 10 bytes per cell)"
         )
     return _as_cells(name, arr).copy()
@@ -388,7 +389,7 @@ def step(board: npt.ArrayLike, rule: str | Rule = "B3/S23", boundary: str = "dea
 
     Taught in: chapters/12_cellular_automata.ipynb
     """
-    return run(board, 1, rule, boundary)
+    return cast(np.ndarray, run(board, 1, rule, boundary))  # without population: the board
 
 
 def run(
@@ -493,7 +494,8 @@ def history(
         raise ValueError(
             f"storing {generations + 1:,} generations of a {b.shape[0]} x {b.shape[1]} board "
             f"takes {total:,} cells, more than MAX_HISTORY_CELLS = {MAX_HISTORY_CELLS:,}; "
-            "store fewer generations, or set sandbox.automata.life.MAX_HISTORY_CELLS higher on purpose"
+            "store fewer generations, or set sandbox.automata.life.MAX_HISTORY_CELLS higher on "
+            "purpose"
         )
     frames = np.empty((generations + 1,) + b.shape, dtype=bool)
     frames[0] = b
@@ -585,8 +587,9 @@ def settled_at(population: npt.ArrayLike, max_period: int = 30, repeats: int = 4
     if float(longest) * pop.size > MAX_UPDATES:
         raise ValueError(
             f"looking for periods up to {longest:,} in {pop.size:,} counts takes "
-            f"{float(longest) * pop.size:.3g} comparisons, more than MAX_UPDATES = {MAX_UPDATES:.3g}; "
-            "give a smaller `max_period`, or set sandbox.automata.life.MAX_UPDATES higher on purpose"
+            f"{float(longest) * pop.size:.3g} comparisons, more than MAX_UPDATES = "
+            f"{MAX_UPDATES:.3g}; give a smaller `max_period`, or set "
+            "sandbox.automata.life.MAX_UPDATES higher on purpose"
         )
     best = None
     for p in range(1, longest + 1):

@@ -24,6 +24,7 @@ Taught in: chapters/12_cellular_automata.ipynb
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 import numpy.typing as npt
@@ -101,7 +102,7 @@ def pattern(name: str) -> np.ndarray:
     if key not in PATTERNS:
         known = ", ".join(repr(k) for k in PATTERNS)
         raise ValueError(f"`name` must be one of {known}; got {name!r}")
-    return parse_rle(PATTERNS[key])
+    return cast(np.ndarray, parse_rle(PATTERNS[key]))  # without metadata: the board alone
 
 
 def place(
@@ -143,7 +144,8 @@ def place(
         if rows * columns > life.MAX_CELLS:
             raise ValueError(
                 f"`shape` {rows} x {columns} has {rows * columns:,} cells, more than the limit "
-                f"MAX_CELLS = {life.MAX_CELLS:,}; set sandbox.automata.life.MAX_CELLS higher on purpose "
+                f"MAX_CELLS = {life.MAX_CELLS:,}; set sandbox.automata.life.MAX_CELLS higher on "
+                "purpose "
                 "if you have the memory (about 10 bytes per cell)"
             )
         out = np.zeros((rows, columns), dtype=bool)
@@ -169,4 +171,5 @@ def _pair(name: str, value: object, low: int | None = None) -> tuple[int, int]:
         or len(value) != 2
     ):
         raise ValueError(f"`{name}` must be two integers (row, column); got {value!r}")
-    return tuple(check_int(f"{name}[{i}]", v, low=low) for i, v in enumerate(value))
+    first, second = (check_int(f"{name}[{i}]", v, low=low) for i, v in enumerate(value))
+    return first, second

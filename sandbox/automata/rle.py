@@ -10,8 +10,8 @@ Both functions are also importable from :mod:`sandbox.automata.life`. Boards fol
 convention: ``board[row, column]``, row 0 at the top (the first RLE row).
 
 Reading costs about the size of the board: every count is checked against the header (or,
-without a header, against :data:`sandbox.automata.life.MAX_CELLS`) before anything is stored, and a run
-of cells is written into the board as one slice.
+without a header, against :data:`sandbox.automata.life.MAX_CELLS`) before anything is stored,
+and a run of cells is written into the board as one slice.
 
 References
 ----------
@@ -234,7 +234,7 @@ def _repeat(count: str, count_at: str, tag: str) -> int:
 
 
 def _outside(size: tuple[int, int], row: int, stop: int, number: int, column: int) -> ValueError:
-    """The error for cells up to column ``stop`` of ``row`` (both from 0) outside the header's size."""
+    """The error for cells up to column ``stop`` of ``row`` (from 0) outside the header's size."""
     where = f"RLE line {number}, column {column}"
     if stop > size[0]:
         return ValueError(
@@ -269,7 +269,8 @@ def _whole_number(digits: str, what: str, where: str) -> int:
 
 
 def _check_cells(width: int, height: int, where: str) -> None:
-    """Raise if a ``width`` x ``height`` board would be larger than :data:`sandbox.automata.life.MAX_CELLS`."""
+    """Raise if a ``width`` x ``height`` board has more than
+    :data:`sandbox.automata.life.MAX_CELLS` cells."""
     if width * height > _life.MAX_CELLS:
         raise ValueError(
             f"{where}: a pattern of {width:,} x {height:,} cells is larger than "

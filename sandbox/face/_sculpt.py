@@ -1,4 +1,5 @@
-"""Private geometry of the generic face, used by :mod:`sandbox.face.head_mesh` and :mod:`sandbox.face.facs`.
+"""Private geometry of the generic face, used by :mod:`sandbox.face.head_mesh` and
+:mod:`sandbox.face.facs`.
 
 The head is sculpted as a smooth signed-distance field (ellipsoids and round cones blended
 with a polynomial smooth minimum, after Quilez) and sampled along rays from the origin
@@ -20,6 +21,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ..checks import as_finite_array
+from ..principles.easing import smoothstep
+from ..vectors import row_norms, unit_rows
 
 # -- the sculpture ---------------------------------------------------------------------
 EYE_CENTER = np.array([0.29, 0.05, 0.60])  # left eyeball centre (mirror for the right)
@@ -110,9 +113,11 @@ def ray_cast(directions: np.ndarray, start: float = 3.2) -> np.ndarray:
 
 # -- smooth helpers shared with the action units -------------------------------------
 def ramp(x, a, b):
-    """Smoothstep: 0 for x <= a, 1 for x >= b (a < b), C1 in between."""
-    t = np.clip((np.asarray(x, float) - a) / (b - a), 0.0, 1.0)
-    return t * t * (3.0 - 2.0 * t)
+    """Smoothstep from ``a`` to ``b`` (a < b): 0 for x <= a, 1 for x >= b, C1 in between.
+
+    The cubic itself is :func:`sandbox.principles.easing.smoothstep`, of ``(x - a) / (b - a)``.
+    """
+    return smoothstep((np.asarray(x, float) - a) / (b - a))
 
 
 def bump(p, c, r):
@@ -330,9 +335,8 @@ def mouth_pocket_points(rim, side, taper, ring, apex_z):
 def eye_pocket_points(rim, ring, center):
     """Back-of-the-eye vertices: the lid rim pulled inside the eyeball (ring 0: the centre)."""
     v = rim - center
-    dist = np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-12)
     out = np.where(
-        ring[:, None] == 1, center + v * (EYE_RINGS[0] / dist), center + v * EYE_RINGS[1]
+        ring[:, None] == 1, center + EYE_RINGS[0] * unit_rows(v), center + v * EYE_RINGS[1]
     )
     out[ring == 0] = center
     return out
@@ -368,7 +372,7 @@ def eye_mesh(rows=18, cols=32):
     last = v.shape[0] - 1
     tris.append(np.stack([np.full(cols, last), nxt[-1], idx[-1]], 1))
     faces = np.concatenate(tris)
-    angle = np.arccos(np.clip(v[:, 2] / np.linalg.norm(v, axis=1), -1, 1))
+    angle = np.arccos(np.clip(v[:, 2] / row_norms(v), -1, 1))
     sclera, iris, pupil = np.array([0.95, 0.94, 0.90]), np.array([0.32, 0.45, 0.55]), np.zeros(3)
     iris_w = 1 - ramp(angle, 0.38, 0.42)
     ring = ramp(angle, 0.30, 0.40) * iris_w * 0.5
@@ -398,8 +402,10 @@ def vertex_normals(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> np.ndarray:
     Returns
     -------
     ndarray, shape (V, 3)
-        Unit normals; a vertex used by no triangle gets (0, 0, 0). The mesh is divided by
-        its largest coordinate first, so the normals of huge and tiny meshes are exact.
+        Unit normals; a vertex used by no triangle (or only by triangles of no area) gets
+        (0, 0, 0). The mesh is divided by its largest coordinate first, so the normals of
+        huge and tiny meshes are exact; a sum of cross products at most
+        :data:`sandbox.vectors.EPS` times the largest one counts as zero.
 
     Examples
     --------
@@ -418,8 +424,7 @@ def vertex_normals(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> np.ndarray:
     for k in range(3):
         np.add.at(n, tri[:, k], cross)
     n /= _mesh_scale(n)  # a tiny mesh: sums of tiny products, brought back to order one
-    length = np.linalg.norm(n, axis=1, keepdims=True)
-    return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+    return unit_rows(n)
 
 
 def _mesh_scale(p: np.ndarray) -> float:
@@ -484,7 +489,7 @@ def mesh_report(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> dict:
     _, counts = np.unique(undirected, axis=0, return_counts=True)
     _, dcounts = np.unique(directed, axis=0, return_counts=True)
     a, b, c = p[tri[:, 0]], p[tri[:, 1]], p[tri[:, 2]]
-    area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    area = 0.5 * row_norms(np.cross(b - a, c - a))
     used = np.unique(tri).size
     volume = float(np.sum(np.einsum("ij,ij->i", a, np.cross(b, c))) / 6.0)
     return {

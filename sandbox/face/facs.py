@@ -3,8 +3,8 @@
 The Facial Action Coding System (Ekman & Friesen 1978; revised by Ekman, Friesen & Hager
 2002) splits every visible facial movement into *action units* (AUs), each produced by one
 muscle or a small group. Here each AU is a displacement field ``D_k`` of shape (V, 3) on a
-:class:`~sandbox.face.head_mesh.Face`: the motion of every vertex at full intensity. An expression is
-the weighted sum (§17.4.1)
+:class:`~sandbox.face.head_mesh.Face`: the motion of every vertex at full intensity. An
+expression is the weighted sum (§17.4.1)
 
 .. math::
 
@@ -67,6 +67,7 @@ __all__ = [
     "blend",
     "canonical_key",
     "feature_weights",
+    "head_transform",
     "mix_emotions",
     "parse_facs",
     "pose",
@@ -339,10 +340,7 @@ _FACE_BASIS: "weakref.WeakKeyDictionary[Face, tuple]" = weakref.WeakKeyDictionar
 
 def _basis(face: Face) -> tuple[tuple[str, ...], np.ndarray]:
     """Per-half fields of a face stacked as (K, V, 3), computed once and cached."""
-    if not isinstance(face, Face):
-        raise ValueError(
-            f"`face` must be a Face (from sandbox.face.generic_face); got {type(face).__name__}"
-        )
+    _check_face(face)
     cached = _FACE_BASIS.get(face)
     if cached is None:
         generic = _GENERIC_FIELDS.get(face.generic)
@@ -389,10 +387,10 @@ def action_unit_displacements(face: Face, sided: bool = False) -> dict[str, np.n
     fields = dict(zip(keys, stack, strict=True))
     if sided:
         return {k: v.copy() for k, v in fields.items()}
-    out = {}
-    for number in ACTION_UNITS:
-        out[f"AU{number}"] = sum(fields[f"AU{number}{s}"] for s in _sides(number)).copy()
-    return out
+    return {
+        f"AU{number}": np.sum([fields[f"AU{number}{s}"] for s in _sides(number)], axis=0)
+        for number in ACTION_UNITS
+    }
 
 
 def action_unit_basis(face: Face, keys=None) -> tuple[tuple[str, ...], np.ndarray]:
@@ -417,7 +415,8 @@ def action_unit_basis(face: Face, keys=None) -> tuple[tuple[str, ...], np.ndarra
         raise ValueError(
             f"`keys` must be a sequence of AU keys such as ('AU1', 'AU12L'); got {keys!r}"
         )
-    names, out = [], []
+    names: list[str] = []
+    out: list[np.ndarray] = []
     for i, key in enumerate(keys):
         number, sides = _canonical_key(key, f"keys[{i}]")
         target = f"AU{number}{sides[0] if len(sides) == 1 else ''}"
@@ -427,7 +426,7 @@ def action_unit_basis(face: Face, keys=None) -> tuple[tuple[str, ...], np.ndarra
                 f"(at index {names.index(target)} and {i})"
             )
         names.append(target)
-        out.append(sum(fields[f"AU{number}{s}"] for s in sides))
+        out.append(np.sum([fields[f"AU{number}{s}"] for s in sides], axis=0))
     return tuple(names), np.stack(out) if out else np.zeros((0,) + face.vertices.shape)
 
 
@@ -529,10 +528,7 @@ def feature_weights(face: Face, landmark: str, radius: float = FEATURE_RADIUS) -
 
     Taught in: chapters/08_facial_animation.ipynb
     """
-    if not isinstance(face, Face):
-        raise ValueError(
-            f"`face` must be a Face (from sandbox.face.generic_face); got {type(face).__name__}"
-        )
+    _check_face(face)
     return _feature_weights(face, landmark, radius, "landmark")
 
 
@@ -633,42 +629,16 @@ def pose(
 
     Taught in: chapters/08_facial_animation.ipynb
     """
-    if not isinstance(face, Face):
-        raise ValueError(
-            f"`face` must be a Face (from sandbox.face.generic_face); got {type(face).__name__}"
-        )
-    weights = component_weights({} if action_units is None else action_units, "action_units")
-    for comp, a in _mix_emotions({} if emotions is None else emotions, "emotions").items():
-        weights[comp] = min(1.0, weights.get(comp, 0.0) + a)
-    opening = _pair("eye_opening", eye_opening, -1.0, 1.0)
-    for value, side in zip(opening, "LR", strict=True):
-        comp = f"AU5{side}" if value > 0 else f"AU43{side}"
-        if value != 0:
-            weights[comp] = min(1.0, weights.get(comp, 0.0) + abs(float(value)))
+    _check_face(face)
+    weights = _pose_weights(action_units, emotions, eye_opening)
     yaw, pitch = as_finite_array("gaze", gaze, ndim=1, last_axis=2)
     if abs(yaw) > GAZE_LIMITS[0] or abs(pitch) > GAZE_LIMITS[1]:
         raise ValueError(
             f"`gaze` must have |yaw| <= {GAZE_LIMITS[0]} and |pitch| <= "
             f"{GAZE_LIMITS[1]} radians; got ({yaw:g}, {pitch:g})"
         )
-    if feature_moves is not None and not isinstance(feature_moves, Mapping):
-        raise ValueError(
-            f"`feature_moves` must map landmark names to moves (3,); got {feature_moves!r}"
-        )
-    moves = [
-        (
-            _feature_weights(face, name, FEATURE_RADIUS, "feature_moves"),
-            _check_move(face, name, move),
-        )
-        for name, move in (feature_moves or {}).items()
-    ]
-    if head_rotation is None:
-        q_head = quat_identity()
-    else:  # scaled by its largest entry first, so that |q|² can neither overflow nor vanish
-        q_head = as_finite_array("head_rotation", head_rotation, ndim=1, last_axis=4)
-        big = float(np.abs(q_head).max())  # below the smallest normal float: no direction left
-        q_head = q_head / big if big >= np.finfo(float).tiny else np.zeros(4)
-        q_head = check_quat("head_rotation", q_head, normalize=True)
+    moves = _feature_moves(face, feature_moves)
+    q_head = quat_identity() if head_rotation is None else _head_quat(head_rotation)
     vertices = blend(face, weights)
     for w, move in moves:
         vertices += w[:, None] * move
@@ -683,3 +653,114 @@ def pose(
     local = face.eye.vertices @ matrix_from_quat(q_world).T
     eyes = np.stack([local + c for c in centers])
     return Pose(vertices, eyes, centers, np.stack([q_world, q_world]), q_head, weights)
+
+
+def _check_face(face: object) -> None:
+    if not isinstance(face, Face):
+        raise ValueError(
+            f"`face` must be a Face (from sandbox.face.generic_face); got {type(face).__name__}"
+        )
+
+
+def _pose_weights(
+    action_units: Mapping | None, emotions: Mapping | None, eye_opening: npt.ArrayLike
+) -> dict[str, float]:
+    """The per-half AU map of :func:`pose`: AUs, emotions and eye opening, saturated at 1."""
+    weights = component_weights({} if action_units is None else action_units, "action_units")
+    for comp, a in _mix_emotions({} if emotions is None else emotions, "emotions").items():
+        weights[comp] = min(1.0, weights.get(comp, 0.0) + a)
+    opening = _pair("eye_opening", eye_opening, -1.0, 1.0)
+    for value, side in zip(opening, "LR", strict=True):
+        comp = f"AU5{side}" if value > 0 else f"AU43{side}"
+        if value != 0:
+            weights[comp] = min(1.0, weights.get(comp, 0.0) + abs(float(value)))
+    return weights
+
+
+def _feature_moves(face: Face, feature_moves: Mapping | None) -> list:
+    """(weights (V,), move (3,)) of each checked feature-point move of :func:`pose`."""
+    if feature_moves is not None and not isinstance(feature_moves, Mapping):
+        raise ValueError(
+            f"`feature_moves` must map landmark names to moves (3,); got {feature_moves!r}"
+        )
+    return [
+        (
+            _feature_weights(face, name, FEATURE_RADIUS, "feature_moves"),
+            _check_move(face, name, move),
+        )
+        for name, move in (feature_moves or {}).items()
+    ]
+
+
+def _head_quat(head_rotation: npt.ArrayLike) -> np.ndarray:
+    """The unit head quaternion, scaled by its largest entry first so that |q|^2 can neither
+    overflow nor vanish (an entry below the smallest normal float leaves no direction)."""
+    q = as_finite_array("head_rotation", head_rotation, ndim=1, last_axis=4)
+    big = float(np.abs(q).max())
+    q = q / big if big >= np.finfo(float).tiny else np.zeros(4)
+    return check_quat("head_rotation", q, normalize=True)
+
+
+def head_transform(
+    face: Face, yaw: float, pitch: float = 0.0, roll: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Rotation and translation of a head turned about its neck pivot by yaw, pitch and roll.
+
+    The angles are intrinsic Y-X-Z Euler angles (:func:`sandbox.rotations.quat_from_euler`
+    with order ``"YXZ"``): turn about +y, then about the turned x, then the twice-turned z,
+
+    .. math::
+
+        q = q_y(\\text{yaw})\\, q_x(\\text{pitch})\\, q_z(\\text{roll}), \\qquad
+        \\mathbf{t} = \\mathbf{c} - R(q)\\,\\mathbf{c},
+
+    with :math:`\\mathbf{c}` the neck pivot (``face.anchors["neck_pivot"]``), so a point
+    :math:`\\mathbf{p}` of the head lands at :math:`R\\mathbf{p} + \\mathbf{t} =
+    R(\\mathbf{p} - \\mathbf{c}) + \\mathbf{c}`: the same motion as :func:`pose` with
+    ``head_rotation=q``. A view gives ``q`` and ``t`` to the group holding the head.
+
+    Parameters
+    ----------
+    face : Face
+        Its neck pivot is the centre of the turn.
+    yaw : float
+        Radians about +y: positive turns the face towards the subject's left (+x).
+    pitch : float, optional
+        Radians about the turned +x: positive nods the face down.
+    roll : float, optional
+        Radians about the twice-turned +z (the line of sight): positive tilts the head
+        towards the subject's right shoulder (-x).
+
+    Returns
+    -------
+    q : ndarray, shape (4,)
+        Unit quaternion [s, x, y, z] of the head (active rotation of column vectors).
+    t : ndarray, shape (3,)
+        Translation of the head group, scene units.
+
+    Raises
+    ------
+    ValueError
+        Not a Face, or an angle that is not a finite real number.
+
+    Examples
+    --------
+    >>> from sandbox.face import generic_face
+    >>> face = generic_face()
+    >>> q, t = head_transform(face, np.pi / 2)
+    >>> np.round(q, 6) + 0.0
+    array([0.707107, 0.      , 0.707107, 0.      ])
+    >>> pivot = face.anchors["neck_pivot"]
+    >>> bool(np.allclose(matrix_from_quat(q) @ pivot + t, pivot))
+    True
+
+    Taught in: chapters/08_facial_animation.ipynb
+    """
+    _check_face(face)
+    angles = [
+        float(as_finite_array(name, value, ndim=0))
+        for name, value in (("yaw", yaw), ("pitch", pitch), ("roll", roll))
+    ]
+    q = quat_from_euler(angles, "YXZ")
+    pivot = np.asarray(face.anchors["neck_pivot"], dtype=float)
+    return q, pivot - matrix_from_quat(q) @ pivot

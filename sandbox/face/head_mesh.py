@@ -27,10 +27,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 
 from ..checks import as_finite_array, check_in_range, check_positive
+from ..vectors import row_norms
 from . import _sculpt as sculpt
 from ._sculpt import (
     EYE_CENTER,
@@ -255,91 +257,45 @@ def _index(values, target):
     return i
 
 
+class _Slit(NamedTuple):
+    """A cut along grid row ``row`` between the corner columns ``first`` and ``last``."""
+
+    kind: int  # MOUTH, EYE_LEFT or EYE_RIGHT: the pocket that closes it
+    row: int
+    first: int
+    last: int
+
+
 @lru_cache(maxsize=4)
-def build_generic(density: float) -> Generic:
+def _build_generic(density: float) -> Generic:
+    """The generic face at ``density`` (checked by the caller), built once and cached.
+
+    The latitude-longitude grid is cut along the slits (the two sides of a cut are separate
+    vertices, :func:`_cut_grid`), its cells are triangulated (:func:`_grid_triangles`), its
+    vertices pushed out to the sculpted skin, and every slit is closed by a pocket
+    (:func:`_pockets`); regions, colours and landmarks are then computed once for all the
+    faces conformed from it.
+    """
     columns, rows = sculpt.grid(density)
-    nc, nr = columns.size, rows.size
-    grid_id = 1 + np.arange(nr)[:, None] * nc + np.arange(nc)[None, :]
-    n_grid = nr * nc + 2
-    u = [0.0] + list(np.broadcast_to(columns, (nr, nc)).ravel()) + [0.0]
-    w = [-np.pi / 2] + list(np.broadcast_to(rows[:, None], (nr, nc)).ravel()) + [np.pi / 2]
-    u, w = np.array(u), np.array(w)
-    tag = np.zeros(n_grid, int)
-    # slits: (kind, row, first column, last column); the ends are shared corner vertices
+    grid_id = 1 + np.arange(rows.size)[:, None] * columns.size + np.arange(columns.size)[None, :]
     r_m, r_e = _index(rows, MOUTH_W), _index(rows, EYE_W)
     slits = [
-        (MOUTH, r_m, _index(columns, -MOUTH_U), _index(columns, MOUTH_U)),
-        (EYE_LEFT, r_e, _index(columns, EYE_U[0]), _index(columns, EYE_U[1])),
-        (EYE_RIGHT, r_e, _index(columns, -EYE_U[1]), _index(columns, -EYE_U[0])),
+        _Slit(MOUTH, r_m, _index(columns, -MOUTH_U), _index(columns, MOUTH_U)),
+        _Slit(EYE_LEFT, r_e, _index(columns, EYE_U[0]), _index(columns, EYE_U[1])),
+        _Slit(EYE_RIGHT, r_e, _index(columns, -EYE_U[1]), _index(columns, -EYE_U[0])),
     ]
-    lower = {}  # grid vertex -> its lower copy
-    next_id = n_grid
-    for _, r, ca, cb in slits:
-        for c in range(ca + 1, cb):
-            lower[grid_id[r, c]] = next_id
-            tag[grid_id[r, c]] = 1
-            next_id += 1
-    dup = np.array(sorted(lower, key=lower.get), int)
-    u, w = np.concatenate([u, u[dup]]), np.concatenate([w, w[dup]])
-    tag = np.concatenate([tag, -np.ones(dup.size, int)])
-
-    # grid cells, diagonals mirrored about the midline
-    tris = []
-    c0 = np.arange(nc)
-    c1 = (c0 + 1) % nc
-    right_half = columns >= 0
-    for r in range(nr - 1):
-        a, b, cc, d = grid_id[r, c0], grid_id[r, c1], grid_id[r + 1, c1], grid_id[r + 1, c0]
-        if any(r + 1 == s[1] for s in slits):  # cells just below a slit use the lower copies
-            cc = np.array([lower.get(i, i) for i in cc])
-            d = np.array([lower.get(i, i) for i in d])
-        t1 = np.where(right_half[:, None], np.stack([a, b, cc], 1), np.stack([a, b, d], 1))
-        t2 = np.where(right_half[:, None], np.stack([a, cc, d], 1), np.stack([b, cc, d], 1))
-        tris += [t1, t2]
-    tris.append(np.stack([np.zeros(nc, int), grid_id[0, c1], grid_id[0, c0]], 1))
-    tris.append(np.stack([grid_id[-1, c0], grid_id[-1, c1], np.full(nc, n_grid - 1)], 1))
-
-    # surface positions
-    vertices = surface_points(u, w, tag)
-    n_surface = vertices.shape[0]
-    kind = np.zeros(n_surface, int)
-    ring = np.zeros(n_surface, int)
-    rim = np.arange(n_surface)
-
-    # pockets: rings sewn to each slit's loop (upper chain forwards, lower chain back)
-    new_kind, new_ring, new_rim = [], [], []
-    centers = np.array([EYE_CENTER, EYE_CENTER * (-1, 1, 1)])
-    mouth_apex_z = float(vertices[grid_id[r_m, nc // 2], 2] - 0.5)
-    for pkind, r, ca, cb in slits:
-        top = [grid_id[r, c] for c in range(ca, cb + 1)]
-        loop = np.array(top + [lower[grid_id[r, c]] for c in range(cb - 1, ca, -1)])
-        n_rings = len(MOUTH_RINGS) if pkind == MOUTH else len(EYE_RINGS)
-        prev = loop
-        for k in range(1, n_rings + 1):
-            ids = next_id + np.arange(loop.size)
-            next_id += loop.size
-            new_kind.append(np.full(loop.size, pkind))
-            new_ring.append(np.full(loop.size, k))
-            new_rim.append(loop)
-            nxt_prev, nxt_ids = np.roll(prev, -1), np.roll(ids, -1)
-            tris += [np.stack([nxt_prev, prev, ids], 1), np.stack([nxt_prev, ids, nxt_ids], 1)]
-            prev = ids
-        apex = next_id
-        next_id += 1
-        new_kind.append(np.array([pkind]))
-        new_ring.append(np.array([0]))
-        new_rim.append(np.array([loop[0]]))
-        tris.append(np.stack([np.roll(prev, -1), prev, np.full(loop.size, apex)], 1))
-    kind = np.concatenate([kind, *new_kind])
-    ring = np.concatenate([ring, *new_ring])
-    rim = np.concatenate([rim, *new_rim])
+    u, w, tag, lower = _cut_grid(columns, rows, grid_id, slits)
+    tris = _grid_triangles(grid_id, columns, slits, lower)
+    surface = surface_points(u, w, tag)
+    mouth_apex_z = float(surface[grid_id[r_m, columns.size // 2], 2] - 0.5)
+    kind, ring, rim, pocket_tris = _pockets(surface.shape[0], grid_id, slits, lower)
     chart = np.stack([u[rim], w[rim]], 1)
     tag_all = tag[rim]
     taper = np.sqrt(np.clip(1 - (chart[:, 0] / MOUTH_U) ** 2, 0, 1))
-    vertices = np.concatenate([vertices, np.zeros((rim.size - n_surface, 3))])
-    vertices = pocket_positions(vertices, kind, ring, rim, tag_all, taper, centers, mouth_apex_z)
-    faces = np.concatenate(tris).astype(np.int64)
-
+    centers = np.array([EYE_CENTER, EYE_CENTER * (-1, 1, 1)])
+    vertices = np.concatenate([surface, np.zeros((rim.size - surface.shape[0], 3))])
+    vertices = _pocket_positions(vertices, kind, ring, rim, tag_all, taper, centers, mouth_apex_z)
+    faces = np.concatenate(tris + pocket_tris).astype(np.int64)
     ev, ef, ec = sculpt.eye_mesh()
     eye = EyeMesh(_ro(ev), _ro(ef), _ro(vertex_normals(ev, ef)), _ro(ec), EYE_RADIUS)
     geo = dict(vertices=vertices, chart=chart, tag=tag_all, kind=kind, ring=ring, rim=rim)
@@ -354,7 +310,7 @@ def build_generic(density: float) -> Generic:
         rim=_ro(rim),
         taper=_ro(taper),
         colors=_ro(_colors(**geo)),
-        regions=MappingProxyType({k: _ro(v) for k, v in regions(**geo).items()}),
+        regions=MappingProxyType({k: _ro(v) for k, v in _regions(**geo).items()}),
         landmarks=MappingProxyType(
             _landmarks(vertices, kind, tag_all, grid_id, slits, lower, columns, rows)
         ),
@@ -365,7 +321,106 @@ def build_generic(density: float) -> Generic:
     )
 
 
-def pocket_positions(vertices, kind, ring, rim, tag, taper, centers, apex_z):
+def _cut_grid(
+    columns: np.ndarray, rows: np.ndarray, grid_id: np.ndarray, slits: list[_Slit]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[int, int]]:
+    """Chart coordinates of the grid vertices (two poles, the grid, the lower copies).
+
+    Returns the azimuth ``u`` and latitude ``w`` of every vertex, its slit side ``tag``
+    (+1 upper, -1 the lower copy, 0 elsewhere) and the map from each upper vertex inside a
+    slit to its lower copy (the slit's two end vertices are shared by both sides).
+    """
+    nr, nc = rows.size, columns.size
+    n_grid = nr * nc + 2
+    u = np.concatenate([[0.0], np.broadcast_to(columns, (nr, nc)).ravel(), [0.0]])
+    w = np.concatenate(
+        [[-np.pi / 2], np.broadcast_to(rows[:, None], (nr, nc)).ravel(), [np.pi / 2]]
+    )
+    tag = np.zeros(n_grid, int)
+    lower: dict[int, int] = {}  # grid vertex -> its lower copy
+    for slit in slits:
+        for c in range(slit.first + 1, slit.last):
+            lower[int(grid_id[slit.row, c])] = n_grid + len(lower)
+            tag[grid_id[slit.row, c]] = 1
+    dup = np.array(sorted(lower, key=lambda i: lower[i]), dtype=int)
+    u, w = np.concatenate([u, u[dup]]), np.concatenate([w, w[dup]])
+    return u, w, np.concatenate([tag, -np.ones(dup.size, int)]), lower
+
+
+def _grid_triangles(
+    grid_id: np.ndarray, columns: np.ndarray, slits: list[_Slit], lower: dict[int, int]
+) -> list[np.ndarray]:
+    """Two triangles per grid cell (diagonals mirrored about the midline) and the pole fans.
+
+    Cells just below a slit use the lower copies of its vertices, so the slit can open.
+    """
+    nc = columns.size
+    n_grid = grid_id.size + 2
+    c0 = np.arange(nc)
+    c1 = (c0 + 1) % nc
+    right_half = (columns >= 0)[:, None]
+    slit_rows = {slit.row for slit in slits}
+    tris = []
+    for r in range(grid_id.shape[0] - 1):
+        a, b, cc, d = grid_id[r, c0], grid_id[r, c1], grid_id[r + 1, c1], grid_id[r + 1, c0]
+        if r + 1 in slit_rows:
+            cc = np.array([lower.get(int(i), i) for i in cc])
+            d = np.array([lower.get(int(i), i) for i in d])
+        tris.append(np.where(right_half, np.stack([a, b, cc], 1), np.stack([a, b, d], 1)))
+        tris.append(np.where(right_half, np.stack([a, cc, d], 1), np.stack([b, cc, d], 1)))
+    tris.append(np.stack([np.zeros(nc, int), grid_id[0, c1], grid_id[0, c0]], 1))
+    tris.append(np.stack([grid_id[-1, c0], grid_id[-1, c1], np.full(nc, n_grid - 1)], 1))
+    return tris
+
+
+def _pockets(
+    n_surface: int, grid_id: np.ndarray, slits: list[_Slit], lower: dict[int, int]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[np.ndarray]]:
+    """Rings of pocket vertices sewn to each slit's loop, closed by an apex.
+
+    Each slit's loop runs along its upper chain forwards and its lower chain back; every
+    ring copies the loop (new vertices after the ``n_surface`` skin vertices), the last
+    ring is fanned to one apex vertex.
+
+    Returns
+    -------
+    kind, ring, rim : ndarray of int, shape (V,)
+        Per vertex (skin first): SURFACE or the pocket's kind; the ring (1 next to the rim,
+        0 for an apex and the skin); the rim vertex it hangs from (itself on the skin).
+    tris : list of ndarray, shape (k, 3)
+        The pocket's triangles.
+    """
+    kinds, rings, rims = (
+        [np.full(n_surface, SURFACE)],
+        [np.zeros(n_surface, int)],
+        [np.arange(n_surface)],
+    )
+    tris = []
+    next_id = n_surface
+    for slit in slits:
+        top = [int(grid_id[slit.row, c]) for c in range(slit.first, slit.last + 1)]
+        bottom = [lower[int(grid_id[slit.row, c])] for c in range(slit.last - 1, slit.first, -1)]
+        loop = np.array(top + bottom)
+        prev = loop
+        for k in range(1, (len(MOUTH_RINGS) if slit.kind == MOUTH else len(EYE_RINGS)) + 1):
+            ids = next_id + np.arange(loop.size)
+            next_id += loop.size
+            kinds.append(np.full(loop.size, slit.kind))
+            rings.append(np.full(loop.size, k))
+            rims.append(loop)
+            nxt_prev, nxt_ids = np.roll(prev, -1), np.roll(ids, -1)
+            tris += [np.stack([nxt_prev, prev, ids], 1), np.stack([nxt_prev, ids, nxt_ids], 1)]
+            prev = ids
+        apex = next_id
+        next_id += 1
+        kinds.append(np.array([slit.kind]))
+        rings.append(np.array([0]))
+        rims.append(np.array([loop[0]]))
+        tris.append(np.stack([np.roll(prev, -1), prev, np.full(loop.size, apex)], 1))
+    return np.concatenate(kinds), np.concatenate(rings), np.concatenate(rims), tris
+
+
+def _pocket_positions(vertices, kind, ring, rim, tag, taper, centers, apex_z):
     """Fill in the pocket vertices of ``vertices`` (copy) from their rim vertices."""
     out = vertices.copy()
     sel = kind == MOUTH
@@ -377,7 +432,7 @@ def pocket_positions(vertices, kind, ring, rim, tag, taper, centers, apex_z):
 
 
 # -- regions, colours, landmarks --------------------------------------------------
-def jaw_weight(u, w, tag):
+def _jaw_weight(u, w, tag):
     """How much a skin point follows the jaw: 1 below the lip line and the line from the
     mouth corners up towards the ears, 0 above, a widening blend beyond the corners."""
     a = np.abs(u)
@@ -389,7 +444,7 @@ def jaw_weight(u, w, tag):
     return np.where(inside, np.where(upper_side(w, tag, MOUTH_W), 0.0, 1.0), blend)
 
 
-def eyebrow_mask(p):
+def _eyebrow_mask(p):
     x, y, z = np.abs(p[:, 0]), p[:, 1], p[:, 2]
     s = np.clip((x - 0.07) / 0.43, 0, 1)
     centre = 0.283 + 0.045 * np.sin(np.pi * np.minimum(1.15 * s, 1)) - 0.02 * s**2
@@ -402,7 +457,7 @@ def eyebrow_mask(p):
     )
 
 
-def lid_mask(u, w, tag, side):
+def _lid_mask(u, w, tag, side):
     s, which = eye_parameter(u)
     across = np.sqrt(np.clip(4 * s * (1 - s), 0, 1)) * (which == side)
     d = w - EYE_W
@@ -411,7 +466,7 @@ def lid_mask(u, w, tag, side):
     return across * np.where(upper_side(w, tag, EYE_W), fu, fl)
 
 
-def regions(vertices, chart, tag, kind, ring, rim):
+def _regions(vertices, chart, tag, kind, ring, rim):
     """Soft region masks (V,), each exactly zero outside its support."""
     skin = kind == SURFACE
     p, u, w = vertices, chart[:, 0], chart[:, 1]
@@ -421,14 +476,14 @@ def regions(vertices, chart, tag, kind, ring, rim):
         out[f"brow_{name}"] = plateau(q, (0.27, 0.44, 0.78), (0.38, 0.42, 0.5)) * ramp(
             q[:, 1], 0.12, 0.2
         )
-        out[f"eye_{name}"] = lid_mask(u, w, tag, side)
+        out[f"eye_{name}"] = _lid_mask(u, w, tag, side)
         out[f"cheek_{name}"] = plateau(q, (0.36, -0.2, 0.7), (0.32, 0.32, 0.5))
-        out[f"eyebrow_{name}"] = eyebrow_mask(q) * (q[:, 0] > 0)
+        out[f"eyebrow_{name}"] = _eyebrow_mask(q) * (q[:, 0] > 0)
     out["nose"] = plateau(p, (0.0, -0.1, 0.95), (0.28, 0.44, 0.5)) * ramp(w - MOUTH_W, 0.0, 0.03)
     out["mouth"] = plateau(p, (0.0, -0.66, 0.8), (0.5, 0.42, 0.65))
     mandible = -0.85 - 0.25 * np.clip((p[:, 2] + 0.1) / 0.7, 0, 1)  # lower jaw border, side view
     out["jaw"] = (
-        jaw_weight(u, w, tag)
+        _jaw_weight(u, w, tag)
         * ramp(p[:, 1] - mandible, -0.22, -0.02)
         * (1 - ramp(np.abs(u), 1.0, 1.7))
     )
@@ -461,7 +516,7 @@ SKIN, LIP, BROW, HAIR_RGB = (
 
 
 def _colors(vertices, chart, tag, kind, ring, rim):
-    reg = regions(vertices, chart, tag, kind, ring, rim)
+    reg = _regions(vertices, chart, tag, kind, ring, rim)
     col = np.tile(SKIN, (vertices.shape[0], 1))
     folded = np.column_stack([np.abs(vertices[:, 0]), vertices[:, 1:]])
     blush = bump(folded, (0.38, -0.25, 0.7), (0.2, 0.16, 0.4))
@@ -482,15 +537,12 @@ def _colors(vertices, chart, tag, kind, ring, rim):
 
 def _nearest(vertices, kind, point, front=0.3):
     ok = (kind == SURFACE) & (vertices[:, 2] > front)
-    d = (
-        np.linalg.norm(vertices[:, :2] - point[:2], axis=1)
-        if len(point) == 2
-        else np.linalg.norm(vertices - point, axis=1)
-    )
+    d = row_norms(vertices[:, : len(point)] - point)
     return int(np.argmin(np.where(ok, d, np.inf)))
 
 
 def _landmarks(vertices, kind, tag, grid_id, slits, lower, columns, rows):
+    """Vertex index of every named feature point (see :attr:`Face.landmarks`)."""
     (_, r_m, ma, mb), (_, r_e, la, lb), (_, _, ra, rb) = slits
     mid = columns.size // 2
     marks = {
@@ -578,8 +630,8 @@ def generic_face(density: float = 1.0) -> Face:
     ----------
     density : float
         Grid density relative to the default; the vertex count grows as its square
-        (about 6,500 at 1.0, 5,400 at 0.9). Allowed range [0.5, 2.5]; building takes
-        about a second at 1.0 and is cached.
+        (about 6,500 at 1.0, 5,400 at 0.9). Allowed range [0.5, 2.5]; the construction
+        is cached, so a second call with the same density is free.
 
     Returns
     -------
@@ -596,12 +648,13 @@ def generic_face(density: float = 1.0) -> Face:
     >>> face = generic_face()
     >>> face.vertices.shape[1], face.faces.shape[1]
     (3, 3)
-    >>> bool(face.vertices[face.landmarks["nose_tip"], 2] > face.vertices[face.landmarks["chin"], 2])
+    >>> nose, chin = face.landmarks["nose_tip"], face.landmarks["chin"]
+    >>> bool(face.vertices[nose, 2] > face.vertices[chin, 2])
     True
 
     Taught in: chapters/08_facial_animation.ipynb
     """
-    generic = build_generic(_check_density(density))
+    generic = _build_generic(_check_density(density))
     return _make_face(generic, {name: 1.0 for name in CONFORMATION_RANGES})
 
 

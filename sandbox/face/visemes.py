@@ -233,7 +233,7 @@ def _check_phonemes(phonemes) -> list[tuple[str, float, float]]:
             f"`phonemes` has {len(phonemes)} entries, more than MAX_PHONEMES = "
             f"{MAX_PHONEMES}; split the line or raise sandbox.face.visemes.MAX_PHONEMES"
         )
-    out = []
+    out: list[tuple[str, float, float]] = []
     for i, item in enumerate(phonemes):
         if not isinstance(item, Sequence) or isinstance(item, str) or len(item) != 3:
             raise ValueError(f"`phonemes[{i}]` must be (phoneme, start, end); got {item!r}")

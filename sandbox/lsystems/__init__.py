@@ -7,12 +7,12 @@ Taught in: chapters/13_lsystems.ipynb.
 from .examples import (
     CHAPTER_CHOICES,
     CHAPTER_PRINTED,
-    example,
     EXAMPLES,
+    example,
 )
 from .interpretation import (
-    turtle,
     TurtleDrawing,
+    turtle,
 )
 from .lsystem import (
     LSystem,
@@ -20,11 +20,11 @@ from .lsystem import (
     parse_stages,
 )
 from .notation import (
-    format_modules,
     Module,
+    Production,
+    format_modules,
     parse_modules,
     parse_production,
-    Production,
 )
 
 __all__ = [

@@ -34,17 +34,19 @@ Taught in: chapters/13_lsystems.ipynb
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Iterable
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..checks import check_int
+from ..checks import check_flag, check_int
 from .notation import parse_modules
 
 __all__ = ["MAX_SYMBOLS", "TurtleDrawing", "turtle"]
 
 MAX_SYMBOLS = 5_000_000
-"""Longest string :func:`turtle` reads (about 2 s); raise with ``max_symbols=``."""
+"""Longest string :func:`turtle` reads, so that a runaway derivation cannot hang the lesson;
+raise with ``max_symbols=``."""
 _TURNS = {
     "+": ("U", 1),
     "-": ("U", -1),
@@ -139,6 +141,38 @@ def turtle(
 
     Taught in: chapters/13_lsystems.ipynb
     """
+    dims, angle, step, limit = _check_options(
+        string, angle, step, dims, degrees, marks, draw, move, max_symbols
+    )
+    if len(string) > limit:
+        raise ValueError(
+            f"`string` has {len(string):,} symbols, more than max_symbols = {limit:,}; "
+            f"pass max_symbols={len(string)} to draw it anyway"
+        )
+    unit = math.pi / 180.0 if degrees else 1.0
+    modules: Any
+    if "(" in string:
+        modules = [(s, tuple(_number(a, s) for a in args)) for s, args in parse_modules(string)]
+    else:
+        modules = string  # plain characters: iterate directly (fast path)
+    if dims == 2:
+        _check_planar(modules)
+    walked = _walk(modules, angle * unit, step, unit, set(draw), set(move), bool(marks))
+    return _drawing(*walked, dims=dims, step=step)
+
+
+def _check_options(
+    string: object,
+    angle: object,
+    step: object,
+    dims: object,
+    degrees: object,
+    marks: object,
+    draw: object,
+    move: object,
+    max_symbols: object,
+) -> tuple[int, float, float, int]:
+    """The checked ``dims``, ``angle``, ``step`` and symbol limit of :func:`turtle`."""
     if not isinstance(string, str):
         raise ValueError(f"`string` must be a str; got {type(string).__name__}")
     if (
@@ -147,31 +181,36 @@ def turtle(
         or dims not in (2, 3)
     ):
         raise ValueError(f"`dims` must be 2 or 3; got {dims!r}")
-    dims = int(dims)
     angle = _real("angle", angle)
     step = _real("step", step)
     if not step > 0:
         raise ValueError(f"`step` must be a positive number; got {step}")
-    for name, flag in (("degrees", degrees), ("marks", marks)):
-        if not isinstance(flag, (bool, np.bool_)):
-            raise ValueError(f"`{name}` must be True or False; got {flag!r}")
+    check_flag("degrees", degrees)
+    check_flag("marks", marks)
     for name, symbols in (("draw", draw), ("move", move)):
         if not isinstance(symbols, str):
             raise ValueError(f"`{name}` must be a string of symbols such as 'Ff'; got {symbols!r}")
     limit = MAX_SYMBOLS if max_symbols is None else check_int("max_symbols", max_symbols, low=0)
-    if len(string) > limit:
-        raise ValueError(
-            f"`string` has {len(string):,} symbols, more than max_symbols = {limit:,}; "
-            f"pass max_symbols={len(string)} to draw it anyway"
-        )
-    unit = math.pi / 180.0 if degrees else 1.0
-    if "(" in string:
-        modules = [(s, tuple(_number(a, s) for a in args)) for s, args in parse_modules(string)]
-    else:
-        modules = string  # plain characters: iterate directly (fast path)
-    draw_set, move_set = set(draw), set(move)
-    ca, sa = math.cos(angle * unit), math.sin(angle * unit)
+    return int(dims), angle, step, limit
 
+
+def _walk(
+    modules: Iterable,
+    angle: float,
+    step: float,
+    unit: float,
+    draw: set,
+    move: set,
+    marks: bool,
+) -> tuple[list, list, list, list]:
+    """Read the modules with the turtle: segments, their depths, leaves and marked symbols.
+
+    The position and the frame ``H, L, U`` are kept as plain floats (no arrays): one turn
+    is then a dozen multiplications, which is what makes a string of millions of symbols
+    quick to draw. A turn by the angle of cosine ``c`` and sine ``s`` about one axis mixes
+    the other two, ``a`` and ``b`` (from ``a`` towards ``b``): a <- c a + s b, b <- c b - s a.
+    """
+    turns = {k: (a, g, math.cos(angle), g * math.sin(angle)) for k, (a, g) in _TURNS.items()}
     x = y = z = 0.0
     hx, hy, hz = 0.0, 1.0, 0.0
     lx, ly, lz = -1.0, 0.0, 0.0
@@ -180,58 +219,33 @@ def turtle(
     segments: list = []
     depth: list = []
     leaves: list = []
-    mark_pos: list = []
-    mark_sym: list = []
+    marked: list = []
     add_segment, add_depth = segments.append, depth.append
     for index, item in enumerate(modules):
-        if type(item) is str:
-            sym, args = item, ()
-        else:
-            sym, args = item
-        if sym in draw_set or sym in move_set:
+        sym, args = (item, ()) if type(item) is str else item
+        if sym in draw or sym in move:
             length = args[0] if args else step
             nx, ny, nz = x + hx * length, y + hy * length, z + hz * length
-            if sym in draw_set:
+            if sym in draw:
                 add_segment((x, y, z, nx, ny, nz))
                 add_depth(len(stack))
             x, y, z = nx, ny, nz
-        elif sym in _TURNS:
-            axis, sign = _TURNS[sym]
-            if dims == 2 and sym in _OUT_OF_PLANE:
-                raise ValueError(
-                    f"{sym!r} at position {index + 1} turns out of the plane; use dims=3"
-                )
+        elif sym in turns:
+            axis, sign, c, s = turns[sym]
             if args:
                 c, s = math.cos(args[0] * unit), sign * math.sin(args[0] * unit)
-            else:
-                c, s = ca, sign * sa
-            if axis == "U":  # H -> cH + sL, L -> -sH + cL
-                hx, hy, hz, lx, ly, lz = (
-                    c * hx + s * lx,
-                    c * hy + s * ly,
-                    c * hz + s * lz,
-                    c * lx - s * hx,
-                    c * ly - s * hy,
-                    c * lz - s * hz,
-                )
+            if axis == "U":  # H -> cH + sL, L -> cL - sH
+                hx, lx = c * hx + s * lx, c * lx - s * hx
+                hy, ly = c * hy + s * ly, c * ly - s * hy
+                hz, lz = c * hz + s * lz, c * lz - s * hz
             elif axis == "L":  # U -> cU + sH, H -> cH - sU
-                hx, hy, hz, ux, uy, uz = (
-                    c * hx - s * ux,
-                    c * hy - s * uy,
-                    c * hz - s * uz,
-                    c * ux + s * hx,
-                    c * uy + s * hy,
-                    c * uz + s * hz,
-                )
+                ux, hx = c * ux + s * hx, c * hx - s * ux
+                uy, hy = c * uy + s * hy, c * hy - s * uy
+                uz, hz = c * uz + s * hz, c * hz - s * uz
             else:  # L -> cL + sU, U -> cU - sL
-                lx, ly, lz, ux, uy, uz = (
-                    c * lx + s * ux,
-                    c * ly + s * uy,
-                    c * lz + s * uz,
-                    c * ux - s * lx,
-                    c * uy - s * ly,
-                    c * uz - s * lz,
-                )
+                lx, ux = c * lx + s * ux, c * ux - s * lx
+                ly, uy = c * ly + s * uy, c * uy - s * ly
+                lz, uz = c * lz + s * uz, c * uz - s * lz
         elif sym == "[":
             stack.append((x, y, z, hx, hy, hz, lx, ly, lz, ux, uy, uz))
         elif sym == "]":
@@ -243,13 +257,34 @@ def turtle(
         elif sym == "@":
             leaves.append((x, y, z, hx, hy, hz, lx, ly, lz, ux, uy, uz, args[0] if args else step))
         elif marks and not sym.isspace():
-            mark_pos.append((x, y, z))
-            mark_sym.append(sym)
+            marked.append((x, y, z, sym))
+    return segments, depth, leaves, marked
 
+
+def _check_planar(modules: Any) -> None:
+    """Refuse the first turn out of the x-y plane (``& ^ \\ /``) of a 2D drawing."""
+    symbols = modules if isinstance(modules, str) else "".join(sym for sym, _ in modules)
+    found = [i for i in (symbols.find(ch) for ch in _OUT_OF_PLANE) if i >= 0]
+    if found:
+        index = min(found)
+        raise ValueError(
+            f"{symbols[index]!r} at position {index + 1} turns out of the plane; use dims=3"
+        )
+
+
+def _drawing(
+    segments: list,
+    depth: list,
+    leaves: list,
+    marked: list,
+    dims: int,
+    step: float,
+) -> TurtleDrawing:
+    """The walk's lists as arrays; refuses coordinates beyond the floating-point range."""
     seg = np.array(segments, dtype=float).reshape(-1, 2, 3)[..., :dims]
     leaf = np.array(leaves, dtype=float).reshape(-1, 13)
     frames = leaf[:, 3:12].reshape(-1, 3, 3).transpose(0, 2, 1)  # rows H, L, U -> columns
-    points = np.array(mark_pos, dtype=float).reshape(-1, 3)[:, :dims]
+    points = np.array([m[:3] for m in marked], dtype=float).reshape(-1, 3)[:, :dims]
     if not (
         np.isfinite(seg).all() and np.isfinite(leaf[:, :3]).all() and np.isfinite(points).all()
     ):
@@ -264,7 +299,7 @@ def turtle(
         leaf_frames=np.ascontiguousarray(frames),
         leaf_size=leaf[:, 12].copy(),
         marks=points,
-        mark_symbols=tuple(mark_sym),
+        mark_symbols=tuple(m[3] for m in marked),
     )
 
 

@@ -1,7 +1,7 @@
 """L-systems: parallel string rewriting that grows plants (Lindenmayer 1968).
 
-A grammar has *terminal* symbols, which the turtle (:mod:`sandbox.lsystems.interpretation`) turns into
-geometry (``f`` forward, ``+`` turn, ``[`` push, ``]`` pop, ``@`` leaf ...), and
+A grammar has *terminal* symbols, which the turtle (:mod:`sandbox.lsystems.interpretation`)
+turns into geometry (``f`` forward, ``+`` turn, ``[`` push, ``]`` pop, ``@`` leaf ...), and
 *non-terminal* symbols (capital letters by habit) which only stand for what will grow
 there. Starting from the axiom, every step rewrites **all** symbols at once, each by a
 production for it (symbols without one are copied), until only terminals remain or for
@@ -74,10 +74,10 @@ MAX_STEPS = 10_000
 ``sandbox.lsystems.lsystem.MAX_STEPS`` on purpose."""
 MAX_WORK = 200_000_000
 """Largest number of symbols one call may rewrite, summed over its steps and counted before
-each step, so that a typo cannot hang the lesson. A symbol of a deterministic context-free grammar counts
-1 (plain string replacement); with alternatives to choose from it counts 50, and a module
-of a parametric, context-sensitive or conditional grammar 1000, as those paths are slower
-by about that much. Raise ``sandbox.lsystems.lsystem.MAX_WORK`` on purpose."""
+each step, so that a typo cannot hang the lesson. A symbol of a deterministic context-free
+grammar counts 1 (plain string replacement); with alternatives to choose from it counts 50,
+and a module of a parametric, context-sensitive or conditional grammar 1000, as those paths
+are slower by about that much. Raise ``sandbox.lsystems.lsystem.MAX_WORK`` on purpose."""
 _SUM_TOLERANCE = 1e-9
 
 
@@ -188,7 +188,7 @@ def _check_groups(productions: tuple[Production, ...]) -> dict[tuple, list[Produ
                 "all carry a probability or none"
             )
         if all(given):
-            total = sum(p.probability for p in members)
+            total = sum(float(p.probability or 0.0) for p in members)
             if abs(total - 1.0) > _SUM_TOLERANCE:
                 raise ValueError(
                     f"the probabilities of the productions for {name!r} must sum to 1; "
@@ -345,7 +345,8 @@ class LSystem:
         max_length: int | None = None,
         max_steps: int = 1000,
     ) -> list[str]:
-        """Every string from the axiom to step ``n`` (``n + 1`` strings); arguments as :meth:`derive`.
+        """Every string from the axiom to step ``n`` (``n + 1`` strings); arguments as
+        :meth:`derive`.
 
         With ``n=None`` the derivation runs until only terminals remain (at most
         ``max_steps`` steps, itself at most :data:`MAX_STEPS`).
@@ -356,8 +357,6 @@ class LSystem:
         """Yield the axiom, then the string after each step (see :meth:`derivation`)."""
         hint = "; set sandbox.lsystems.lsystem.MAX_STEPS higher on purpose"
         if n is not None:
-            if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 0:
-                raise ValueError(f"`n` must be a whole number of steps >= 0; got {n!r}")
             n = check_int("n", n, low=0, high=MAX_STEPS, hint=hint)
         max_steps = check_int("max_steps", max_steps, low=0, high=MAX_STEPS, hint=hint)
         if rng is not None and choices is not None:
@@ -431,10 +430,10 @@ class LSystem:
         work += length * self._plan(step).cost
         if work > MAX_WORK:
             raise ValueError(
-                f"step {step + 1} would bring this derivation to {work:,} symbols of work, more than "
-                f"MAX_WORK = {MAX_WORK:,} (a string of {length:,} symbols, each counting "
-                f"{self._plan(step).cost}); derive fewer steps, or set sandbox.lsystems.lsystem.MAX_WORK "
-                "higher on purpose"
+                f"step {step + 1} would bring this derivation to {work:,} symbols of work, "
+                f"more than MAX_WORK = {MAX_WORK:,} (a string of {length:,} symbols, each "
+                f"counting {self._plan(step).cost}); derive fewer steps, or set "
+                "sandbox.lsystems.lsystem.MAX_WORK higher on purpose"
             )
         return work
 
@@ -487,9 +486,7 @@ def _check_choices(choices: Any) -> list[list[int]]:
 
 
 def _check_limit(value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"`max_length` must be a whole number >= 1; got {value!r}")
-    return int(value)
+    return check_int("max_length", value, low=1)
 
 
 def _too_long(step: int, length: int, limit: int) -> ValueError:
@@ -517,8 +514,8 @@ class _Picker:
             self.used += 1
             if not 0 <= c < k:
                 raise ValueError(
-                    f"`choices` for step {self.step}, entry {self.used - 1}: {members[0].predecessor!r} "
-                    f"has {k} alternatives (0 to {k - 1}); got {c}"
+                    f"`choices` for step {self.step}, entry {self.used - 1}: "
+                    f"{members[0].predecessor!r} has {k} alternatives (0 to {k - 1}); got {c}"
                 )
             return c
         if self.rng is None:
@@ -547,9 +544,9 @@ def _replace_all(string: str, rules: dict[str, str]) -> str:
     """Parallel replacement of single characters by strings with ``str.replace``.
 
     Each predecessor first becomes a placeholder character that occurs nowhere in the
-    string or the successors, then each placeholder becomes its successor; ``str.replace``
-    runs at memory speed, about ten times faster than ``str.translate`` with strings as
-    values.
+    string or the successors, then each placeholder becomes its successor: ``str.replace``
+    runs at memory speed, faster than ``str.translate`` with strings as values (the
+    figures are in docs/design-notes/face.md).
     """
     rules = {sym: succ for sym, succ in rules.items() if succ != sym}
     if not rules:
@@ -572,7 +569,12 @@ def _replace_all(string: str, rules: dict[str, str]) -> str:
 
 
 def _rewrite_simple(string: str, plan: _Plan, step: int, rng, picks, limit: int) -> str:
-    """Context-free, condition-free, non-parametric: translate tables or a numpy gather."""
+    """Context-free, condition-free, non-parametric: string replacement or a numpy gather.
+
+    A deterministic grammar is one parallel replacement (:func:`_replace_all`). With
+    alternatives, each symbol gets the token of its successor (:func:`_successor_tokens`)
+    and the new string is gathered from the successors in one go (:func:`_gather`).
+    """
     if plan.deterministic:
         growth = sum(
             string.count(sym) * (len(succ[0]) - 1) for sym, succ in plan.successors.items()
@@ -581,7 +583,17 @@ def _rewrite_simple(string: str, plan: _Plan, step: int, rng, picks, limit: int)
             raise _too_long(step, len(string) + growth, limit)
         return _replace_all(string, {sym: succ[0] for sym, succ in plan.successors.items()})
     codes = np.frombuffer(string.encode("utf-32-le"), dtype=np.uint32)
-    pieces, token = [], np.full(codes.size, -1, dtype=np.int64)
+    pieces, token = _successor_tokens(codes, plan, step, rng, picks)
+    return _gather(codes, pieces, token, step, limit)
+
+
+def _successor_tokens(
+    codes: np.ndarray, plan: _Plan, step: int, rng, picks
+) -> tuple[list[str], np.ndarray]:
+    """Every successor string (``pieces``) and, per symbol, the index of its successor
+    among them (-1 for a symbol copied as it is), alternatives chosen by ``picks`` or ``rng``."""
+    pieces: list[str] = []
+    token = np.full(codes.size, -1, dtype=np.int64)
     multi = {sym for sym, succ in plan.successors.items() if len(succ) > 1}
     if picks is not None:
         occurrences = np.flatnonzero(np.isin(codes, [ord(s) for s in multi]))
@@ -616,6 +628,12 @@ def _rewrite_simple(string: str, plan: _Plan, step: int, rng, picks, limit: int)
                 len(succ), size=where.size, p=_probabilities(plan.by_symbol[sym][0])
             )
         token[where] = ids[chosen]
+    return pieces, token
+
+
+def _gather(codes: np.ndarray, pieces: list[str], token: np.ndarray, step: int, limit: int) -> str:
+    """The rewritten string: each symbol's successor ``pieces[token]`` (itself where the
+    token is -1), copied by one index gather from the successors followed by the input."""
     lengths_table = np.array([len(p) for p in pieces], dtype=np.int64)
     kept = token < 0
     lengths = np.where(kept, 1, lengths_table[np.maximum(token, 0)])
@@ -644,7 +662,8 @@ def _neighbours(modules: list, ignore: frozenset) -> tuple[list, list]:
     n = len(modules)
     left: list = [None] * n
     right: list = [None] * n
-    last, stack = None, []
+    last: int | None = None
+    stack: list = []
     for i, (sym, _) in enumerate(modules):
         if sym == "[":
             stack.append(last)
@@ -685,7 +704,8 @@ def _bind(names: dict, pattern: tuple, modules: list, i: int, link: list) -> boo
 def _rewrite_general(
     modules: list, plan: _Plan, ignore: frozenset, step: int, rng, picks, limit: int
 ) -> list:
-    left = right = None
+    left: list = []
+    right: list = []
     if plan.contextual:
         left, right = _neighbours(modules, ignore)
     pick = _Picker(step, rng, picks)

@@ -344,7 +344,7 @@ def parse_modules(text: str, where: str = "string") -> list:
 
 
 def parse_production(text: str, probability: float | None = None) -> Production:
-    """Read one production written ``[left <] pred [> right] [: condition] -> succ [: probability]``.
+    """Read one production, ``[left <] pred [> right] [: condition] -> succ [: probability]``.
 
     ``probability``, if given, is the chance of this production among its alternatives (a
     real number in (0, 1]), for a production written without one.
@@ -365,34 +365,68 @@ def parse_production(text: str, probability: float | None = None) -> Production:
     if text.count("->") != 1:
         raise ValueError(f"{where}: write exactly one '->' between predecessor and successor")
     head, tail = text.split("->")
-    # probability after the successor:  "-> succ : 0.3"
+    successor_text, probability = _successor_and_probability(tail, probability, where)
+    pred, left, right, condition = _read_head(head, where)
+    names = _formal_names([pred, *left, *right], where)
+    successor = parse_modules(successor_text, where)
+    for sym, _ in [pred, *left, *right, *successor]:
+        if sym in _RESERVED:
+            raise ValueError(f"{where}: {sym!r} cannot be a symbol (reserved for the notation)")
+    parametric = bool(names) or any(params for _, params in successor)
+    code = compile_expression(condition, names, where) if condition else None
+    if parametric:
+        successor = [
+            (sym, tuple(compile_expression(a, names, where) for a in params))
+            for sym, params in successor
+        ]
+    return Production(
+        predecessor=pred[0],
+        successor=tuple(successor),
+        params=pred[1],
+        left=tuple(left),
+        right=tuple(right),
+        condition=condition,
+        probability=probability,
+        text=" ".join(text.split()),
+        parametric=parametric,
+        _condition_code=code,
+    )
+
+
+def _successor_and_probability(
+    tail: str, probability: float | None, where: str
+) -> tuple[str, float | None]:
+    """Split ``"succ : 0.3"`` (the text after ``->``); the probability written or given."""
     pieces = _split_top(tail, ":")
     if len(pieces) > 2:
         raise ValueError(f"{where}: more than one ':' after '->'")
     if len(pieces) == 2:
         try:
-            p = float(pieces[1])
+            written = float(pieces[1])
         except ValueError:
             raise ValueError(
                 f"{where}: the probability after ':' must be a number; got {pieces[1].strip()!r}"
             ) from None
-        if probability is not None and p != probability:
+        if probability is not None and written != probability:
             raise ValueError(
-                f"{where}: two probabilities given ({p:g} in the text and "
+                f"{where}: two probabilities given ({written:g} in the text and "
                 f"`probability` = {probability:g})"
             )
-        probability = p
+        probability = written
     if probability is not None and not (0.0 < float(probability) <= 1.0):
         raise ValueError(f"{where}: a probability must lie in (0, 1]; got {probability:g}")
-    successor_text = pieces[0]
-    head_parts = _split_top(head, ":")
-    if len(head_parts) > 2:
+    return pieces[0], None if probability is None else float(probability)
+
+
+def _read_head(head: str, where: str) -> tuple[Module, list, list, str | None]:
+    """Read ``left < pred > right : condition`` (the text before ``->``)."""
+    parts = _split_top(head, ":")
+    if len(parts) > 2:
         raise ValueError(f"{where}: more than one ':' before '->'")
-    condition = head_parts[1].strip() if len(head_parts) == 2 else None
+    condition = parts[1].strip() if len(parts) == 2 else None
     if condition == "":
         raise ValueError(f"{where}: empty condition after ':'")
-    core = head_parts[0]
-    left_text, right_text = "", ""
+    core, left_text, right_text = parts[0], "", ""
     if "<" in core:
         left_text, core = core.split("<", 1)
     if ">" in core:
@@ -403,9 +437,13 @@ def parse_production(text: str, probability: float | None = None) -> Production:
     if len(pred) != 1:
         got = "nothing" if not pred else f"{len(pred)} symbols"
         raise ValueError(f"{where}: the predecessor must be one symbol; got {got}")
-    left, right = parse_modules(left_text, where), parse_modules(right_text, where)
+    return pred[0], parse_modules(left_text, where), parse_modules(right_text, where), condition
+
+
+def _formal_names(modules: list, where: str) -> tuple[str, ...]:
+    """The parameter names of the predecessor and its contexts: identifiers, each used once."""
     names: list[str] = []
-    for _sym, params in [pred[0], *left, *right]:
+    for _sym, params in modules:
         for name in params:
             if not _IDENTIFIER.match(name):
                 raise ValueError(
@@ -414,30 +452,7 @@ def parse_production(text: str, probability: float | None = None) -> Production:
             if name in names:
                 raise ValueError(f"{where}: the parameter name {name!r} is used twice")
             names.append(name)
-    successor = parse_modules(successor_text, where)
-    for sym, _ in [pred[0], *left, *right, *successor]:
-        if sym in _RESERVED:
-            raise ValueError(f"{where}: {sym!r} cannot be a symbol (reserved for the notation)")
-    parametric = bool(names) or any(params for _, params in successor)
-    scope = tuple(names)
-    code = compile_expression(condition, scope, where) if condition else None
-    if parametric:
-        successor = [
-            (sym, tuple(compile_expression(a, scope, where) for a in params))
-            for sym, params in successor
-        ]
-    return Production(
-        predecessor=pred[0][0],
-        successor=tuple(successor),
-        params=pred[0][1],
-        left=tuple(left),
-        right=tuple(right),
-        condition=condition,
-        probability=None if probability is None else float(probability),
-        text=" ".join(text.split()),
-        parametric=parametric,
-        _condition_code=code,
-    )
+    return tuple(names)
 
 
 def format_number(x: float) -> str:

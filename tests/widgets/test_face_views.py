@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 
-from sandbox.face import conform, generic_face
+from sandbox.face import conform, generic_face, head_transform
 from sandbox.face import action_unit_displacements, ACTION_UNITS, blend, pose
-from sandbox.rotations import quat_from_axis_angle
-from sandbox.rotations import matrix_from_quat
 from sandbox.keyframing import Track
+from sandbox.rotations import matrix_from_quat
 from widgets.base.convert import threejs_quat_tuple
 from widgets.face_views import (
     MAX_INFLUENCES,
@@ -17,7 +16,6 @@ from widgets.face_views import (
     LipSyncView,
     default_expression_tracks,
     expression_frames,
-    head_transform,
     morph_influences,
 )
 
@@ -100,14 +98,15 @@ def test_emotions_and_eyes_match_pose(lab):
 
 
 def test_head_group_turns_about_the_neck_like_pose(lab):
-    q, position = head_transform(lab.face, 0.3, 0.0, 0.0)
-    p = lab.face.vertices
-    moved = p @ matrix_from_quat(q).T + position
-    np.testing.assert_allclose(moved, pose(lab.face, head_rotation=quat_from_axis_angle([0, 1, 0], 0.3)).vertices,
-                               atol=1e-12)
-    lab.head_yaw.value = 20.0
-    assert lab.head.quaternion != (0.0, 0.0, 0.0, 1.0)
-    lab.head_yaw.value = 0.0
+    lab.head_yaw.value, lab.head_pitch.value, lab.head_roll.value = 20.0, -10.0, 5.0
+    q, position = head_transform(lab.face, *np.radians([20.0, -10.0, 5.0]))  # the core's turn
+    assert lab.head.quaternion == pytest.approx(threejs_quat_tuple(q), abs=1e-12)
+    assert lab.head.position == pytest.approx(tuple(position), abs=1e-12)
+    # what three.js draws (R p + position) is the core's posed head
+    moved = lab.face.vertices @ matrix_from_quat(q).T + np.asarray(lab.head.position)
+    np.testing.assert_allclose(moved, pose(lab.face, head_rotation=q).vertices, atol=1e-12)
+    lab.head_yaw.value = lab.head_pitch.value = lab.head_roll.value = 0.0
+    assert lab.head.quaternion == pytest.approx((0.0, 0.0, 0.0, 1.0), abs=1e-12)
 
 
 def test_extreme_sliders_show_a_message_and_never_raise(lab):
@@ -150,7 +149,7 @@ def test_lip_sync_frames_follow_the_core():
     assert view.influences.max() <= 1.0 and view.influences.min() >= 0.0
     assert max(np.count_nonzero(row) for row in view.influences) <= MAX_INFLUENCES
     # at the apex of "OW" (0.56 s) the mouth is O: lips part, jaw half open, rounded
-    view.show_time(0.56)
+    view.player.seek(0.56)
     row = dict(zip(view.keys, view.mesh.morphTargetInfluences))
     assert row["AU25"] > 0.9 and row["AU22"] > 0.5
     shown = view.face.vertices + sum(
@@ -158,14 +157,12 @@ def test_lip_sync_frames_follow_the_core():
         for w, a in zip(view.mesh.morphTargetInfluences, view.mesh.geometry.morphAttributes["position"]))
     weights = {key: float(w) for key, w in zip(view.keys, view.mesh.morphTargetInfluences) if w}
     np.testing.assert_allclose(shown, blend(view.face, weights), atol=1e-5)
-    view.play()  # no event loop here: shows the end, the mouth at rest
+    view.player.play()  # no event loop here: shows the end, the mouth at rest
     assert np.allclose(view.mesh.morphTargetInfluences, 0.0, atol=1e-9)
-    assert view.time_slider.value == pytest.approx(view.times[-1])  # the timeline follows
-    view.seek(0.56)  # seeking moves the scrubber, whose observer shows the frame
-    assert view.time_slider.value == pytest.approx(0.56)
+    assert view.player.time_slider.value == pytest.approx(view.times[-1])  # the timeline follows
+    view.player.time_slider.value = 0.56  # a drag of the scrubber shows that frame
     assert dict(zip(view.keys, view.mesh.morphTargetInfluences))["AU25"] > 0.9
-    view.seek(99.0)  # clamped to the clip
-    assert view.time_slider.value == pytest.approx(view.times[-1])
+    assert view.player.widget in view.widget.children and view.message.widget in view.widget.children
 
 
 def test_expression_keys_follow_the_tracks_through_the_core():
@@ -174,7 +171,7 @@ def test_expression_keys_follow_the_tracks_through_the_core():
     assert set(view.keys) <= set(MORPH_KEYS) and "AU12" in view.keys
     for i in (0, 20, 30, 45, 70):
         t = float(view.times[i])
-        view.show_time(t)
+        view.show_frame(i)
         expected = pose(view.face, emotions={"happiness": max(0.0, float(tracks["happiness"](t)))},
                         eye_opening=float(tracks["eye opening"](t)))
         infl, _ = morph_influences(expected.action_units)
@@ -185,12 +182,12 @@ def test_expression_keys_follow_the_tracks_through_the_core():
         assert view.head.quaternion == pytest.approx(threejs_quat_tuple(q), abs=1e-12)
         assert view.head.position == pytest.approx(tuple(position), abs=1e-12)
     # the blink key (t = 1.0 s, a frame) closes the eyes fully; the smile reaches full AU12
-    view.show_time(1.0)
+    view.player.seek(1.0)
     assert dict(zip(view.keys, view.mesh.morphTargetInfluences))["AU43"] == pytest.approx(1.0)
     assert view.influences[:, view.keys.index("AU12")].max() == pytest.approx(1.0)
-    view.play()  # no event loop: shows the last frame, head straight, face at rest
+    view.player.play()  # no event loop: shows the last frame, head straight, face at rest
     assert np.allclose(view.mesh.morphTargetInfluences, 0.0, atol=1e-9)
-    assert view.time_slider.value == pytest.approx(view.times[-1])
+    assert view.player.time_slider.value == pytest.approx(view.times[-1])
     assert view.head.quaternion == pytest.approx((0.0, 0.0, 0.0, 1.0), abs=1e-12)
 
 
@@ -203,14 +200,13 @@ def test_expression_tracks_that_overshoot_or_are_unknown_are_refused():
         expression_frames(face, {"happiness": Track([0.0, 0.5, 1.0, 1.5], [0.0, 1.0, 1.0, 0.0])})
 
 
-def test_timer_playback_moves_the_scrubber_through_the_clip():
+def test_the_timer_steps_the_lip_sync_frames_on_the_face():
     import asyncio
 
-    view = LipSyncView(density=DENSITY)
-    view.times = view.times[:6]  # a 0.2 s clip keeps the test short
+    view = LipSyncView((("AA1", 0.0, 0.15),), density=DENSITY)  # a 0.4 s clip: a short test
     seen = []
-    view.time_slider.observe(lambda change: seen.append(change["new"]), names="value")
-    asyncio.run(view._run())
-    assert len(seen) >= 3, f"the scrubber moved {len(seen)} times during playback"
-    assert seen == sorted(seen) and seen[-1] == pytest.approx(view.times[-1])
-    assert view._task is None
+    view.mesh.observe(lambda change: seen.append(tuple(change["new"])), names="morphTargetInfluences")
+    asyncio.run(view.player.run())
+    assert len(seen) >= 3, f"the mesh changed {len(seen)} times during playback"
+    assert seen[-1] == pytest.approx(tuple(view.influences[-1]))
+    assert view.player.time_slider.value == pytest.approx(view.times[-1])

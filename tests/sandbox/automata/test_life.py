@@ -1,42 +1,16 @@
-"""Tests for sandbox.automata.life, sandbox.automata._bitpacked and sandbox.automata.patterns: known patterns,
-the fast engine against np.roll and a per-cell oracle, rules, and bad input."""
+"""Tests for sandbox.automata.life: known patterns and what they do, rules, populations,
+periods, and bad input. (The bit-packed engine is tested against the readable
+``reference_step`` in test_bitpacked.py; the pattern library in test_patterns.py.)"""
 
 import numpy as np
 import pytest
-from hypothesis import given
-from hypothesis import strategies as st
-from hypothesis.extra import numpy as hnp
 from scipy import ndimage
 
 import sandbox.automata.life as life
 from sandbox.automata import (
-    history, neighbour_counts, parse_rule, reference_step, Rule, RULES, run, settled_at, step,
+    history, neighbour_counts, parse_rule, Rule, RULES, run, settled_at, step,
 )
-from sandbox.automata._bitpacked import compile_rule, pack_board, unpack_board
-from sandbox.automata import pattern, PATTERNS, place
-from sandbox.automata import parse_rle
-
-
-# -- the slow obvious oracle -------------------------------------------------------------------
-def oracle_step(board, birth, survival, boundary):
-    """One generation, one cell at a time, with the rule written out in words."""
-    h, w = len(board), len(board[0])
-    new = [[False] * w for _ in range(h)]
-    for i in range(h):
-        for j in range(w):
-            count = 0
-            for di in (-1, 0, 1):
-                for dj in (-1, 0, 1):
-                    if di == 0 and dj == 0:
-                        continue
-                    r, c = i + di, j + dj
-                    if boundary == "torus":
-                        r, c = r % h, c % w
-                    elif not (0 <= r < h and 0 <= c < w):
-                        continue  # outside the board: dead
-                    count += bool(board[r][c])
-            new[i][j] = (count in survival) if board[i][j] else (count in birth)
-    return np.array(new, dtype=bool)
+from sandbox.automata import pattern, place
 
 
 def random_rule(rng):
@@ -59,118 +33,9 @@ def period(board, limit, rule="B3/S23"):
 
 
 # -- (d) the fast engine against the oracle and the np.roll reference ---------------------------
-def test_fast_engine_matches_the_per_cell_oracle_on_small_boards():
-    rng = np.random.default_rng(7)
-    for case in range(60):
-        h, w = (int(v) for v in rng.integers(1, 24, 2))
-        board = rng.random((h, w)) < rng.uniform(0.1, 0.7)
-        rule = parse_rule("B3/S23") if case < 20 else random_rule(rng)
-        boundary = ("dead", "torus")[case % 2]
-        expected = oracle_step(board.tolist(), rule.birth, rule.survival, boundary)
-        np.testing.assert_array_equal(step(board, rule, boundary), expected,
-                                      err_msg=f"case {case}: {h}x{w} {rule} {boundary}")
-        np.testing.assert_array_equal(reference_step(board, rule, boundary), expected)
-
-
-def test_fast_engine_matches_np_roll_over_word_boundaries_and_generations():
-    rng = np.random.default_rng(11)
-    widths = [1, 2, 63, 64, 65, 127, 128, 130, 200]
-    for case, w in enumerate(widths * 4):
-        h = int(rng.integers(1, 90))
-        board = rng.random((h, w)) < 0.4
-        rule = random_rule(rng) if case % 3 else parse_rule("B3/S23")
-        boundary = ("dead", "torus")[case % 2]
-        expected = board
-        for _ in range(5):
-            expected = reference_step(expected, rule, boundary)
-        np.testing.assert_array_equal(run(board, 5, rule, boundary), expected,
-                                      err_msg=f"{h}x{w} {rule} {boundary}")
-
-
-def test_boards_taller_than_one_row_block_match_reference():
-    rng = np.random.default_rng(3)
-    # blocks hold 8192 words: 1638 rows of 5 words, 8192 rows of 1 word
-    for shape in ((2000, 300), (8200, 64), (4000, 1)):
-        b = rng.random(shape) < 0.35
-        for boundary in ("dead", "torus"):
-            np.testing.assert_array_equal(step(b, "B3/S23", boundary), reference_step(b, "B3/S23", boundary),
-                                          err_msg=f"{shape} {boundary}")
-
-
-@given(board=hnp.arrays(bool, hnp.array_shapes(min_dims=2, max_dims=2, min_side=1, max_side=70)),
-       birth=st.frozensets(st.integers(0, 8)), survival=st.frozensets(st.integers(0, 8)),
-       boundary=st.sampled_from(["dead", "torus"]))
-def test_fast_engine_matches_reference_hypothesis(board, birth, survival, boundary):
-    rule = Rule(birth, survival)
-    np.testing.assert_array_equal(step(board, rule, boundary), reference_step(board, rule, boundary))
-
-
-def test_every_rule_compiles_to_the_right_truth_table():
-    """The compiled expression, evaluated on single bits, equals the rule for all 512 rules
-    of a fixed birth set and every state/count pair (and all birth sets for Conway's S)."""
-    def evaluate(e, env):
-        kind = e[0]
-        if kind == "const":
-            return bool(e[1])
-        if kind == "var":
-            return env[e[1]]
-        if kind == "not":
-            return not evaluate(e[1], env)
-        a, b = evaluate(e[1], env), evaluate(e[2], env)
-        return {"and": a and b, "or": a or b, "xor": a != b}[kind]
-
-    rng = np.random.default_rng(0)
-    for _ in range(200):
-        rule = random_rule(rng)
-        expr, program = compile_rule(rule.birth, rule.survival)
-        for alive in (False, True):
-            for n in range(9):
-                env = {"alive": alive, "n0": bool(n & 1), "n1": bool(n & 2), "n2": bool(n & 4),
-                       "n3": bool(n & 8)}
-                assert evaluate(expr, env) == ((n in rule.survival) if alive else (n in rule.birth))
-    expr, program = compile_rule(frozenset({3}), frozenset({2, 3}))
-    assert len(program) <= 4  # ~n2 & n1 & (n0 | alive)
-
-
-def test_pack_unpack_round_trip():
-    rng = np.random.default_rng(5)
-    for w in (1, 5, 64, 65, 129):
-        b = rng.random((7, w)) < 0.5
-        words = pack_board(b)
-        assert words.dtype == np.uint64 and words.shape == (7, (w + 63) // 64)
-        np.testing.assert_array_equal(unpack_board(words, w), b)
-    one = np.zeros((1, 70), bool)
-    one[0, 66] = True
-    assert pack_board(one)[0, 1] == 1 << 2  # column 66 is bit 2 of word 1
 
 
 # -- (a) known patterns -------------------------------------------------------------------------
-def test_library_patterns_match_their_pictures():
-    assert np.array_equal(pattern("glider"), picture([".O.", "..O", "OOO"]))
-    assert np.array_equal(pattern("toad"), picture([".OOO", "OOO."]))
-    assert np.array_equal(pattern("beacon"), picture(["OO..", "OO..", "..OO", "..OO"]))
-    assert np.array_equal(pattern("pentadecathlon"), picture(["..O....O..", "OO.OOOO.OO", "..O....O.."]))
-    assert np.array_equal(pattern("r-pentomino"), picture([".OO", "OO.", ".O."]))
-    assert np.array_equal(pattern("acorn"), picture([".O.....", "...O...", "OO..OOO"]))
-    assert np.array_equal(pattern("diehard"), picture(["......O.", "OO......", ".O...OOO"]))
-    gun = picture([
-        "........................O...........",
-        "......................O.O...........",
-        "............OO......OO............OO",
-        "...........O...O....OO............OO",
-        "OO........O.....O...OO..............",
-        "OO........O...O.OO....O.O...........",
-        "..........O.....O.......O...........",
-        "...........O...O....................",
-        "............OO......................",
-    ])
-    assert np.array_equal(pattern("Gosper glider gun"), gun)
-    pulsar = pattern("pulsar")
-    assert pulsar.sum() == 48 and np.array_equal(pulsar, pulsar.T) and np.array_equal(pulsar, pulsar[::-1])
-    for name, text in PATTERNS.items():
-        board, info = parse_rle(text, metadata=True)
-        assert info["rule"] == parse_rule("B3/S23") and info["name"]
-        assert board[0].any() and board[-1].any() and board[:, 0].any() and board[:, -1].any(), name
 
 
 def test_glider_moves_one_cell_diagonally_every_four_generations():
@@ -257,7 +122,7 @@ def test_acorn_stabilises_after_5206_generations_at_633_cells():
                     continue  # gone, or still touching the inner region: leave it
                 rows, cols = np.nonzero(labels[box] == index)
                 cluster = labels[box][rows.min():rows.max() + 1, cols.min():cols.max() + 1] == index
-                assert cluster.tobytes() in shapes, f"debris that is not a glider reached the edge band"
+                assert cluster.tobytes() in shapes, "debris that is not a glider reached the edge band"
                 board[box][labels[box] == index] = False
                 removed += 1
     pop = np.array(populations)
@@ -389,10 +254,6 @@ def test_bad_boards_and_arguments():
         run(np.zeros((3, 3)), -1)
     with pytest.raises(ValueError, match="whole number"):
         run(np.zeros((3, 3)), 2.5)
-    with pytest.raises(ValueError, match="does not fit"):
-        place(pattern("gosper glider gun"), (10, 10))
-    with pytest.raises(ValueError, match="must be one of 'glider'"):
-        pattern("spaceship")
 
 
 def test_guards_against_huge_boards_and_runs(monkeypatch):

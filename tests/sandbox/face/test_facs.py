@@ -12,9 +12,9 @@ from sandbox.face import facs
 from sandbox.face import conform, generic_face
 from sandbox.face import (
     action_unit_basis, action_unit_displacements, ACTION_UNITS, blend, canonical_key,
-    EMOTION_CODES, EMOTIONS, mix_emotions, parse_facs, pose,
+    EMOTION_CODES, EMOTIONS, head_transform, mix_emotions, parse_facs, pose,
 )
-from sandbox.rotations import quat_from_axis_angle
+from sandbox.rotations import matrix_from_quat, quat_from_axis_angle, quat_multiply
 
 REQUIRED = {1: "Inner Brow Raiser", 2: "Outer Brow Raiser", 4: "Brow Lowerer", 5: "Upper Lid Raiser",
             6: "Cheek Raiser", 7: "Lid Tightener", 9: "Nose Wrinkler", 10: "Upper Lip Raiser",
@@ -346,6 +346,61 @@ def test_head_rotation_turns_head_and_eyes_about_the_neck(face):
     expected = (blend(face, {12: 0.5}) - pivot) @ R.T + pivot
     np.testing.assert_allclose(p.vertices, expected, atol=1e-12)
     np.testing.assert_allclose(p.eye_centers, (face.eye_centers - pivot) @ R.T + pivot, atol=1e-12)
+
+
+def test_head_transform_is_scipys_intrinsic_yxz_rotation_about_the_neck(face):
+    rng = np.random.default_rng(8)
+    pivot = np.array(face.anchors["neck_pivot"])  # a writable copy: scipy refuses read-only
+    for yaw, pitch, roll in rng.uniform(-np.pi, np.pi, (50, 3)):
+        q, t = head_transform(face, yaw, pitch, roll)
+        expected = Rotation.from_euler("YXZ", [yaw, pitch, roll])  # upper case: intrinsic
+        np.testing.assert_allclose(matrix_from_quat(q), expected.as_matrix(), atol=1e-12)
+        sign = np.sign(q @ expected.as_quat(scalar_first=True))  # q and -q: the same turn
+        np.testing.assert_allclose(sign * q, expected.as_quat(scalar_first=True), atol=1e-12)
+        np.testing.assert_allclose(t, pivot - expected.apply(pivot), atol=1e-12)
+        np.testing.assert_allclose(np.linalg.norm(q), 1.0, atol=1e-15)
+
+
+def test_head_transform_composes_yaw_then_pitch_then_roll_and_moves_like_pose(face):
+    yaw, pitch, roll = 0.4, -0.25, 0.15
+    q, t = head_transform(face, yaw, pitch, roll)
+    by_hand = quat_multiply(quat_from_axis_angle([0, 1, 0], yaw), quat_multiply(
+        quat_from_axis_angle([1, 0, 0], pitch), quat_from_axis_angle([0, 0, 1], roll)))
+    np.testing.assert_allclose(q, by_hand, atol=1e-15)
+    group = face.vertices @ matrix_from_quat(q).T + t  # what a view's head group draws
+    np.testing.assert_allclose(group, pose(face, head_rotation=q).vertices, atol=1e-12)
+
+
+def test_head_transform_directions(face):
+    pivot = face.anchors["neck_pivot"]
+    nose = face.vertices[face.landmarks["nose_tip"]]
+    crown = pivot + (0.0, 2.0, 0.0)
+
+    def moved(point, *angles):
+        q, t = head_transform(face, *angles)
+        return matrix_from_quat(q) @ point + t
+
+    assert moved(nose, 0.3)[0] > nose[0] + 0.1  # yaw > 0: the face turns to the subject's left
+    assert moved(nose, 0.0, 0.3)[1] < nose[1] - 0.1  # pitch > 0: it nods down
+    assert moved(crown, 0.0, 0.0, 0.3)[0] < -0.1  # roll > 0: the head tilts to the right (-x)
+    np.testing.assert_allclose(moved(pivot, 0.7, -0.3, 0.2), pivot, atol=1e-12)
+    q0, t0 = head_transform(face, 0.0)
+    np.testing.assert_array_equal(q0, [1.0, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(t0, 0.0, atol=1e-15)
+
+
+@pytest.mark.parametrize("args, words", [
+    (("face", 0.1), "`face` must be a Face"),
+    ((None, np.nan), "`yaw` must be finite"),
+    ((None, 0.0, np.inf), "`pitch` must be finite"),
+    ((None, 0.0, 0.0, [1.0, 2.0]), "`roll` must have 0 dimension"),
+    ((None, "0.1"), "`yaw` must be numeric"),
+    ((None, 1j), "`yaw` must be real"),
+])
+def test_head_transform_refuses_bad_input_naming_it(face, args, words):
+    args = (face if args[0] is None else args[0], *args[1:])
+    with pytest.raises(ValueError, match=words):
+        head_transform(*args)
 
 
 def test_eye_opening_uses_au5_and_au43(face):

@@ -4,7 +4,7 @@ import doctest
 
 import numpy as np
 import pytest
-from scipy.spatial import ConvexHull, cKDTree
+from scipy.spatial import ConvexHull
 
 from sandbox.face import _sculpt as sc
 from sandbox.face import head_mesh as face_module

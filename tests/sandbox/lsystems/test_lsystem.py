@@ -1,6 +1,6 @@
-"""Tests for sandbox.lsystems.lsystem, sandbox.lsystems.notation and sandbox.lsystems.examples: the
-chapter's derivation, classic string lengths, stochastic, context-sensitive and parametric
-systems, stages, a slow rewriting oracle, and bad input."""
+"""Tests for sandbox.lsystems.lsystem: classic string lengths, stochastic, context-sensitive
+and parametric systems, stages, a slow rewriting oracle, limits, and bad input. (The
+notation is tested in test_notation.py, the gallery in test_examples.py.)"""
 
 import math
 import re
@@ -8,18 +8,14 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import example as hypothesis_example
 from hypothesis import given
 from hypothesis import strategies as st
 
 from memory_use import refusal_peak
 
 import sandbox.lsystems.lsystem as lsystem_module
-from sandbox.lsystems import LSystem, parse_productions, parse_stages
+from sandbox.lsystems import CHAPTER_CHOICES, example, LSystem, parse_productions, parse_stages
 from sandbox.lsystems.lsystem import MAX_LENGTH
-from sandbox.lsystems import CHAPTER_CHOICES, CHAPTER_PRINTED, example, EXAMPLES
-from sandbox.lsystems import format_modules, parse_modules, parse_production
-from sandbox.lsystems.notation import compile_expression, format_number
 
 
 # -- slow obvious oracles ---------------------------------------------------------------------------
@@ -72,18 +68,6 @@ def oracle_right(string, i, ignore):
 
 
 # -- (a) reference values ------------------------------------------------------------------------
-def test_the_chapters_derivation_reproduced_and_its_misprint():
-    chapter = example("chapter 17.6")
-    steps = chapter.derivation(choices=CHAPTER_CHOICES)  # runs until only terminals remain
-    assert steps[:5] == CHAPTER_PRINTED[:5]
-    assert steps[5] == "[+ff@]f[+ff@]ff@" and chapter.is_terminal(steps[5])
-    printed = CHAPTER_PRINTED[5]
-    assert printed != steps[5] and printed.count("f") == steps[5].count("f") + 1
-    assert printed.replace("fff@", "ff@") == steps[5]
-    # no sequence of choices gives the printed string: the last "fB" becomes "ffB" or "ff@"
-    finals = {chapter.rewrite(steps[4], choices=c) for c in ([0, 0], [0, 1], [1, 0], [1, 1])}
-    assert printed not in finals and steps[5] in finals
-    assert finals == {"[+ff@]f[+ffB]ffB", "[+ff@]f[+ffB]ff@", "[+ff@]f[+ff@]ffB", "[+ff@]f[+ff@]ff@"}
 
 
 def test_algae_grows_in_fibonacci_lengths():
@@ -344,7 +328,7 @@ def test_alternatives_need_rng_or_choices():
         ls.derive(3, choices=[[], [0]])
     with pytest.raises(ValueError, match="numpy Generator or a non-negative integer seed"):
         ls.derive(3, rng=-42)
-    with pytest.raises(ValueError, match="`n` must be a whole number"):
+    with pytest.raises(ValueError, match="`n` must be an integer >= 0"):
         ls.derive(-1)
     with pytest.raises(ValueError, match="`axiom` must be a non-empty string"):
         LSystem("  ", {"A": "B"})
@@ -352,73 +336,6 @@ def test_alternatives_need_rng_or_choices():
         LSystem("A", {"A": "B"}, stages={0: {"A": "C"}})
     with pytest.raises(ValueError, match="division by zero"):
         LSystem("A(0)", ["A(x) -> A(1/x)"]).derive(1)
-
-
-def test_examples_build_and_are_listed():
-    for name, spec in EXAMPLES.items():
-        ls = example(name)
-        assert isinstance(ls, LSystem) and spec["dims"] in (2, 3) and spec["note"]
-    with pytest.raises(ValueError, match="must be one of 'chapter 17.6'"):
-        example("tree")
-
-
-# -- parameter expressions evaluated in floating point ----------------------------------------------
-POWER_TOWERS = ["9**9**9", "-(9**9**9)", "floor(9)**floor(9)**floor(9)", "abs(-9)**abs(-9)**abs(-9)",
-                "ceil(x + 8)**99**99", "10**400", "2**10000", "(x + 8)**(x * 9)**9"]
-
-
-@pytest.mark.parametrize("expression", POWER_TOWERS)
-def test_integer_power_towers_fail_at_once(expression):
-    """With Python integers 9**9**9 has 370 million digits and never finishes; as floats it
-    overflows immediately and the production is named."""
-    with pytest.raises(ValueError, match=r"production 'A\(x\) -> F\(.*OverflowError"):
-        LSystem("A(1)", [f"A(x) -> F({expression})"]).derive(1)
-    with pytest.raises(ValueError, match="OverflowError"):
-        LSystem("A(1)", [f"A(x) : {expression} > 0 -> F"]).derive(1)
-    if "x" not in expression:  # a constant expression in a production without parameters
-        with pytest.raises(ValueError, match="OverflowError"):
-            LSystem("F", [f"F -> F({expression})"]).derive(1)
-
-
-@given(a=st.integers(-20, 20), b=st.integers(-4, 12), c=st.integers(0, 4))
-@hypothesis_example(a=9, b=9, c=9 // 9 * 4)
-@hypothesis_example(a=-8, b=1, c=0)
-def test_powers_are_float_powers(a, b, c):
-    """a ** b ** c in a production is the float power (right-associative), or a ValueError
-    when the float power overflows, divides by zero or is not real."""
-    ls = LSystem("A(1)", [f"A(x) -> F(({a}) ** ({b}) ** ({c}))"])
-    try:
-        expected = float(a) ** (float(b) ** float(c))
-        ok = not isinstance(expected, complex) and math.isfinite(expected)
-    except (OverflowError, ZeroDivisionError):
-        ok = False
-    if ok:
-        assert ls.derive(1) == f"F({format_number(expected)})"
-    else:
-        with pytest.raises(ValueError, match="production 'A"):
-            ls.derive(1)
-
-
-def test_numbers_in_expressions_are_floats():
-    assert LSystem("A(7)", ["A(x) -> F(x // 2)F(floor(x / 2))F(ceil(0.5))F(2 ** 3)"]).derive(1) == "F(3)F(3)F(1)F(8)"
-    assert LSystem("A(1)", ["A(x) -> F((x > 0) + (x > 0))"]).derive(1) == "F(2)"
-    with pytest.raises(ValueError, match="not a real number"):
-        LSystem("A(1)", ["A(x) -> F((-8) ** (1 / 3))"]).derive(1)
-    with pytest.raises(ValueError, match="too large"):
-        LSystem("A(1)", ["A(x) -> F(" + "9" * 400 + ")"])
-    with pytest.raises(ValueError, match="nested too deeply"):
-        LSystem("A(1)", ["A(x) -> F(" + "-" * 20000 + "x)"])
-
-
-@pytest.mark.parametrize("production, axiom, words", [
-    ("A(x) -> A(x * x)", "A(2)", "x=1.34078e+154: a parameter came out as inf"),
-    ("A(x) -> F(1e300 * 1e300)", "A(1)", "came out as inf"),
-    ("A(x) -> F(0 * 1e400)", "A(1)", "came out as nan"),
-    ("B(x) < A(y) -> A(x + y)", "B(1e308)A(1e308)", "came out as inf"),
-])
-def test_parameters_that_leave_the_float_range_are_errors(production, axiom, words):
-    with pytest.raises(ValueError, match=re.escape(words)):
-        LSystem(axiom, [production]).derive(12)
 
 
 @pytest.mark.parametrize("axiom", ["A(nan)", "A(inf)", "A(-inf)", "A(1e400)", "A(1j)", "A(0x10)"])
@@ -436,8 +353,8 @@ def test_axiom_parameters_must_be_finite_numbers(axiom):
     (lambda ls: ls.derivation(max_steps=10**9), "`max_steps` = 1,000,000,000 exceeds the limit"),
     (lambda ls: ls.derivation(max_steps=float("nan")), "`max_steps` must be an integer"),
     (lambda ls: ls.derivation(max_steps=float("inf")), "`max_steps` must be an integer"),
-    (lambda ls: ls.derive(5.0), "`n` must be a whole number"),
-    (lambda ls: ls.derive(True), "`n` must be a whole number"),
+    (lambda ls: ls.derive(5.0), "`n` must be an integer >= 0"),
+    (lambda ls: ls.derive(True), "`n` must be an integer >= 0"),
 ])
 def test_step_counts_are_bounded_and_checked(call, words):
     with pytest.raises(ValueError, match=re.escape(words)):
@@ -467,8 +384,6 @@ def test_work_counts_the_slower_paths_heavier(system, cost, monkeypatch):
         system.derive(4, rng=0)
     with pytest.raises(ValueError, match="MAX_WORK"):
         system.rewrite("AB" * 4 if not system.parametric else "A(1)B" * 4, rng=0)
-
-
 
 
 @pytest.mark.parametrize("build", [
@@ -517,29 +432,7 @@ def test_an_integer_seed_is_a_generator_seed():
     (lambda: LSystem("5", {5: "AB"}), "productions"),
     (lambda: LSystem("A", {"A": "B"}, ignore=5), "ignore"),
     (lambda: parse_stages(5), "text"),
-    (lambda: parse_modules(5), "text"),
-    (lambda: parse_modules("F", where=5), "where"),
-    (lambda: parse_production(5), "text"),
-    (lambda: parse_production("F -> FF", probability=1j), "probability"),
-    (lambda: parse_production("F -> FF", probability=np.complex128(0.5)), "probability"),
-    (lambda: parse_production("F -> FF", probability=float("nan")), "probability"),
-    (lambda: parse_production("F -> FF", probability=True), "probability"),
-    (lambda: parse_production("F -> FF", probability=2), "probability"),
-    (lambda: parse_production("F -> FF : 0.5", probability=0.4), "probability"),
     (lambda: LSystem("F", {"F": [("FF", float("nan")), ("F", 0.5)]}), "probability"),
-    (lambda: format_modules("F(1)"), "modules"),
-    (lambda: format_modules([("FF", ())]), "modules[0]"),
-    (lambda: format_modules([("F", (float("nan"),))]), "modules[0]"),
-    (lambda: format_modules([("F", (1j,))]), "modules[0]"),
-    (lambda: format_number(1j), "x"),
-    (lambda: format_number(np.complex128(1)), "x"),
-    (lambda: format_number(float("inf")), "x"),
-    (lambda: format_number(10**400), "x"),
-    (lambda: format_number(True), "x"),
-    (lambda: compile_expression(5, ("x",), "here"), "source"),
-    (lambda: compile_expression("x", 5, "here"), "names"),
-    (lambda: compile_expression("x", ("x",), 5), "where"),
-    (lambda: example(["algae"]), "name"),
 ])
 def test_bad_arguments_are_refused_naming_the_parameter(entry, name):
     with warnings.catch_warnings():
@@ -550,6 +443,4 @@ def test_bad_arguments_are_refused_naming_the_parameter(entry, name):
 
 
 def test_numpy_numbers_are_numbers():
-    assert format_number(np.int64(3)) == "3" and format_number(np.float32(0.5)) == "0.5"
-    assert format_modules([("F", (np.float64(2.0), 1))]) == "F(2,1)"
     assert CHAPTER.derive(np.int64(2), choices=np.array([[], [0]], dtype=object)) == "[+B]fA"
