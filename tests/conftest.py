@@ -58,6 +58,7 @@ def pytest_collection_modifyitems(session, config, items):
 # -- the suite writes nothing into the repository ------------------------------------------------
 REPO = Path(__file__).resolve().parents[1]
 _NOT_WATCHED = {".git", ".venv", "build", "dist", "__pycache__", ".hypothesis", ".pytest_cache",
+                ".ruff_cache", ".mypy_cache",
                 ".ipynb_checkpoints"}
 
 

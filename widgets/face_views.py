@@ -60,6 +60,8 @@ from .base.convert import float32_array, threejs_quat_tuple
 from .base.messages import MessageLine
 from .base.timer_player import TimerPlayer
 from .base.viewer import Viewer3D
+from .base.controls import slider
+from .base.style import CLOUD, CREAM, PALE_BLUE
 
 __all__ = [
     "AU_GROUPS",
@@ -176,24 +178,20 @@ def _eye_mesh(face: Face, name: str, center) -> p3.Mesh:
 
 def _face_viewer(width: int, height: int) -> Viewer3D:
     viewer = Viewer3D(width, height, camera_position=_CAMERA, target=_TARGET, fov=30.0,
-                      grid_size=0, axes_size=0, background="#eef1f4")
+                      grid_size=0, axes_size=0, background=CLOUD)
     # a warm key from the upper left and a cool fill from the right, so the forms read
-    viewer.scene.add(p3.DirectionalLight(color="#fff4e6", intensity=0.3, position=(-3.0, 2.0, 4.0),
+    viewer.scene.add(p3.DirectionalLight(color=CREAM, intensity=0.3, position=(-3.0, 2.0, 4.0),
                                          name="face-key"))
-    viewer.scene.add(p3.DirectionalLight(color="#dde8ff", intensity=0.15, position=(4.0, 0.5, 2.0),
+    viewer.scene.add(p3.DirectionalLight(color=PALE_BLUE, intensity=0.15, position=(4.0, 0.5, 2.0),
                                          name="face-fill"))
     return viewer
 
 
 def _slider(description: str, low: float, high: float, value: float = 0.0, step: float = 0.05,
-            css: str | None = None, width: str = "260px", **kwargs) -> ipw.FloatSlider:
-    s = ipw.FloatSlider(value=value, min=low, max=high, step=step, description=description,
-                        continuous_update=True, readout_format=".2f",
-                        style={"description_width": "60px"}, layout=ipw.Layout(width=width),
-                        **kwargs)
-    if css:
-        s.add_class(css)
-    return s
+            css: str | None = None, width: str = "260px") -> ipw.FloatSlider:
+    """The face lab's sliders: the kit's slider with the lab's narrow labels."""
+    return slider(description, float(value), float(low), float(high), float(step), width=width,
+                  label_width="60px", css_class=css)
 
 
 class FaceLab:

@@ -35,12 +35,13 @@ from .base.messages import MessageLine
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
 from .base.viewer import Viewer3D
+from .base.style import DARK_TEAL, IVORY, POWDER_BLUE, RUST, STONE
 
 __all__ = ["CloudView", "LifeBoard", "board_figure", "population_figure", "show_life"]
 
-DEAD, LIVE = "#fbfbf8", "#1b3a4b"
+DEAD, LIVE = IVORY, DARK_TEAL
 CELLS = ListedColormap([DEAD, LIVE])
-POP_COLOR = "#c4512b"
+POP_COLOR = RUST
 MAX_FPS = 20.0
 
 
@@ -54,7 +55,7 @@ def _draw_board(ax, board: np.ndarray, animated: bool = False):
     if max(h, w) <= 96:
         xs, ys = np.arange(w + 1) - 0.5, np.arange(h + 1) - 0.5
         segments = [[(x, -0.5), (x, h - 0.5)] for x in xs] + [[(-0.5, y), (w - 0.5, y)] for y in ys]
-        lines = LineCollection(segments, colors="#d2d2cc", linewidths=0.4, animated=animated)
+        lines = LineCollection(segments, colors=STONE, linewidths=0.4, animated=animated)
         ax.add_collection(lines)
     ax.set_xlim(-0.5, w - 0.5)
     ax.set_ylim(h - 0.5, -0.5)
@@ -450,7 +451,7 @@ class CloudView:
         self.viewer = Viewer3D(width, height, camera_position=(nx * spacing * 0.75, ny * spacing * 1.1,
                                                                nz * spacing * 0.95),
                                target=(0.0, ny * spacing * 0.55, 0.0), grid_size=max(nx, nz) * spacing,
-                               background="#8fbbe3", axes_size=0)
+                               background=POWDER_BLUE, axes_size=0)
         self.clouds = [self.viewer.add(cloud_points(f, f"cloud-{i}", threshold, spacing, scale=top))
                        for i, f in enumerate(frames)]
         t = np.arange(k + 1) * seconds_per_frame

@@ -22,15 +22,17 @@ from sandbox.lsystems import LSystem, parse_stages
 from sandbox.lsystems import EXAMPLES
 from sandbox.lsystems import turtle, TurtleDrawing
 
+from .base.controls import slider
 from .base.convert import float32_array
 from .base.messages import MessageLine
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
 from .base.viewer import Viewer3D
+from .base.style import BARK_BROWN, LEAF_GREEN, MINT, MIST, RUST
 
 __all__ = ["PlantLab", "derivation_figure", "plant_objects", "show_plant"]
 
-TRUNK, TWIG, LEAF, MARK = np.array([0.42, 0.26, 0.15]), np.array([0.36, 0.56, 0.2]), "#3f8f3a", "#c4512b"
+TRUNK, TWIG, LEAF, MARK = np.array([0.42, 0.26, 0.15]), np.array([0.36, 0.56, 0.2]), LEAF_GREEN, RUST
 MAX_SEGMENTS = 150_000  # what the 3D view takes comfortably (all steps together)
 HIDDEN = 1e-4  # the scale of a plant that is not shown
 
@@ -58,9 +60,9 @@ def derivation_figure(strings, angle: float, labels: bool = True, draw: str = "F
     max_title = max(8, int(figsize[0] / n * 13))  # characters of monospace that fit a panel
     width = 1.6 if max(d.segments.shape[0] for d in drawings) < 300 else 0.7
     for i, (ax, s, d) in enumerate(zip(axes, strings, drawings)):
-        ax.add_collection(LineCollection(d.segments, colors="#4a3222", linewidths=width))
+        ax.add_collection(LineCollection(d.segments, colors=BARK_BROWN, linewidths=width))
         if len(d.leaves):
-            ax.plot(d.leaves[:, 0], d.leaves[:, 1], "o", ms=7, mfc="#cfe8c4", mec=LEAF, mew=1.4)
+            ax.plot(d.leaves[:, 0], d.leaves[:, 1], "o", ms=7, mfc=MINT, mec=LEAF, mew=1.4)
         for (x, y), sym in zip(d.marks, d.mark_symbols):
             ax.text(x, y, sym, color=MARK, fontsize=10, fontweight="bold", ha="center", va="center")
         ax.set_xlim(lo[0], hi[0])
@@ -183,10 +185,9 @@ class PlantLab:
         self.axiom = ipw.Text(description="axiom", continuous_update=False, layout=ipw.Layout(width="300px"))
         self.productions = ipw.Textarea(description="rules", continuous_update=False,
                                         layout=ipw.Layout(width="640px", height="96px"))
-        self.angle = ipw.FloatSlider(min=0.0, max=180.0, step=0.5, description="angle (°)",
-                                     continuous_update=False, layout=ipw.Layout(width="330px"))
-        self.steps = ipw.IntSlider(min=0, max=10, description="steps", continuous_update=False,
-                                   layout=ipw.Layout(width="280px"))
+        self.angle = slider("angle (°)", 0.0, 0.0, 180.0, 0.5, continuous=False, width="330px",
+                            label_width="")
+        self.steps = slider("steps", 0, 0, 10, 1, continuous=False, width="280px", label_width="")
         self.seed = ipw.IntText(value=int(seed), description="seed", layout=ipw.Layout(width="160px"))
         self.info = ipw.HTML()
         for w, cls in ((self.axiom, "axiom"), (self.productions, "rules"), (self.angle, "angle"),
@@ -194,7 +195,7 @@ class PlantLab:
             w.add_class(f"anima-plant-{cls}")
 
         self.viewer = Viewer3D(width, height, camera_position=(2.6, 1.9, 3.0), target=(0.0, 1.05, 0.0),
-                               grid_size=4.0, grid_divisions=8, axes_size=0.0, background="#eef3f6")
+                               grid_size=4.0, grid_divisions=8, axes_size=0.0, background=MIST)
         self._load_example(example, rebuild=False)
         self.rebuild()
         self.player = ClipPlayer(self.viewer, self._tracks(), loop=True)

@@ -18,14 +18,16 @@ from typing import Any, TypeVar
 
 import ipywidgets as ipw
 
+from .style import ERROR_RED, NOTE_GRAY, WARNING_BROWN
+
 __all__ = ["MessageLine"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 _STYLES = {
-    "error": ("#b00020", "\u26a0"),    # warning sign
-    "warning": ("#8a5a00", "\u26a0"),
-    "info": ("#555555", "\u2139"),     # information source
+    "error": (ERROR_RED, "\u26a0"),    # warning sign
+    "warning": (WARNING_BROWN, "\u26a0"),
+    "info": (NOTE_GRAY, "\u2139"),     # information source
 }
 
 

@@ -33,6 +33,7 @@ from sandbox.checks import (
     check_strictly_increasing,
 )
 
+from .controls import slider
 from .convert import float32_array, threejs_quat_from_quat
 from .messages import MessageLine
 from .viewer import Viewer3D, check_object_name
@@ -244,10 +245,7 @@ class ClipPlayer:
                                        layout=ipw.Layout(width="auto"))
         self.loop_toggle = ipw.ToggleButton(value=bool(loop), description="Loop", icon="repeat",
                                             tooltip="Loop the clip", layout=ipw.Layout(width="auto"))
-        self.time_slider = ipw.FloatSlider(
-            value=0.0, min=0.0, max=1.0, step=0.01, description="t (s)",
-            continuous_update=True, readout_format=".2f", layout=ipw.Layout(width="340px"),
-        )
+        self.time_slider = slider("t (s)", 0.0, 0.0, 1.0, 0.01, width="340px", label_width="")
         self.play_button.add_class("anima-play")
         self.pause_button.add_class("anima-pause")
         self.loop_toggle.add_class("anima-loop")

@@ -25,6 +25,7 @@ import numpy.typing as npt
 
 from sandbox.checks import as_finite_array, check_positive, check_strictly_increasing
 
+from .controls import slider
 from .messages import MessageLine
 
 __all__ = ["TimerPlayer"]
@@ -99,11 +100,9 @@ class TimerPlayer:
                                        layout=ipw.Layout(width="auto"))
         self.play_button.add_class("anima-play")
         self.pause_button.add_class("anima-pause")
-        self.time_slider = ipw.FloatSlider(
-            value=float(self.times[0]), min=float(self.times[0]), max=float(self.times[-1]),
-            step=1.0 / self.fps, description="t (s)", continuous_update=True,
-            readout_format=".2f", style={"description_width": "60px"},
-            layout=ipw.Layout(width=width))
+        self.time_slider = slider("t (s)", float(self.times[0]), float(self.times[0]),
+                                  float(self.times[-1]), 1.0 / self.fps, width=width,
+                                  label_width="60px")
         self.time_slider.add_class("anima-scrubber")
         self.play_button.on_click(self.message.guard(lambda _button: self.play()))
         self.pause_button.on_click(self.message.guard(lambda _button: self.pause()))

@@ -26,6 +26,7 @@ from .playback import ClipPlayer
 from .static_figure import StaticFigure
 from .throttle import Throttle
 from .viewer import Viewer3D, label_sprite, points_geometry
+from .style import BLUE, NEAR_BLACK, SKIN, TERRACOTTA
 
 __all__ = [
     "ClipView", "FigureImage", "caption", "colored_mesh", "figure_png", "float_slider",
@@ -80,14 +81,14 @@ def float_slider(description: str, value: float, low: float, high: float, step: 
     return slider
 
 
-def points_object(name: str, p: npt.ArrayLike, color: str = "#222222",
+def points_object(name: str, p: npt.ArrayLike, color: str = NEAR_BLACK,
                   size: float = 0.08) -> p3.Points:
     """Square dots of ``size`` scene units at the points ``p`` (m, 3) (ticks, key marks)."""
     return p3.Points(geometry=points_geometry(p), name=name,
                      material=p3.PointsMaterial(color=color, size=size, sizeAttenuation=True))
 
 
-def polyline_object(name: str, p: npt.ArrayLike, color: str = "#1f5fa8") -> p3.Line:
+def polyline_object(name: str, p: npt.ArrayLike, color: str = BLUE) -> p3.Line:
     """A polyline through the points ``p`` (m, 3)."""
     return p3.Line(geometry=points_geometry(p), material=p3.LineBasicMaterial(color=color,
                                                                         linewidth=2), name=name)
@@ -106,7 +107,7 @@ def set_points(obj: p3.Points | p3.Line, p: npt.ArrayLike) -> None:
 
 
 def head_group(name: str, position: npt.ArrayLike, radius: float = 0.3,
-               skin: str = "#f2c9a0", eyes: str = "#222222", nose: str = "#d9825b") -> p3.Group:
+               skin: str = SKIN, eyes: str = NEAR_BLACK, nose: str = TERRACOTTA) -> p3.Group:
     """A head facing +z: a sphere with two eyes and a nose, so a turn about y is visible.
 
     Animate the returned group's ``quaternion`` (about its centre) or ``position``.
