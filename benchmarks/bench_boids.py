@@ -23,8 +23,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table  # noqa: E402
 
+from sandbox.flocking import Flock, FlockParams, MigrationGoal, PlaneObstacle, find_neighbours
 from sandbox.flocking import neighbours as neighbour_search  # noqa: E402
-from sandbox.flocking import find_neighbours, Flock, FlockParams, MigrationGoal, PlaneObstacle
 
 RADIUS = 2.0
 NEIGHBOURS = 15.0  # boids per perception ball before the field of view cuts it
@@ -98,22 +98,52 @@ def main(argv=None):
     parser.add_argument("--plot", help="write the scaling curve to this PNG")
     args = parser.parse_args(argv)
 
-    # the three searches give the same step
-    flocks = [make_flock(1500, cls=cls) for cls in (Flock, CdistFlock, NumpyFlock)]
-    for _ in range(3):
+    check_the_searches_agree()
+    sizes = sorted(set(args.sizes) | {2000})
+    fast, slow_sizes, slow = time_steps(sizes, args.brute_limit)
+    search = time_search_alone(2000)
+    report(sizes, fast, slow_sizes, slow, search)
+    if args.plot:
+        _plot(args.plot, sizes, fast, slow_sizes, slow)
+        print(f"scaling plot written to {args.plot}")
+
+
+def check_the_searches_agree(n=1500, steps=3):
+    """The three searches give the same step."""
+    flocks = [make_flock(n, cls=cls) for cls in (Flock, CdistFlock, NumpyFlock)]
+    for _ in range(steps):
         for flock in flocks:
             flock.step(1 / 30)
     for other in flocks[1:]:
         np.testing.assert_allclose(flocks[0].positions, other.positions, atol=1e-9)
 
-    sizes = sorted(set(args.sizes) | {2000})
+
+def time_steps(sizes, brute_limit):
+    """Time per step of the k-d tree flock at every size, and of the N^2 ones up to the limit."""
     # all k-d tree steps first: the N^2 baselines churn through large temporaries, which
     # slows the allocations of whatever runs next
     fast = [time_step(n, repeat=1 if n >= 50_000 else 25) for n in sizes]
-    slow, slow_sizes = {"cdist": [], "numpy": []}, [n for n in sizes if n <= args.brute_limit]
+    slow, slow_sizes = {"cdist": [], "numpy": []}, [n for n in sizes if n <= brute_limit]
     for n in slow_sizes:
         for name, cls in (("cdist", CdistFlock), ("numpy", NumpyFlock)):
             slow[name].append(time_step(n, cls, repeat=7))
+    return fast, slow_sizes, slow
+
+
+def time_search_alone(n):
+    """The neighbour search alone, by each method, at n boids."""
+    flock = make_flock(n)
+    p, v = flock.positions.copy(), flock.velocities.copy()
+    return {
+        "k-d tree": best_time(lambda: find_neighbours(p, RADIUS, v, 270.0), repeat=25),
+        "cdist N^2": best_time(lambda: find_neighbours(p, RADIUS, v, 270.0, method="brute"),
+                               repeat=5),
+        "numpy N^2": best_time(lambda: numpy_neighbours(p, RADIUS, v, 270.0), repeat=5),
+    }
+
+
+def report(sizes, fast, slow_sizes, slow, search):
+    """The table, the search alone, and the target line."""
     rows = []
     for k, n in enumerate(sizes):
         flock = make_flock(n)
@@ -126,17 +156,6 @@ def main(argv=None):
         else:
             row += ["-"] * 4
         rows.append(row)
-
-    # the neighbour search alone, at 2,000 boids
-    flock = make_flock(2000)
-    p, v = flock.positions.copy(), flock.velocities.copy()
-    search = {
-        "k-d tree": best_time(lambda: find_neighbours(p, RADIUS, v, 270.0), repeat=25),
-        "cdist N^2": best_time(lambda: find_neighbours(p, RADIUS, v, 270.0, method="brute"),
-                               repeat=5),
-        "numpy N^2": best_time(lambda: numpy_neighbours(p, RADIUS, v, 270.0), repeat=5),
-    }
-
     print("Flock step (allocation, 6 urges, field of view 270 deg): best of several runs; "
           "100,000 boids: one step\n")
     print(markdown_table(["boids", "visible neighbours", "k-d tree step (ms)",
@@ -155,9 +174,6 @@ def main(argv=None):
         at2k = "not run"
     print(f"\ntargets: 10,000 boids under 33 ms per step (got {at10k}); at 2,000 boids >= 20x "
           f"the N^2 step (got {at2k})")
-    if args.plot:
-        _plot(args.plot, sizes, fast, slow_sizes, slow)
-        print(f"scaling plot written to {args.plot}")
 
 
 def _plot(path, sizes, fast, slow_sizes, slow):

@@ -45,11 +45,11 @@ def flock_cells(n: int) -> list[str]:
         "from IPython.display import display\n"
         "from widgets.flock_views import FlockLab\n"
         "from browser_streaming import stream_flock\n"
-        f"lab = FlockLab(n={n}, steps=240)\n"
+        f"lab = FlockLab(0, n={n}, steps=240)\n"
         "display(lab)\n"
         f"stream = stream_flock(lab.clip, {FLOCK_VIEW!r})\n"
         "display(stream)",
-        "print(f'bench ready: {lab.clip.position.shape[1]} boids')",
+        "print(f'bench ready: {lab.clip.positions.shape[1]} boids')",
     ]
 
 
@@ -59,7 +59,7 @@ def particle_cells(capacity: int) -> list[str]:
         "from IPython.display import display\n"
         "from widgets.particle_views import ParticleLab\n"
         "from browser_streaming import stream_particles\n"
-        f"lab = ParticleLab('fountain', capacity={capacity})\n"
+        f"lab = ParticleLab(0, 'fountain', capacity={capacity})\n"
         f"lab.rate.value = {rate}\n"
         "lab.recompute()\n"
         "display(lab)\n"
@@ -165,7 +165,7 @@ def _plot(path: str, results: dict) -> None:
 
     fig = Figure(figsize=(8.4, 3.4), dpi=110)
     for ax, kind, xlabel in zip(fig.subplots(1, 2), ("flock", "particles"),
-                                ("boids", "particle slots (capacity)")):
+                                ("boids", "particle slots (capacity)"), strict=True):
         sizes = [size for size, _, _ in results[kind]]
         if not sizes:
             ax.set_visible(False)

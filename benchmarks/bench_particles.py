@@ -28,7 +28,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
 from sandbox.particles import (
-    Drag, fountain, Gravity, ParticleSystem, PlaneCollider, SphereEmitter, Wind,
+    Drag,
+    Gravity,
+    ParticleSystem,
+    PlaneCollider,
+    SphereEmitter,
+    Wind,
+    fountain,
 )
 
 DT = 1 / 60
@@ -71,21 +77,31 @@ def main(argv=None):
     args = parser.parse_args(argv)
 
     small = make_system(2000)
-    p, v = small.position.tolist(), small.velocity.tolist()
+    p, v = small.positions.tolist(), small.velocities.tolist()
     t_loop = best_time(lambda: python_step(p, v, DT), repeat=3) / 2000
+    rows, series = time_steps(args.counts, t_loop)
+    contact = time_on_the_ground() if 1_000_000 in args.counts else {}
+    steady, t_steady = time_steady_fountain()
+    report(args.counts, rows, series, contact, steady, t_steady)
+    if args.plot:
+        plot_scaling(args.plot, args.counts, series, "live particles",
+                     "Time per particle-system step")
 
+
+def time_steps(counts, t_loop):
+    """Rows of the table, and the series to plot: steps in both precisions against the floor."""
     rows, series = [], {"float64 step": [], "float32 step": [], "copy floor (float64)": []}
-    for n in args.counts:
+    for n in counts:
         times = {}
         for dtype in (np.float64, np.float32):
             ps = make_system(n, dtype)
-            times[dtype] = best_time(lambda: ps.step(DT), repeat=9 if n < 500_000 else 5)
+            times[dtype] = best_time(lambda ps=ps: ps.step(DT), repeat=9 if n < 500_000 else 5)
         ps = make_system(n)
-        dst_p, dst_v = np.empty_like(ps.position), np.empty_like(ps.velocity)
+        dst_p, dst_v = np.empty_like(ps.positions), np.empty_like(ps.velocities)
 
-        def copy():
-            np.copyto(dst_p, ps.position)
-            np.copyto(dst_v, ps.velocity)
+        def copy(ps=ps, dst_p=dst_p, dst_v=dst_v):
+            np.copyto(dst_p, ps.positions)
+            np.copyto(dst_v, ps.velocities)
 
         floor = best_time(copy, repeat=9)
         series["float64 step"].append(times[np.float64])
@@ -93,20 +109,30 @@ def main(argv=None):
         series["copy floor (float64)"].append(floor)
         rows.append((f"{n:,}", times[np.float64] * 1e3, times[np.float32] * 1e3, floor * 1e3,
                      times[np.float64] / floor, t_loop * n * 1e3, t_loop * n / times[np.float64]))
+    return rows, series
 
+
+def time_on_the_ground(n=1_000_000, repeat=5):
+    """Steps of n particles resting on the ground, and the bounces per step, in each precision."""
     contact = {}
-    if 1_000_000 in args.counts:
-        for dtype in (np.float64, np.float32):
-            ps = make_system(1_000_000, dtype, height=1.0)
-            before = ps.collisions
-            contact[dtype] = best_time(lambda: ps.step(DT), repeat=5)
-            bounces = (ps.collisions - before) / 5
+    for dtype in (np.float64, np.float32):
+        ps = make_system(n, dtype, height=1.0)
+        before = ps.collisions
+        contact[dtype] = best_time(lambda ps=ps: ps.step(DT), repeat=repeat)
+        contact["bounces"] = (ps.collisions - before) / repeat
+    return contact
 
+
+def time_steady_fountain():
+    """A fountain in steady state (births and deaths every step) and its time per step."""
     steady = fountain(0, capacity=20_000, rate=5000.0)
     for _ in range(200):
         steady.step(DT)
-    t_steady = best_time(lambda: steady.step(DT), repeat=9)
+    return steady, best_time(lambda: steady.step(DT), repeat=9)
 
+
+def report(counts, rows, series, contact, steady, t_steady):
+    """The table, the steady fountain, the particles on the ground, and the target line."""
     print("Particle step: gravity, wind box, drag, ground plane; every particle alive\n")
     print(markdown_table(["live particles", "float64 step (ms)", "float32 step (ms)",
                           "copy floor (ms)", "step / floor", "Python loop (ms, scaled)",
@@ -114,11 +140,11 @@ def main(argv=None):
     print(f"\nfountain in steady state (capacity 20,000, {steady.n_alive:,} alive, about "
           f"{5000 * DT:.0f} births and deaths per step): {t_steady * 1e3:.2f} ms per step")
     if contact:
-        print(f"\n10^6 live particles resting on the ground (about {bounces:,.0f} bounces per "
-              f"step): {contact[np.float64] * 1e3:.1f} ms (float64), "
+        print(f"\n10^6 live particles resting on the ground (about {contact['bounces']:,.0f} "
+              f"bounces per step): {contact[np.float64] * 1e3:.1f} ms (float64), "
               f"{contact[np.float32] * 1e3:.1f} ms (float32) per step")
-    if 1_000_000 in args.counts:
-        k = args.counts.index(1_000_000)
+    if 1_000_000 in counts:
+        k = counts.index(1_000_000)
         print(f"\ntarget: 10^6 live particles under 16 ms per step; got "
               f"{series['float64 step'][k] * 1e3:.1f} ms (float64), "
               f"{series['float32 step'][k] * 1e3:.1f} ms (float32); copy floor "
@@ -126,9 +152,6 @@ def main(argv=None):
     else:
         print("\ntarget: 10^6 live particles under 16 ms per step; not run (add 1000000 "
               "to --counts)")
-    if args.plot:
-        plot_scaling(args.plot, args.counts, series, "live particles",
-                     "Time per particle-system step")
 
 
 if __name__ == "__main__":

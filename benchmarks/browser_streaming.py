@@ -15,9 +15,9 @@ import numpy as np
 import pythreejs as p3
 
 from sandbox.rotations import matrix_from_quat
+from widgets.base.viewer import Viewer3D
 from widgets.flock_views import cone_geometry
 from widgets.particle_views import color_buffer
-from widgets.base.viewer import Viewer3D
 
 
 class Streamer(ipw.VBox):
@@ -59,11 +59,12 @@ class Streamer(ipw.VBox):
 def stream_flock(clip, viewer_kwargs: dict, cone=(0.6, 0.18)) -> Streamer:
     """Stream posed cone vertices (5 n, 3) float32 per frame into one mesh."""
     viewer = Viewer3D(**viewer_kwargs)
-    n = clip.position.shape[1]
+    n = clip.positions.shape[1]
     geometry = cone_geometry(n, *cone)
     local = geometry.attributes["position"].array[:5].astype(float)
-    R = matrix_from_quat(clip.quaternion.reshape(-1, 4)).reshape(clip.quaternion.shape[:2] + (3, 3))
-    posed = clip.position[:, :, None, :] + np.einsum("mnij,kj->mnki", R, local)
+    q = clip.quaternions
+    R = matrix_from_quat(q.reshape(-1, 4)).reshape(q.shape[:2] + (3, 3))
+    posed = clip.positions[:, :, None, :] + np.einsum("mnij,kj->mnki", R, local)
     frames = np.ascontiguousarray(posed.reshape(len(clip.t), 5 * n, 3), dtype=np.float32)
     mesh = viewer.add(p3.Mesh(p3.BufferGeometry(index=geometry.index, attributes={
         "position": p3.BufferAttribute(frames[0])}),
@@ -80,8 +81,8 @@ def stream_particles(clip, viewer_kwargs: dict, size: float = 0.07,
     """Stream positions (capacity, 3) float32 and uint8 colours per frame into one cloud."""
     viewer = Viewer3D(**viewer_kwargs)
     parked = np.float32(1e4)
-    positions = np.where(clip.alive[..., None], clip.position, parked).astype(np.float32)
-    colors = color_buffer(clip.color)
+    positions = np.where(clip.alive[..., None], clip.positions, parked).astype(np.float32)
+    colors = color_buffer(clip.colors)
     points = viewer.add(p3.Points(p3.BufferGeometry(attributes={
         "position": p3.BufferAttribute(positions[0]),
         "color": p3.BufferAttribute(colors[0], normalized=True)}),

@@ -1,8 +1,9 @@
 """Checked numbers, 3-vectors and rows shared by several packages of the core.
 
 These are the helpers the packages share (the flock and particle systems above all): checked
-real numbers and 3-vectors, row norms and unit rows, one ``EPS``, and the one blocking helper
-the fast kernels use to bound their temporaries. They are public names of a shared module,
+real numbers and 3-vectors, row norms and unit rows, one ``EPS``, the one blocking helper
+the fast kernels use to bound their temporaries, and the check of recorded frames that the
+simulations' clips make. They are public names of a shared module,
 not part of any chapter's API (``__all__`` is empty).
 
 Conventions: a point array ``p`` has shape (n, 3), a vector shape (3,), the last axis holds
@@ -22,13 +23,14 @@ from __future__ import annotations
 
 import math
 import numbers
+import sys
 from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from .checks import as_finite_array, check_positive, check_rng
+from .checks import as_finite_array, check_positive
 
 __all__: list[str] = []
 
@@ -67,14 +69,12 @@ def row_blocks(n_rows: int, row_bytes: int, budget: int = BLOCK_BYTES) -> Iterat
         yield slice(start, min(start + step, int(n_rows)))
 
 
-def check_rng_arg(rng: Any) -> np.random.Generator:
-    return check_rng("rng", rng)
-
-
 def bounded_real(
     name: str, value: Any, allow_inf: bool = False, bound: float | None = MAX_MAGNITUDE
 ) -> float:
     """A real scalar (not a bool, complex, string or array), finite unless ``allow_inf``."""
+    if type(value) is float and math.isfinite(value) and (bound is None or abs(value) <= bound):
+        return value  # the common case, without the slower checks below
     if isinstance(value, np.ndarray) and value.ndim == 0:
         value = value[()]
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
@@ -93,9 +93,11 @@ def bounded_real(
 def bounded_positive(name: str, value: Any, strict: bool = True, bounded: bool = True) -> float:
     """A positive (or, with ``strict=False``, non-negative) number; with ``bounded``, in the
     supported range [MIN_MAGNITUDE, MAX_MAGNITUDE] (0 allowed when not strict)."""
+    if type(value) is float and _accepted_float(value, strict, bounded):
+        return value  # the common case, without the slower checks below
     if isinstance(value, np.ndarray) and value.ndim == 0:
         value = value[()]
-    if isinstance(value, np.ndarray) or not isinstance(value, numbers.Real):
+    if not _is_real_scalar(value):
         raise ValueError(f"`{name}` must be a real number; got {value!r}")
     try:
         number = check_positive(name, value, strict)
@@ -108,6 +110,18 @@ def bounded_positive(name: str, value: Any, strict: bool = True, bounded: bool =
     if strict and number < MIN_MAGNITUDE:
         raise ValueError(f"`{name}` must be at least {MIN_MAGNITUDE:g}; got {value!r}")
     return number
+
+
+def _accepted_float(value: float, strict: bool, bounded: bool) -> bool:
+    """Whether a float passes :func:`bounded_positive` (anything else takes the full checks)."""
+    low = (MIN_MAGNITUDE if bounded else 0.0) if strict else 0.0
+    high = MAX_MAGNITUDE if bounded else sys.float_info.max  # finite either way
+    return (value > 0.0 if strict else value >= 0.0) and low <= value <= high
+
+
+def _is_real_scalar(value: Any) -> bool:
+    """A real number that is not an array (bools pass here: the callers refuse them)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, np.ndarray)
 
 
 def bounded_in_range(name: str, value: Any, low: float, high: float) -> float:
@@ -145,6 +159,47 @@ def bounded_array(
     return arr
 
 
+def check_frames(
+    name: str,
+    values: npt.ArrayLike,
+    shape: tuple[int | None, ...],
+    dtype: npt.DTypeLike = np.float64,
+    allow_nan: bool = False,
+) -> np.ndarray:
+    """``values`` as an array of ``dtype`` and ``shape`` (None: any length), for recorded frames.
+
+    Real numbers for a float ``dtype`` (booleans, complex numbers and text refused), finite
+    unless ``allow_nan`` lets NaN through; booleans for ``dtype=bool``. An array that is already
+    of that dtype is not copied, so a large clip is checked in place.
+
+    Examples
+    --------
+    >>> check_frames("t", [0.0, 0.5], (None,)).tolist()
+    [0.0, 0.5]
+    """
+    raw = np.asarray(values)
+    want = np.dtype(dtype)
+    kinds = "b" if want.kind == "b" else "iuf"
+    if raw.dtype.kind not in kinds:
+        what = "booleans" if want.kind == "b" else "real numbers"
+        raise ValueError(f"`{name}` must hold {what}; got {raw.dtype}")
+    fits = raw.ndim == len(shape) and all(
+        s is None or s == k for s, k in zip(shape, raw.shape, strict=True)
+    )
+    if not fits:
+        wanted = "(" + ", ".join("any" if s is None else str(s) for s in shape) + ")"
+        raise ValueError(f"`{name}` must have shape {wanted}; got {raw.shape}")
+    arr = raw.astype(want, copy=False)
+    if want.kind == "f":
+        bad = ~np.isfinite(arr)
+        if allow_nan:
+            bad &= ~np.isnan(arr)
+        if bad.any():
+            index = tuple(int(i) for i in np.argwhere(bad)[0])
+            raise ValueError(f"`{name}` must be finite; got {arr[index]} at index {index}")
+    return arr
+
+
 def check_points(name: str, values: npt.ArrayLike, n: int | None = None) -> np.ndarray:
     arr = bounded_array(name, values, ndim=2, last_axis=3)
     if n is not None and arr.shape[0] != n:
@@ -162,15 +217,16 @@ def row_norms(x: np.ndarray) -> np.ndarray:
     The plain sum of squares serves every row it can; rows whose squares overflow are
     scaled by their largest component first (|x| = m |x / m|).
     """
-    with np.errstate(over="ignore"):
-        norm = np.sqrt(np.einsum("...i,...i->...", x, x))
+    # einsum raises no floating-point warning: a row whose squares overflow comes out inf
+    # and is redone below (the tests run with RuntimeWarnings of sandbox as errors)
+    norm = np.sqrt(np.einsum("...i,...i->...", x, x))
     if x.ndim == 1:
         if np.isinf(norm):
             scale = np.max(np.abs(x))
             norm = scale * np.sqrt(np.sum((x / scale) ** 2))
         return np.asarray(norm)
-    big = np.isinf(norm)
-    if big.any():
+    if norm.size and math.isinf(norm.max()):  # one pass finds an overflowed row, if any
+        big = np.isinf(norm)
         rows = x[big]
         scale = np.max(np.abs(rows), axis=-1, keepdims=True)
         unit = rows / scale
@@ -192,8 +248,8 @@ def row_norms_scaled(x: np.ndarray) -> np.ndarray:
 
 def unit_rows(x: np.ndarray) -> np.ndarray:
     """x / |x| row by row; zero rows stay zero."""
-    norm = row_norms(x)
-    return np.divide(x, norm[..., None], out=np.zeros_like(x), where=norm[..., None] > EPS)
+    norm = row_norms(x)[..., None]
+    return np.divide(x, norm, out=np.zeros_like(x), where=norm > EPS)
 
 
 def check_unit(name: str, value: npt.ArrayLike) -> np.ndarray:

@@ -29,3 +29,12 @@ def assert_complex_refused(entry) -> None:
         fn(**spoiled(kwargs, name, lambda a: a + 1j))
     with pytest.raises(ValueError, match=f"`{name}` must be (a )?real"):
         fn(**spoiled(kwargs, name, lambda a: complex(a.ravel()[0]) if a.ndim == 0 else a + 0j))
+
+
+def assert_nan_and_text_refused(entry) -> None:
+    """A NaN array, and a string, in place of the argument are refused by name."""
+    fn, kwargs, name = entry
+    with pytest.raises(ValueError, match=f"`{name}`"):
+        fn(**spoiled(kwargs, name, lambda a: np.full(a.shape, np.nan)))
+    with pytest.raises(ValueError, match=f"`{name}`"):
+        fn(**{**kwargs, name: "abc"})

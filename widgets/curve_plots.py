@@ -14,11 +14,12 @@ import numpy as np
 from sandbox.keyframing import printed_tcb_tangents, Track
 
 from .base.static_figure import StaticFigure as Figure
+from .base.style import BLUE, GREEN, OCHRE, PURPLE, RUST
 
 KEY_STYLE = dict(marker="o", linestyle="none", markersize=7, markerfacecolor="white",
                  markeredgewidth=1.6, zorder=5)
-CURVE_COLOR = "#1f5fa8"
-SPEED_COLOR = "#c4512b"
+CURVE_COLOR = BLUE
+SPEED_COLOR = RUST
 
 
 def draw_curve_and_speed(track: Track, ax_curve, ax_speed, samples: int = 400, component: int | None = None,
@@ -51,7 +52,7 @@ def curve_and_speed_figure(tracks: dict[str, Track], component: int | None = Non
     """One figure, value above and speed below, for one or several labelled tracks."""
     fig = Figure(figsize=figsize, dpi=100)
     ax_curve, ax_speed = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 2]})
-    colors = ["#1f5fa8", "#c4512b", "#2f9e44", "#8e44ad", "#b08900"]
+    colors = [BLUE, RUST, GREEN, PURPLE, OCHRE]
     for i, (label, track) in enumerate(tracks.items()):
         draw_curve_and_speed(track, ax_curve, ax_speed, component=component,
                              color=colors[i % len(colors)], label=label)
@@ -160,7 +161,7 @@ def extrapolation_figure(times: np.ndarray, values: np.ndarray, before: float = 
     fig = Figure(figsize=(7.5, 3.2), dpi=100)
     ax = fig.add_subplot()
     t = np.linspace(times[0] - before, times[-1] + after, 500)
-    colors = {"clamp": "#1f5fa8", "linear": "#c4512b", "cycle": "#2f9e44"}
+    colors = {"clamp": BLUE, "linear": RUST, "cycle": GREEN}
     for mode, color in colors.items():
         ax.plot(t, Track(times, values, extrapolation=mode)(t), color=color, lw=2, label=mode)
     ax.plot(times, values, markeredgecolor="k", **KEY_STYLE)

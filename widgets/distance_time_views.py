@@ -22,9 +22,11 @@ from sandbox.motion import (
     from_acceleration, from_velocity, PROFILES,
 )
 
+from .base.controls import slider
 from .base.messages import MessageLine
 from .base.static_figure import StaticFigure
-from .base.view_parts import FigureImage, float_slider
+from .base.view_parts import FigureImage
+from .base.style import BLUE, DARK_GRAY, GREEN, OCHRE, PURPLE, RUST
 
 __all__ = ["KINDS", "DistanceTimeLab", "TimingPicker", "distance_time_figure"]
 
@@ -38,7 +40,7 @@ KINDS = {
     "acceleration keys a(t), integrated twice": "acceleration_keys",
 }
 KEY_FRACTIONS = np.linspace(0.0, 1.0, 5)   # key times of the keyed controls, as fractions of T
-COLORS = ("#1f5fa8", "#c4512b", "#2f9e44", "#8e44ad", "#b08900", "#495057")
+COLORS = (BLUE, RUST, GREEN, PURPLE, OCHRE, DARK_GRAY)
 
 
 class TimingPicker(ipw.VBox):
@@ -85,20 +87,20 @@ class TimingPicker(ipw.VBox):
         self.profile = ipw.ToggleButtons(options=PROFILES, value="trapezoid",
                                          style={"button_width": "90px"})
         s = {}
-        s["start_speed"] = float_slider("start speed (× D/T)", 0.0, 0.0, 1.98, 0.02,
+        s["start_speed"] = slider("start speed (× D/T)", 0.0, 0.0, 1.98, 0.02,
                                         "anima-timing-v0")
-        s["accel_fraction"] = float_slider("accelerate for (× T)", 0.3, 0.0, 1.0, 0.01,
+        s["accel_fraction"] = slider("accelerate for (× T)", 0.3, 0.0, 1.0, 0.01,
                                            "anima-timing-accel")
-        s["decel_fraction"] = float_slider("decelerate for (× T)", 0.3, 0.0, 1.0, 0.01,
+        s["decel_fraction"] = slider("decelerate for (× T)", 0.3, 0.0, 1.0, 0.01,
                                            "anima-timing-decel")
         for i, f in enumerate((0.12, 0.45, 0.8), start=1):  # a slow start, a rush, a slow end
-            s[f"s{i}"] = float_slider(f"s at t = {KEY_FRACTIONS[i] * self.duration:g} s (× D)", f,
+            s[f"s{i}"] = slider(f"s at t = {KEY_FRACTIONS[i] * self.duration:g} s (× D)", f,
                                       0.0, 1.0, 0.01, f"anima-timing-s{i}")
         for i, v in enumerate((0.2, 1.0, 1.6, 1.0, 0.2)):
-            s[f"v{i}"] = float_slider(f"v at t = {KEY_FRACTIONS[i] * self.duration:g} s", v,
+            s[f"v{i}"] = slider(f"v at t = {KEY_FRACTIONS[i] * self.duration:g} s", v,
                                       0.0, 2.0, 0.05, f"anima-timing-v{i}")
         for i, a in enumerate((1.0, 0.6, 0.0, -0.5, -0.9)):  # ends moving: no rounding to v < 0
-            s[f"a{i}"] = float_slider(f"a at t = {KEY_FRACTIONS[i] * self.duration:g} s", a,
+            s[f"a{i}"] = slider(f"a at t = {KEY_FRACTIONS[i] * self.duration:g} s", a,
                                       -1.0, 1.0, 0.05, f"anima-timing-a{i}")
         self.sliders = s
         self._groups = {
@@ -155,8 +157,8 @@ class TimingPicker(ipw.VBox):
 
     def _show_controls(self) -> None:
         kind = KINDS[self.kind.value]
-        for name, slider in self.sliders.items():
-            slider.layout.display = "" if name in self._groups[kind] else "none"
+        for name, control in self.sliders.items():
+            control.layout.display = "" if name in self._groups[kind] else "none"
         self.profile.layout.display = "" if kind == "ease" else "none"
         notes = {
             "velocity_keys": "The keys set the shape of v(t) (joined by straight lines); it is "

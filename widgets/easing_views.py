@@ -17,23 +17,24 @@ import numpy as np
 
 from sandbox.principles import cubic_bezier, ease, ease_derivative, Easing, EASINGS
 
+from .base.controls import slider
 from .base.static_figure import StaticFigure
 from .base.view_parts import (
     ClipView,
     FigureImage,
     colored_mesh,
-    float_slider,
     label_sprite,
     points_object,
     sample_times,
     set_points,
 )
+from .base.style import BLUE, GRAY, RUST, VERMILION
 from .base.viewer import Viewer3D
 
 __all__ = ["BEZIER", "EasingChooser", "easing_figure", "easing_curves"]
 
 BEZIER = "cubic Bezier (custom)"
-POSITION_COLOR, SPEED_COLOR = "#1f5fa8", "#c4512b"
+POSITION_COLOR, SPEED_COLOR = BLUE, RUST
 
 
 def easing_curves(easing: str | Easing, samples: int = 201) -> dict[str, np.ndarray]:
@@ -115,12 +116,12 @@ class EasingChooser(ClipView):
         self.bezier = {}
         for name, value in zip(("x1", "y1", "x2", "y2"), bezier):
             low, high = (0.0, 1.0) if name[0] == "x" else (-1.0, 2.0)
-            self.bezier[name] = float_slider(f"Bezier {name}", value, low, high, 0.01,
+            self.bezier[name] = slider(f"Bezier {name}", value, low, high, 0.01,
                                              f"anima-easing-{name}", width="260px")
         viewer = Viewer3D(width, height, camera_position=(0.0, 1.6, 3.4), target=(0.0, 0.05, 0.05),
                           grid_size=5.0, grid_divisions=10, axes_size=0.0)
         self.balls, self.ticks = {}, {}
-        for name, color in (("linear", "#868e96"), ("eased", "#e4572e")):
+        for name, color in (("linear", GRAY), ("eased", VERMILION)):
             z = self.LANES[name]
             self.balls[name] = viewer.add(colored_mesh("sphere", f"ease-{name}", 0.16, color))
             dots = points_object(f"ease-{name}-ticks", np.zeros((self.TICKS + 1, 3)), color, 0.08)
@@ -183,8 +184,8 @@ class EasingChooser(ClipView):
         return fig
 
     def redraw(self, state: dict) -> None:
-        for slider in self.bezier.values():
-            slider.disabled = not isinstance(state["easing"], Easing)
+        for control in self.bezier.values():
+            control.disabled = not isinstance(state["easing"], Easing)
         c = state["curves"]
         finite = np.isfinite(c["df"])
         self._f_line.set_data(c["x"], c["f"])

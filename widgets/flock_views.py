@@ -1,19 +1,17 @@
 """Views of a flock: boids as small cones in 3D, sliders for the urges, plots of order.
 
-The flock is computed by :mod:`sandbox.flocking.flock` into a :class:`~sandbox.flocking.flock.FlockClip`
+The flock is computed by :mod:`sandbox.flocking` into a :class:`~sandbox.flocking.FlockClip`
 (positions and scalar-first heading quaternions per frame); this module only turns the clip
-into vertex buffers and steps through them.
+into bone tracks and plays them.
 
-How the motion reaches the browser. A few hundred boids as one pythreejs mesh each would
-mean hundreds of draw calls per frame. Instead the flock is **one** skinned mesh: every boid
-is a five-vertex pyramid (a "cone") bound wholly to a bone of its own, and the clip's
-positions and heading quaternions become one position and one quaternion keyframe track per
-bone, shipped once and played by a :class:`widgets.base.playback.ClipPlayer`. The browser's
-AnimationMixer interpolates the bones at the display's rate and the GPU places the pyramids
-(skinning, as in chapter 07, with one bone per boid): no kernel round trip per frame, one
-draw call per frame. (Streaming vertex buffers from a kernel timer, the first version,
-reached 15-20 frames/s for 500 boids in headless Chromium; the skinned flock renders at the
-display's rate.)
+How the motion reaches the browser: the flock is **one** skinned mesh, not a mesh per boid.
+Every boid is a five-vertex pyramid (a "cone") bound wholly to a bone of its own, and the
+clip's positions and heading quaternions become one position and one quaternion keyframe
+track per bone, shipped once and played by a :class:`widgets.base.playback.ClipPlayer`. The
+browser's AnimationMixer interpolates the bones at the display's rate and the GPU places the
+pyramids (skinning, as in chapter 07, with one bone per boid): one draw call per frame and no
+kernel round trip per frame. Why, and the frame rates measured against streaming every frame
+from the kernel: docs/design-notes/flocking.md and ``benchmarks/bench_browser_fps.py``.
 
 Conventions: y up, scene units, quaternions scalar-first ``[s, x, y, z]`` from the core;
 the cones' local forward axis is +x and their local up +y (pass ``forward=(1, 0, 0),
@@ -32,14 +30,16 @@ import numpy as np
 import numpy.typing as npt
 import pythreejs as p3
 
-from sandbox.checks import as_finite_array, check_positive
-from sandbox.flocking import FlockClip, obstacle_course, SphereObstacle, turnback_scene
+from sandbox.checks import as_finite_array, check_positive, check_rng
+from sandbox.flocking import FlockClip, SphereObstacle, obstacle_course, turnback
 
+from .base.controls import slider
 from .base.convert import float32_array
 from .base.messages import MessageLine
-from .base.static_figure import StaticFigure
-from .base.view_parts import FigureImage, caption
 from .base.playback import ClipPlayer
+from .base.static_figure import StaticFigure
+from .base.style import BRICK, CARAMEL, CHARCOAL, DENIM, WHITE
+from .base.view_parts import FigureImage, caption
 from .base.viewer import Viewer3D, label_sprite, make_mesh
 
 __all__ = [
@@ -100,7 +100,7 @@ def cone_geometry(n: int, length: float = 0.5, radius: float = 0.15,
 
 
 def skinned_flock(name: str, n: int, length: float = 0.5, radius: float = 0.15,
-                  color: str = "#2f5fa0",
+                  color: str = DENIM,
                   colors: npt.ArrayLike | None = None) -> tuple[p3.SkinnedMesh, list[p3.Bone]]:
     """A flock of n pyramids as one skinned mesh, and its n bones (``"<name>-<i>"``).
 
@@ -109,7 +109,7 @@ def skinned_flock(name: str, n: int, length: float = 0.5, radius: float = 0.15,
     :meth:`Viewer3D.add_group`, then animate the bones (:func:`flock_tracks`).
     """
     bones = [p3.Bone(name=f"{name}-{i}") for i in range(int(check_positive("n", n)))]
-    material = p3.MeshPhongMaterial(color="#ffffff" if colors is not None else color,
+    material = p3.MeshPhongMaterial(color=WHITE if colors is not None else color,
                                     flatShading=True, side="DoubleSide", shininess=20,
                                     skinning=True,
                                     vertexColors="VertexColors" if colors is not None
@@ -124,13 +124,13 @@ def skinned_flock(name: str, n: int, length: float = 0.5, radius: float = 0.15,
 def flock_tracks(bones: Sequence[p3.Bone], clip: FlockClip,
                  offset: npt.ArrayLike = (0.0, 0.0, 0.0)) -> dict:
     """ClipPlayer tracks moving bone i along boid i of ``clip`` (shifted by ``offset``)."""
-    n = clip.position.shape[1]
+    n = clip.positions.shape[1]
     if len(bones) != n:
         raise ValueError(f"`bones` must have one bone per boid of the clip ({n}); "
                          f"got {len(bones)}")
     shift = as_finite_array("offset", offset, ndim=1, last_axis=3)
-    return {bone: {"position": (clip.t, clip.position[:, i] + shift),
-                   "quaternion": (clip.t, clip.quaternion[:, i])}
+    return {bone: {"position": (clip.t, clip.positions[:, i] + shift),
+                   "quaternion": (clip.t, clip.quaternions[:, i])}
             for i, bone in enumerate(bones)}
 
 
@@ -172,11 +172,11 @@ def urges_figure(p: npt.ArrayLike, desired: dict[str, np.ndarray], v: npt.ArrayL
     fig = StaticFigure(figsize=(width, 2.2 * rows + 0.3), dpi=96)
     axes = np.atleast_1d(fig.subplots(rows, cols, sharex=True, sharey=True)).ravel()
     v0 = np.zeros_like(p) if v is None else as_finite_array("v", v, ndim=2, last_axis=3)
-    for ax, name in zip(axes, names):
+    for ax, name in zip(axes, names, strict=False):  # spare axes are hidden below
         dv = np.asarray(desired[name]) - v0
-        ax.scatter(p[:, 0], p[:, 2], s=6, color="#333333")
+        ax.scatter(p[:, 0], p[:, 2], s=6, color=CHARCOAL)
         ax.quiver(p[:, 0], p[:, 2], dv[:, 0], dv[:, 2], angles="xy", scale_units="xy",
-                  scale=2.0, width=0.006, color="#c0392b")
+                  scale=2.0, width=0.006, color=BRICK)
         ax.set_title(name, fontsize=9)
         ax.set_aspect("equal")
         ax.invert_yaxis()
@@ -189,13 +189,13 @@ def urges_figure(p: npt.ArrayLike, desired: dict[str, np.ndarray], v: npt.ArrayL
 
 
 def _obstacle_meshes(obstacles: Sequence[Any], prefix: str) -> list[p3.Mesh]:
-    return [make_mesh("sphere", f"{prefix}{k}", ob.radius, color="#d98c3f",
+    return [make_mesh("sphere", f"{prefix}{k}", ob.radius, color=CARAMEL,
                       position=tuple(ob.center), opacity=0.35)
             for k, ob in enumerate(obstacles) if isinstance(ob, SphereObstacle)]
 
 
 class FlockLab(ipw.VBox):
-    """The obstacle course of :func:`sandbox.flocking.flock.obstacle_course` with its urges on sliders.
+    """The obstacle course of :func:`sandbox.flocking.obstacle_course` with its urges on sliders.
 
     Change weights, the acceleration budget, the combiner or the priority order, press
     **Recompute** (a progress bar follows the core's run), then Play. Below the scene, the
@@ -203,14 +203,15 @@ class FlockLab(ipw.VBox):
 
     Parameters
     ----------
+    rng : numpy.random.Generator or int
+        The flock's randomness: an integer seed starts every Recompute from the same flock
+        (only the controls change the run); a Generator draws a new flock each time.
     n : int, optional
         Boids.
     steps : int, optional
         Simulation steps of ``dt`` seconds; every ``record_every``-th is a frame.
     dt : float, optional
     record_every : int, optional
-    seed : int, optional
-        The flock's rng seed (same seed, same run).
 
     Attributes
     ----------
@@ -225,32 +226,47 @@ class FlockLab(ipw.VBox):
     #: Cone length and radius (scene units).
     CONE = (0.6, 0.18)
 
-    def __init__(self, n: int = 300, steps: int = 240, dt: float = 1 / 30,
-                 record_every: int = 1, seed: int = 0) -> None:
+    def __init__(self, rng: np.random.Generator | int, n: int = 300, steps: int = 240,
+                 dt: float = 1 / 30, record_every: int = 1) -> None:
         super().__init__()
-        self.steps, self.dt, self.record_every, self.seed = steps, dt, record_every, seed
+        check_rng("rng", rng)
+        self.rng, self.steps, self.dt, self.record_every = rng, steps, dt, record_every
         self.viewer = Viewer3D(720, 380, camera_position=(-3.0, 12.0, 27.0),
                                target=(-3.0, 2.5, 0.0), grid_size=40, grid_divisions=20,
                                axes_size=0, antialias=False)  # see Viewer3D: dense scene
         self.viewer.controls.enableKeys = False  # arrow keys move the sliders, not the camera
         self.message = MessageLine()
+        self._make_controls(n, steps)
+        self.cones: p3.SkinnedMesh | None = None
+        self.bones: list[p3.Bone] = []
+        self._generation = 0
+        self.clip: FlockClip | None = None
+        self.figure: FigureImage | None = None
+        self.player: ClipPlayer | None = None
+        obstacles = obstacle_course(0, 1).params.obstacles
+        for mesh in _obstacle_meshes(obstacles, "obstacle"):
+            self.viewer.add(mesh)
+        with self.message.catching(exceptions=()):  # the defaults must work
+            self.recompute()
+        sliders = [*self.sliders.values(), self.budget, self.count]
+        rows = [ipw.HBox(sliders[i:i + 2]) for i in range(0, len(sliders), 2)]
+        self.children = [self.viewer.widget, self.player.controls, *rows,
+                         ipw.HBox([self.combine]), self.priority,
+                         ipw.HBox([self.recompute_button, self.progress]), self.message.widget,
+                         self.summary, self.figure.widget]
+        self.add_class("anima-flock-lab")
+
+    def _make_controls(self, n: int, steps: int) -> None:
+        """The weight, budget and size sliders, the combiner and priorities, Recompute."""
+        size = dict(width="340px", label_width="90px")
         self.sliders = {}
         defaults = {"avoidance": 1.0, "separation": 1.0, "alignment": 1.0, "cohesion": 0.5,
                     "migration": 0.6}
         for name in _WEIGHTED:
-            s = ipw.FloatSlider(value=defaults[name], min=0.0, max=3.0, step=0.1,
-                                description=name, style={"description_width": "90px"},
-                                layout=ipw.Layout(width="340px"))
-            s.add_class(f"anima-weight-{name}")
-            self.sliders[name] = s
-        self.budget = ipw.FloatSlider(value=12.0, min=0.5, max=30.0, step=0.5,
-                                      description="max_accel", style={"description_width": "90px"},
-                                      layout=ipw.Layout(width="340px"))
-        self.budget.add_class("anima-budget")
-        self.count = ipw.IntSlider(value=n, min=10, max=800, step=10, description="boids",
-                                   style={"description_width": "90px"},
-                                   layout=ipw.Layout(width="340px"))
-        self.count.add_class("anima-count")
+            self.sliders[name] = slider(name, defaults[name], 0.0, 3.0, 0.1, **size,
+                                        css_class=f"anima-weight-{name}")
+        self.budget = slider("max_accel", 12.0, 0.5, 30.0, 0.5, **size, css_class="anima-budget")
+        self.count = slider("boids", int(n), 10, 800, 10, **size, css_class="anima-count")
         self.combine = ipw.ToggleButtons(options=["allocate", "average"], value="allocate",
                                          description="combine", style={"button_width": "80px"})
         self.priority = ipw.Dropdown(options=list(PRIORITY_PRESETS),
@@ -265,25 +281,6 @@ class FlockLab(ipw.VBox):
         self.summary.add_class("anima-summary")
         self.recompute_button.on_click(lambda _b: self.recompute())
 
-        self.cones: p3.SkinnedMesh | None = None
-        self.bones: list[p3.Bone] = []
-        self._generation = 0
-        self.clip: FlockClip | None = None
-        self.figure: FigureImage | None = None
-        self.player: ClipPlayer | None = None
-        obstacles = obstacle_course(1, 0).params.obstacles
-        for mesh in _obstacle_meshes(obstacles, "obstacle"):
-            self.viewer.add(mesh)
-        with self.message.catching(exceptions=()):  # the defaults must work
-            self.recompute()
-        sliders = [*self.sliders.values(), self.budget, self.count]
-        rows = [ipw.HBox(sliders[i:i + 2]) for i in range(0, len(sliders), 2)]
-        self.children = [self.viewer.widget, self.player.controls, *rows,
-                         ipw.HBox([self.combine]), self.priority,
-                         ipw.HBox([self.recompute_button, self.progress]), self.message.widget,
-                         self.summary, self.figure.widget]
-        self.add_class("anima-flock-lab")
-
     # -- the core call -------------------------------------------------------------------------
     def overrides(self) -> dict:
         """FlockParams fields from the controls (passed to ``obstacle_course``)."""
@@ -294,7 +291,7 @@ class FlockLab(ipw.VBox):
     def recompute(self) -> None:
         """Run the core with the control values; on success ship the new clip (frame 0)."""
         with self.message.catching():
-            flock = obstacle_course(int(self.count.value), self.seed, self.combine.value,
+            flock = obstacle_course(self.rng, int(self.count.value), self.combine.value,
                                     **self.overrides())
             self.progress.value = 0
             every = max(1, self.steps // 40)
@@ -308,7 +305,7 @@ class FlockLab(ipw.VBox):
             self._show_clip(clip, flock.params.obstacles)
 
     def _show_clip(self, clip: FlockClip, obstacles: Sequence[Any]) -> None:
-        n = clip.position.shape[1]
+        n = clip.positions.shape[1]
         if self.player is not None:
             self.player.pause()
         if len(self.bones) != n:
@@ -330,7 +327,7 @@ class FlockLab(ipw.VBox):
         self.clip = clip
         deepest = 0.0
         for ob in obstacles:
-            d, _ = ob.signed_distance(clip.position.reshape(-1, 3))
+            d, _ = ob.signed_distance(clip.positions.reshape(-1, 3))
             deepest = max(deepest, float(-d.min()))
         self.summary.value = (
             f"<span style='font-size:13px'>{n} boids, {self.combine.value}: order at the end "
@@ -344,13 +341,19 @@ class FlockLab(ipw.VBox):
             self.figure.refresh()
 
 
-
 class TurnbackComparison(ipw.VBox):
-    """Plain averaging beside allocation on :func:`sandbox.flocking.flock.turnback_scene`.
+    """Plain averaging beside allocation on :func:`sandbox.flocking.scenes.turnback`.
 
     The leader (red) turns back; its followers (blue) feel "follow the leader" and "keep
     migrating east" equally. Both runs share one scene, side by side (averaging on the left,
     shifted by :attr:`OFFSETS`), and one ClipPlayer, so they stay in step.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator or int
+        Where the followers start; both runs start from the same flock (a Generator gives
+        one seed for the two).
+    steps, dt, n_followers : optional
 
     Attributes
     ----------
@@ -362,9 +365,12 @@ class TurnbackComparison(ipw.VBox):
     #: Where each run is drawn: its positions shifted along x (scene units).
     OFFSETS = {"average": (-10.0, 0.0, 0.0), "allocate": (10.0, 0.0, 0.0)}
 
-    def __init__(self, steps: int = 180, dt: float = 1 / 30, n_followers: int = 12,
-                 seed: int = 0) -> None:
+    def __init__(self, rng: np.random.Generator | int, steps: int = 180, dt: float = 1 / 30,
+                 n_followers: int = 12) -> None:
         super().__init__()
+        check_rng("rng", rng)
+        # one start for both runs: a Generator gives a seed, a seed is used as it is
+        seed = int(rng.integers(2**32)) if isinstance(rng, np.random.Generator) else rng
         self.clips, self.meshes, tracks = {}, {}, {}
         colors = np.tile([0.2, 0.4, 0.8], (n_followers + 1, 1))
         colors[0] = (0.85, 0.15, 0.1)
@@ -373,7 +379,7 @@ class TurnbackComparison(ipw.VBox):
                                target=(0.0, 4.0, 0.0), grid_size=48, grid_divisions=24,
                                axes_size=0, antialias=False)
         for combine in ("average", "allocate"):
-            flock = turnback_scene(combine, n_followers, seed)
+            flock = turnback(seed, combine, n_followers)
             clip = flock.run(steps, dt, 1, forward=FORWARD, body_up=BODY_UP)
             self.clips[combine] = clip
             mesh, bones = skinned_flock(f"turnback-{combine}", n_followers + 1, 0.7, 0.22,
@@ -385,7 +391,7 @@ class TurnbackComparison(ipw.VBox):
             self.viewer.add(label_sprite(f"label-{combine}", labels[combine], (x, 8.5, 0.0),
                                          height=0.7))
         self.player = ClipPlayer(self.viewer, tracks)
-        speed = {k: np.linalg.norm(c.velocity[:, 1:], axis=-1).mean(axis=1)
+        speed = {k: np.linalg.norm(c.velocities[:, 1:], axis=-1).mean(axis=1)
                  for k, c in self.clips.items()}
         fig = StaticFigure(figsize=(7.2, 2.2), dpi=96)
         ax = fig.subplots()

@@ -32,20 +32,26 @@ from sandbox.rotations import euler_from_quat, EULER_ORDERS, euler_rates_jacobia
 from sandbox.rotations import quat_from_axis_angle
 from sandbox.rotations import matrix_from_quat
 
+from .base.controls import slider
 from .base.convert import threejs_quat_tuple
 from .base.messages import MessageLine
 from .base.static_figure import StaticFigure
 from .base.throttle import Throttle
 from .base.viewer import Viewer3D, check_object_name, label_sprite
+from .base.style import (
+    AMBER, BLUE, DARK_AMBER, ERROR_RED, FOG, GOLD, GREEN, MID_GRAY, NOTE_GRAY, ORANGE,
+    PALE_GREEN, PALE_YELLOW, ROYAL_BLUE, RUST, SALMON, SIGNAL_RED, SKY_BLUE, VIOLET,
+    WARNING_BROWN,
+)
 
 __all__ = ["AXIS_COLORS", "LOCKED_SIGMA", "NEAR_LOCK_SIGMA", "GimbalLab",
            "make_airplane", "orders_gallery", "ring_quaternions", "show_gimbal"]
 
 #: Ring colours per axis, as the viewer's axes (red x, green y, blue z); the second of a
 #: repeated axis (proper Euler orders such as ZXZ) is drawn in the lighter shade.
-AXIS_COLORS = {"X": ("#d62f2f", "#f08a8a"), "Y": ("#2f9e44", "#8fd19e"),
-               "Z": ("#1f5fd1", "#8fb3f0")}
-LOST_AXIS_COLOR = "#f59f00"
+AXIS_COLORS = {"X": (SIGNAL_RED, SALMON), "Y": (GREEN, PALE_GREEN),
+               "Z": (ROYAL_BLUE, SKY_BLUE)}
+LOST_AXIS_COLOR = GOLD
 #: Smallest singular value of the angle-rate Jacobian at 10° from the lock, for any order:
 #: sqrt(1 - cos 10°). Below it the widget says the gimbal is close to locking.
 NEAR_LOCK_SIGMA = float(np.sqrt(1.0 - np.cos(np.deg2rad(10.0))))
@@ -54,7 +60,7 @@ LOCKED_SIGMA = 1e-3
 #: Angles kept for ring k (rows): Euler angles keep the outer ones, fixed angles the later ones.
 _KEEP = {True: np.tril(np.ones((3, 3))), False: np.triu(np.ones((3, 3)))}
 _SWEEP_DEG = np.linspace(-180.0, 180.0, 721)
-_STATUS_STYLE = {"free": "#555555", "near": "#8a5a00", "locked": "#b00020"}
+_STATUS_STYLE = {"free": NOTE_GRAY, "near": WARNING_BROWN, "locked": ERROR_RED}
 
 
 def _align_z_to(axis: str) -> np.ndarray:
@@ -90,8 +96,8 @@ def _box(name: str, size, position, material) -> p3.Mesh:
     return p3.Mesh(geometry, material, name=name, position=tuple(float(v) for v in position))
 
 
-def make_airplane(name: str, size: float = 1.0, *, color: str = "#e9ecef",
-                  wing_color: str = "#f08c00", position=(0.0, 0.0, 0.0)) -> p3.Group:
+def make_airplane(name: str, size: float = 1.0, *, color: str = FOG,
+                  wing_color: str = AMBER, position=(0.0, 0.0, 0.0)) -> p3.Group:
     """A toy airplane (a Group of boxes): nose along local +z, up +y, wings along x.
 
     Unlike a sphere or an arrow it shows all three turns: heading, pitch of the nose and
@@ -140,7 +146,7 @@ def _ring(name: str, radius: float, color: str) -> tuple[p3.Group, p3.Group, p3.
 def _lost_axis_rod(name: str, length: float) -> p3.Group:
     """An amber double-headed rod along local z, hidden until the gimbal nears the lock."""
     material = p3.MeshStandardMaterial(color=LOST_AXIS_COLOR, roughness=0.4,
-                                       emissive="#7a4a00")
+                                       emissive=DARK_AMBER)
     shaft = p3.Mesh(p3.CylinderBufferGeometry(radiusTop=0.03, radiusBottom=0.03,
                                               height=length, radialSegments=10),
                     material, name=f"{name}-shaft", quaternion=_Y_TO_Z)
@@ -213,7 +219,7 @@ class GimbalLab(ipw.VBox):
         self.viewer = Viewer3D(width=width, height=height, camera_position=(3.0, 4.45, 2.1),
                                target=self.centre, grid_size=5.0, axes_size=0.8)
         self.message = MessageLine()
-        made = [_ring(f"gimbal-ring-{k + 1}", self.RADII[k], "#888888") for k in range(3)]
+        made = [_ring(f"gimbal-ring-{k + 1}", self.RADII[k], MID_GRAY) for k in range(3)]
         self.rings = tuple(group for group, _, _ in made)
         self._aligners = tuple(align for _, align, _ in made)
         self._materials = tuple(material for _, _, material in made)
@@ -225,10 +231,8 @@ class GimbalLab(ipw.VBox):
             self.viewer.add(ring)
         self.viewer.add(self.airplane)
 
-        slider = dict(min=-180.0, max=180.0, step=1.0, continuous_update=True,
-                      readout_format=".0f", layout=ipw.Layout(width="440px"),
-                      style={"description_width": "110px"})
-        self.sliders = tuple(ipw.FloatSlider(value=float(np.clip(a, -180, 180)), **slider)
+        self.sliders = tuple(slider("", float(np.clip(a, -180, 180)), -180.0, 180.0, 1.0,
+                                    readout_format=".0f", width="440px", label_width="110px")
                              for a in start)
         for k, w in enumerate(self.sliders):
             w.add_class("anima-gimbal-angle")
@@ -406,14 +410,14 @@ class GimbalLab(ipw.VBox):
         self._lock_marks = {}
         for kind, locks in (("tait-bryan", (-90.0, 90.0)), ("proper", (-180.0, 0.0, 180.0))):
             self._lock_marks[kind] = [artist for lock in locks for artist in (
-                ax.axvspan(lock - 10, lock + 10, color="#fff3bf", zorder=0),
-                ax.axvline(lock, color="#e8590c", lw=1, ls=":", zorder=1))]
+                ax.axvspan(lock - 10, lock + 10, color=PALE_YELLOW, zorder=0),
+                ax.axvline(lock, color=ORANGE, lw=1, ls=":", zorder=1))]
         x = _SWEEP_DEG
         self._sigma_lines = (ax.plot(x, 0 * x, color="0.8", lw=1)[0],
                              ax.plot(x, 0 * x, color="0.8", lw=1, label="the other two")[0],
-                             ax.plot(x, 0 * x, color="#1f5fa8", lw=2.2, label="smallest")[0])
-        self._marker_line = ax.axvline(0.0, color="#c4512b", lw=1.2)
-        self._marker, = ax.plot([], [], "o", color="#c4512b", ms=8, zorder=5)
+                             ax.plot(x, 0 * x, color=BLUE, lw=2.2, label="smallest")[0])
+        self._marker_line = ax.axvline(0.0, color=RUST, lw=1.2)
+        self._marker, = ax.plot([], [], "o", color=RUST, ms=8, zorder=5)
         ax.set_xlim(-180, 180)
         ax.set_ylim(0, 1.8)
         ax.set_xticks(np.arange(-180, 181, 90))
@@ -503,7 +507,7 @@ def orders_gallery(angles, intrinsic: bool = True, degrees: bool = True,
         y = (rows - 1 - row) * 1.5 + 0.6
         q = quat_from_euler(theta, order, intrinsic, degrees=degrees)
         plane = make_airplane(f"gallery-{order}", size=1.0, position=(x, y, 0.0),
-                              wing_color="#f08c00" if order[0] != order[2] else "#7048e8")
+                              wing_color=AMBER if order[0] != order[2] else VIOLET)
         plane.quaternion = threejs_quat_tuple(q)
         viewer.add(plane)
         label = label_sprite(f"gallery-{order}-label", order, (x, y - 0.72, 0.0), height=0.22)

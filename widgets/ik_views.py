@@ -37,6 +37,7 @@ from sandbox.kinematics import forward_kinematics, joint_positions
 from sandbox.kinematics import Skeleton
 from sandbox.kinematics import humanoid, planar_chain
 
+from .base.controls import slider
 from .base.convert import threejs_quat_tuple, vector_tuple
 from .base.messages import MessageLine
 from .base.playback import ClipPlayer
@@ -44,6 +45,10 @@ from .base.static_figure import StaticFigure
 from .base.throttle import Throttle
 from .base.view_parts import FigureImage
 from .base.viewer import Viewer3D
+from .base.style import (
+    BRIGHT_BLUE, CHARCOAL_GRAY, CRIMSON, DARK_GRAY, GOLD, GRAY, GREEN, LIGHT_BLUE, LIGHT_GRAY,
+    MAROON, ORANGE, RED, SILVER_GRAY, VIOLET,
+)
 
 __all__ = [
     "METHOD_COLOURS", "FKStackView", "IKLab", "SkeletonDrawing", "bone_frames", "status_html",
@@ -53,17 +58,17 @@ __all__ = [
 
 #: Solver -> (label, colour) for plots and the menu.
 METHOD_COLOURS = {
-    "transpose": ("Jacobian transpose", "#e8590c"),
-    "pinv": ("pseudo-inverse", "#7048e8"),
-    "dls": ("damped least squares", "#1971c2"),
-    "ccd": ("CCD", "#2f9e44"),
+    "transpose": ("Jacobian transpose", ORANGE),
+    "pinv": ("pseudo-inverse", VIOLET),
+    "dls": ("damped least squares", BRIGHT_BLUE),
+    "ccd": ("CCD", GREEN),
 }
-TARGET_COLOUR = "#e03131"
-_BONE_COLOUR = "#495057"
-_CHAIN_COLOUR = "#1971c2"
-_JOINT_COLOUR = "#343a40"
-_GHOST_COLOUR = "#f59f00"
-_PLANTED_COLOUR = "#2f9e44"
+TARGET_COLOUR = RED
+_BONE_COLOUR = DARK_GRAY
+_CHAIN_COLOUR = BRIGHT_BLUE
+_JOINT_COLOUR = CHARCOAL_GRAY
+_GHOST_COLOUR = GOLD
+_PLANTED_COLOUR = GREEN
 
 
 # -- drawing a skeleton ------------------------------------------------------------------------
@@ -256,106 +261,14 @@ class IKLab(ipw.VBox):
                  tol: float = 1e-4, show_iterations: bool = True, width: int = 720,
                  height: int = 440) -> None:
         super().__init__()
-        self.skeleton = humanoid() if skeleton is None else skeleton
-        sk = self.skeleton
-        self.effector = sk.names[sk.index(effector)]
-        self.root = None if root is None else sk.names[sk.index(root)]
-        sk.chain(self.effector, self.root)  # validates the chain
-        if start is None:
-            bent = {n: 0.2 for n in ("l_elbow", "r_elbow", "l_knee", "r_knee") if n in sk.names}
-            start = sk.make_pose(bent) if bent else sk.rest_pose() + 0.1
-        self.start = sk.clamp(start)
+        target = self._set_chain(skeleton, effector, root, start, target, planted)
         self.max_iter, self.tol = int(max_iter), check_positive("tol", tol)
-        P0 = joint_positions(sk, self.start)
-        self.planted, self._planted_goals = {}, []
-        for e, spec in (planted or {}).items():
-            r, where = (spec, P0[sk.index(e)]) if isinstance(spec, str) or spec is None else spec
-            where = as_finite_array(f"planted[{e!r}] position", where, ndim=1, last_axis=3)
-            sk.chain(e, r)
-            self.planted[sk.names[sk.index(e)]] = r
-            self._planted_goals.append(Goal(e, where, root=r))
-        centre, size = _frame(sk, self.start)
-        self.size = size
-        if target is None and skeleton is None and self.effector == "l_hand":
-            target = (0.32, 1.2, 0.38)  # in front of the left shoulder, within reach
-        if target is None:
-            chain = sk.chain(self.effector, self.root)
-            end, base = P0[chain[-1]], P0[chain[0]]
-            target = end + 0.35 * np.linalg.norm(end - base) * np.array([0.3, 0.5, 1.0])
-        target = as_finite_array("target", target, ndim=1, last_axis=3)
-
         self.message = MessageLine()
-        eye = centre + size * np.array([0.45, 0.22, 0.98])
-        self.viewer = Viewer3D(width=width, height=height, camera_position=eye, target=centre,
-                               grid_size=max(2.0, round(3 * size)), grid_divisions=12,
-                               axes_size=0.25 * size)
-        chain_names = {sk.names[j]: _CHAIN_COLOUR for j in sk.chain(self.effector, self.root)[1:]}
-        for e, r in self.planted.items():
-            chain_names.update({sk.names[j]: _PLANTED_COLOUR for j in sk.chain(e, r)[1:]})
-        jr, br = 0.017 * size, 0.012 * size
-        self.drawing = SkeletonDrawing(self.viewer, sk, "ik", joint_radius=jr, bone_radius=br,
-                                       highlight=chain_names)
-        self.ghost = SkeletonDrawing(self.viewer, sk, "ghost", joint_radius=0.8 * jr,
-                                     bone_radius=0.8 * br, colour=_GHOST_COLOUR,
-                                     joint_colour=_GHOST_COLOUR, opacity=0.45)
-        self.target_mesh = self.viewer.add(p3.Mesh(
-            p3.SphereGeometry(radius=1.7 * jr, widthSegments=20, heightSegments=14),
-            p3.MeshStandardMaterial(color=TARGET_COLOUR, emissive="#7a0000", roughness=0.4),
-            name="ik-target"))
-        for k, goal in enumerate(self._planted_goals):
-            self.viewer.add(p3.Mesh(p3.BoxGeometry(2.6 * jr, 0.6 * jr, 2.6 * jr),
-                                    p3.MeshStandardMaterial(color=_PLANTED_COLOUR),
-                                    name=f"ik-planted-{k}", position=vector_tuple("p", goal.position)))
-        # A barely visible plane through the target, facing the camera's side: double-click
-        # on it to move the target there (pythreejs' Picker; a drag would fight the orbit).
-        self.pick_plane = self.viewer.add(p3.Mesh(
-            p3.PlaneGeometry(width=1.5 * size, height=1.5 * size),
-            p3.MeshBasicMaterial(color="#74c0fc", transparent=True, opacity=0.06,
-                                 depthWrite=False, side="DoubleSide"),
-            name="ik-pick-plane", position=(float(centre[0]), float(centre[1]), float(target[2]))))
-        self.picker = p3.Picker(controlling=self.pick_plane, event="dblclick")
-        self.viewer.renderer.controls = list(self.viewer.renderer.controls) + [self.picker]
-        self.picker.observe(self._on_pick, names="point")
-
-        low, high = centre - 1.1 * size, centre + 1.1 * size
-        low[1] = min(low[1], 0.0)
-        self.sliders = tuple(
-            ipw.FloatSlider(value=float(np.clip(target[i], low[i], high[i])), min=float(low[i]),
-                            max=float(high[i]), step=0.01 * size, description=f"target {axis}",
-                            continuous_update=True, readout_format=".2f",
-                            style={"description_width": "initial"}, layout=ipw.Layout(width="330px"))
-            for i, axis in enumerate("xyz"))
-        for s, axis in zip(self.sliders, "xyz"):
-            s.add_class(f"anima-ik-{axis}")
-        self.method_menu = ipw.Dropdown(options=[(METHOD_COLOURS[m][0], m) for m in METHODS],
-                                        value=check_choice("method", method, METHODS),
-                                        description="solver", layout=ipw.Layout(width="330px"))
-        self.method_menu.add_class("anima-ik-method")
-        self.damping_slider = ipw.FloatLogSlider(value=check_positive("damping", damping), base=10,
-                                                 min=-3, max=0.5, step=0.05, description="damping λ",
-                                                 readout_format=".3f",
-                                                 style={"description_width": "initial"},
-                                                 layout=ipw.Layout(width="330px"))
-        self.damping_slider.add_class("anima-ik-damping")
-        self.iterations_toggle = ipw.Checkbox(value=bool(show_iterations),
-                                              description="show iterations (ghost replay)",
-                                              indent=False)
-        self.iterations_toggle.add_class("anima-ik-iterations")
-        self.status = ipw.HTML()
-        self.status.add_class("anima-ik-status")
-
-        fig = StaticFigure(figsize=(3.9, 2.5), dpi=100)
-        ax = fig.add_subplot()
-        self._line, = ax.semilogy([0], [1], "o-", ms=3, lw=1.6)
-        self._tol_line = ax.axhline(self.tol, color="0.4", ls="--", lw=1)
-        ax.set_xlabel("iteration")
-        ax.set_ylabel("residual")
-        ax.grid(True, which="both", alpha=0.25)
-        ax.set_title("residual per iteration", fontsize=9)
-        self._ax = ax
-        fig.tight_layout()
-        self.plot = FigureImage(fig, "anima-ik-plot")
-
+        centre, size = _frame(self.skeleton, self.start)
+        self.size = size
+        self._build_scene(centre, size, target, width, height)
+        self._build_controls(centre, size, target, method, damping, show_iterations)
+        self._build_plot()
         self.pose, self.report = self.start.copy(), None
         self.drawing.set_pose(self.start)
         self.ghost.set_pose(self.start)
@@ -380,6 +293,115 @@ class IKLab(ipw.VBox):
                             layout=ipw.Layout(width="360px"))
         self.children = [ipw.HBox([controls, self.plot.widget]), self.player.widget]
         self.add_class("anima-ik")
+
+    def _set_chain(self, skeleton: Skeleton | None, effector: str, root: str | None,
+                   start: npt.ArrayLike | None, target: npt.ArrayLike | None,
+                   planted: Mapping[str, str] | None) -> np.ndarray:
+        """The skeleton, the solved chain, the start pose and the planted goals; returns the
+        initial target (3,)."""
+        self.skeleton = humanoid() if skeleton is None else skeleton
+        sk = self.skeleton
+        self.effector = sk.names[sk.index(effector)]
+        self.root = None if root is None else sk.names[sk.index(root)]
+        sk.chain(self.effector, self.root)  # validates the chain
+        if start is None:
+            bent = {n: 0.2 for n in ("l_elbow", "r_elbow", "l_knee", "r_knee") if n in sk.names}
+            start = sk.make_pose(bent) if bent else sk.rest_pose() + 0.1
+        self.start = sk.clamp(start)
+        P0 = joint_positions(sk, self.start)
+        self.planted, self._planted_goals = {}, []
+        for e, spec in (planted or {}).items():
+            r, where = (spec, P0[sk.index(e)]) if isinstance(spec, str) or spec is None else spec
+            where = as_finite_array(f"planted[{e!r}] position", where, ndim=1, last_axis=3)
+            sk.chain(e, r)
+            self.planted[sk.names[sk.index(e)]] = r
+            self._planted_goals.append(Goal(e, where, root=r))
+        if target is None and skeleton is None and self.effector == "l_hand":
+            target = (0.32, 1.2, 0.38)  # in front of the left shoulder, within reach
+        if target is None:
+            chain = sk.chain(self.effector, self.root)
+            end, base = P0[chain[-1]], P0[chain[0]]
+            target = end + 0.35 * np.linalg.norm(end - base) * np.array([0.3, 0.5, 1.0])
+        return as_finite_array("target", target, ndim=1, last_axis=3)
+
+    def _build_scene(self, centre: np.ndarray, size: float, target: np.ndarray, width: int,
+                     height: int) -> None:
+        """The viewer, the solved and ghost skeletons, the target, the planted feet and the
+        plane a double-click picks the target on."""
+        sk = self.skeleton
+        eye = centre + size * np.array([0.45, 0.22, 0.98])
+        self.viewer = Viewer3D(width=width, height=height, camera_position=eye, target=centre,
+                               grid_size=max(2.0, round(3 * size)), grid_divisions=12,
+                               axes_size=0.25 * size)
+        chain_names = {sk.names[j]: _CHAIN_COLOUR for j in sk.chain(self.effector, self.root)[1:]}
+        for e, r in self.planted.items():
+            chain_names.update({sk.names[j]: _PLANTED_COLOUR for j in sk.chain(e, r)[1:]})
+        jr, br = 0.017 * size, 0.012 * size
+        self.drawing = SkeletonDrawing(self.viewer, sk, "ik", joint_radius=jr, bone_radius=br,
+                                       highlight=chain_names)
+        self.ghost = SkeletonDrawing(self.viewer, sk, "ghost", joint_radius=0.8 * jr,
+                                     bone_radius=0.8 * br, colour=_GHOST_COLOUR,
+                                     joint_colour=_GHOST_COLOUR, opacity=0.45)
+        self.target_mesh = self.viewer.add(p3.Mesh(
+            p3.SphereGeometry(radius=1.7 * jr, widthSegments=20, heightSegments=14),
+            p3.MeshStandardMaterial(color=TARGET_COLOUR, emissive=MAROON, roughness=0.4),
+            name="ik-target"))
+        for k, goal in enumerate(self._planted_goals):
+            self.viewer.add(p3.Mesh(p3.BoxGeometry(2.6 * jr, 0.6 * jr, 2.6 * jr),
+                                    p3.MeshStandardMaterial(color=_PLANTED_COLOUR),
+                                    name=f"ik-planted-{k}", position=vector_tuple("p", goal.position)))
+        # A barely visible plane through the target, facing the camera's side: double-click
+        # on it to move the target there (pythreejs' Picker; a drag would fight the orbit).
+        self.pick_plane = self.viewer.add(p3.Mesh(
+            p3.PlaneGeometry(width=1.5 * size, height=1.5 * size),
+            p3.MeshBasicMaterial(color=LIGHT_BLUE, transparent=True, opacity=0.06,
+                                 depthWrite=False, side="DoubleSide"),
+            name="ik-pick-plane", position=(float(centre[0]), float(centre[1]), float(target[2]))))
+        self.picker = p3.Picker(controlling=self.pick_plane, event="dblclick")
+        self.viewer.renderer.controls = list(self.viewer.renderer.controls) + [self.picker]
+        self.picker.observe(self._on_pick, names="point")
+
+    def _build_controls(self, centre: np.ndarray, size: float, target: np.ndarray, method: str,
+                        damping: float, show_iterations: bool) -> None:
+        """Target sliders, the solver menu, the damping slider, the ghost toggle, the status."""
+        low, high = centre - 1.1 * size, centre + 1.1 * size
+        low[1] = min(low[1], 0.0)
+        self.sliders = tuple(
+            slider(f"target {axis}", float(np.clip(target[i], low[i], high[i])), float(low[i]),
+                   float(high[i]), 0.01 * size, width="330px")
+            for i, axis in enumerate("xyz"))
+        for s, axis in zip(self.sliders, "xyz"):
+            s.add_class(f"anima-ik-{axis}")
+        self.method_menu = ipw.Dropdown(options=[(METHOD_COLOURS[m][0], m) for m in METHODS],
+                                        value=check_choice("method", method, METHODS),
+                                        description="solver", layout=ipw.Layout(width="330px"))
+        self.method_menu.add_class("anima-ik-method")
+        self.damping_slider = ipw.FloatLogSlider(value=check_positive("damping", damping), base=10,
+                                                 min=-3, max=0.5, step=0.05, description="damping λ",
+                                                 readout_format=".3f",
+                                                 style={"description_width": "initial"},
+                                                 layout=ipw.Layout(width="330px"))
+        self.damping_slider.add_class("anima-ik-damping")
+        self.iterations_toggle = ipw.Checkbox(value=bool(show_iterations),
+                                              description="show iterations (ghost replay)",
+                                              indent=False)
+        self.iterations_toggle.add_class("anima-ik-iterations")
+        self.status = ipw.HTML()
+        self.status.add_class("anima-ik-status")
+
+    def _build_plot(self) -> None:
+        """The residual-per-iteration figure (log scale) with the tolerance line."""
+        fig = StaticFigure(figsize=(3.9, 2.5), dpi=100)
+        ax = fig.add_subplot()
+        self._line, = ax.semilogy([0], [1], "o-", ms=3, lw=1.6)
+        self._tol_line = ax.axhline(self.tol, color="0.4", ls="--", lw=1)
+        ax.set_xlabel("iteration")
+        ax.set_ylabel("residual")
+        ax.grid(True, which="both", alpha=0.25)
+        ax.set_title("residual per iteration", fontsize=9)
+        self._ax = ax
+        fig.tight_layout()
+        self.plot = FigureImage(fig, "anima-ik-plot")
 
     # -- state ---------------------------------------------------------------------------------
     @property
@@ -503,7 +525,7 @@ def fk_trace_html(skeleton: Skeleton, pose: npt.ArrayLike, upto: int | None = No
             stack.append(st.joint)
         else:
             stack.pop()
-        colour = "#1971c2" if st.action == "push" else "#c92a2a"
+        colour = BRIGHT_BLUE if st.action == "push" else CRIMSON
         p = st.matrix[:3, 3] + 0.0
         rows.append(f"<tr><td>{k}</td><td style='color:{colour}'>{st.action}</td><td>{st.joint}</td>"
                     f"<td>{st.depth}</td><td style='text-align:left'>{' · '.join(stack) or '(identity)'}</td>"
@@ -545,15 +567,14 @@ class FKStackView(ipw.VBox):
                                camera_position=centre + size * np.array([0.55, 0.25, 1.5]),
                                grid_size=max(2.0, round(2 * size)), axes_size=0.2 * size)
         self.drawing = SkeletonDrawing(self.viewer, sk, "fk", joint_radius=0.022 * size,
-                                       bone_radius=0.01 * size, colour="#adb5bd")
+                                       bone_radius=0.01 * size, colour=SILVER_GRAY)
         self.drawing.set_positions(self.world[:, :3, 3])
         self._materials = []
         for mesh in self.drawing.joints:  # one material per joint, to colour them one by one
-            mesh.material = p3.MeshStandardMaterial(color="#dee2e6", roughness=0.5)
+            mesh.material = p3.MeshStandardMaterial(color=LIGHT_GRAY, roughness=0.5)
             self._materials.append(mesh.material)
-        self.slider = ipw.IntSlider(value=int(np.clip(step, 0, len(self.steps))), min=0,
-                                    max=len(self.steps), description="step",
-                                    layout=ipw.Layout(width="360px"))
+        self.slider = slider("step", int(np.clip(step, 0, len(self.steps))), 0, len(self.steps), 1,
+                             width="360px", label_width="")
         self.slider.add_class("anima-fk-step")
         self.readout = ipw.HTML()
         self.readout.add_class("anima-fk-readout")
@@ -579,9 +600,9 @@ class FKStackView(ipw.VBox):
         current = self.steps[k - 1] if k else None
         for name, material in zip(self.skeleton.names, self._materials):
             if current is not None and name == current.joint:
-                material.color = "#e03131" if current.action == "push" else "#868e96"
+                material.color = RED if current.action == "push" else GRAY
             else:
-                material.color = "#1971c2" if name in seen else "#dee2e6"
+                material.color = BRIGHT_BLUE if name in seen else LIGHT_GRAY
         if current is None:
             what = "start: the current matrix is the identity, the stack is empty"
             M = np.eye(4)
@@ -649,10 +670,10 @@ def elbow_solutions_figure(target: npt.ArrayLike = (1.2, 0.9), l1: float = 1.0, 
     goal = {"tip": [target[0], target[1], 0.0]}
     fig = StaticFigure(figsize=figsize, dpi=100)
     ax1, ax2 = fig.subplots(1, 2)
-    for k, (colour, name) in enumerate((("#1971c2", "elbow solution 1 (θ2 ≥ 0)"),
-                                        ("#e8590c", "elbow solution 2 (θ2 ≤ 0)"))):
+    for k, (colour, name) in enumerate(((BRIGHT_BLUE, "elbow solution 1 (θ2 ≥ 0)"),
+                                        (ORANGE, "elbow solution 2 (θ2 ≤ 0)"))):
         _planar(ax1, joint_positions(arm2, sol.angles[k]), colour, label=name, alpha=0.9)
-    for start, colour in (([0.2, 0.8], "#1971c2"), ([1.2, -0.8], "#e8590c")):
+    for start, colour in (([0.2, 0.8], BRIGHT_BLUE), ([1.2, -0.8], ORANGE)):
         pose, _ = solve(arm2, start, goal, method="dls", tol=1e-8)
         _planar(ax1, joint_positions(arm2, pose), "black", lw=1.0, ls="--")
     ax1.plot([], [], "k--", lw=1, label="DLS from two starts")

@@ -3,10 +3,11 @@ pose (keys, then interpolation) or straight ahead (each frame from the one befor
 
 :class:`ArcsView` moves two heads between the same two poses, one on a straight line and
 one dipping on an arc, both timed by the same ease-in/ease-out along their own arc length
-(:func:`sandbox.motion.distance_time.reparameterize`). :class:`PoseToPoseView` sends one ball through key
-poses by interpolation (:class:`sandbox.keyframing.track.Track`) and another frame after frame, a
-damped spring chasing the next pose (:func:`sandbox.principles.principles.spring_chain` with one mass):
-lively, but it reaches the poses late and overshoots them.
+(:func:`sandbox.motion.distance_time.reparameterize`). :class:`PoseToPoseView` sends one ball
+through key poses by interpolation (:class:`sandbox.keyframing.track.Track`) and another frame
+after frame, a damped spring chasing the next pose
+(:func:`sandbox.principles.follow_through.spring_chain` with one mass): lively, but it reaches
+the poses late and overshoots them.
 
 Taught in: chapters/01_principles.ipynb
 """
@@ -20,13 +21,14 @@ from sandbox.motion import ArcLengthTable
 from sandbox.keyframing import Track
 from sandbox.motion import EaseInOut, reparameterize
 from sandbox.principles import spring_chain
+from sandbox.rotations import quat_from_axis_angle
 
-from .principles_views import FPS, _yaw
+from .principles_views import FPS, Y_AXIS
+from .base.controls import slider
 from .base.view_parts import (
     ClipView,
     caption,
     colored_mesh,
-    float_slider,
     head_group,
     label_sprite,
     points_object,
@@ -34,6 +36,7 @@ from .base.view_parts import (
     sample_times,
     set_points,
 )
+from .base.style import BLUE, INK, SLATE, VERMILION
 from .base.viewer import Viewer3D
 
 __all__ = ["ArcsView", "PoseToPoseView"]
@@ -66,14 +69,14 @@ class ArcsView(ClipView):
     def __init__(self, dip: float = 0.45, move_time: float = 1.2, autoplay: bool = False,
                  width: int = 720, height: int = 380) -> None:
         super().__init__()
-        self.dip = float_slider("arc dip (m)", dip, 0.0, 0.6, 0.01, "anima-arcs-dip")
-        self.move_time = float_slider("move time (s)", move_time, 0.4, 3.0, 0.05,
+        self.dip = slider("arc dip (m)", dip, 0.0, 0.6, 0.01, "anima-arcs-dip")
+        self.move_time = slider("move time (s)", move_time, 0.4, 3.0, 0.05,
                                       "anima-arcs-time")
         viewer = Viewer3D(width, height, camera_position=(0.0, 1.55, 4.5), target=(0.0, 1.35, 0.0),
                           grid_size=6.0, grid_divisions=12, axes_size=0.0)
         self.heads, self.paths = {}, {}
-        for name, color, text in (("straight", "#5c677d", "straight line"),
-                                  ("arc", "#e4572e", "arc")):
+        for name, color, text in (("straight", SLATE, "straight line"),
+                                  ("arc", VERMILION, "arc")):
             y = self.ROWS[name]
             self.heads[name] = viewer.add(head_group(f"arcs-head-{name}", (self.X0, y, 0.0), 0.3))
             self.paths[name] = viewer.add(polyline_object(f"arcs-path-{name}", np.zeros((2, 3)),
@@ -115,7 +118,7 @@ class ArcsView(ClipView):
 
     def tracks(self, state: dict) -> dict:
         t = state["t"]
-        Q = _yaw(state["yaw"])
+        Q = quat_from_axis_angle(Y_AXIS, state["yaw"])  # turning about +y
         return {self.heads[name]: {"position": (t, state["p"][name]), "quaternion": (t, Q)}
                 for name in self.heads}
 
@@ -131,7 +134,8 @@ class PoseToPoseView(ClipView):
     Bottom: pose to pose, a Catmull-Rom :class:`~sandbox.keyframing.track.Track` through the poses:
     the ball is on each pose at its key time. Top: straight ahead, each frame computed
     from the previous one by a damped spring pulling the ball toward the next pose (one
-    mass of :func:`sandbox.principles.principles.spring_chain`, driven by the poses held in turn). It
+    mass of :func:`sandbox.principles.follow_through.spring_chain`, driven by the poses held in
+    turn). It
     moves freely but reaches each pose late, if at all. Dots: the poses; rings of small
     dots: where each ball is at the key times.
 
@@ -154,20 +158,20 @@ class PoseToPoseView(ClipView):
     def __init__(self, stiffness: float = 12.0, damping_ratio: float = 0.4,
                  autoplay: bool = False, width: int = 720, height: int = 420) -> None:
         super().__init__()
-        self.stiffness = float_slider("straight ahead: spring k (N/m)", stiffness, 4.0, 80.0, 1.0,
+        self.stiffness = slider("straight ahead: spring k (N/m)", stiffness, 4.0, 80.0, 1.0,
                                       "anima-pose-stiffness", readout_format=".0f")
-        self.damping_ratio = float_slider("damping ratio", damping_ratio, 0.1, 1.5, 0.05,
+        self.damping_ratio = slider("damping ratio", damping_ratio, 0.1, 1.5, 0.05,
                                           "anima-pose-damping")
         viewer = Viewer3D(width, height, camera_position=(0.0, 1.7, 6.0), target=(0.0, 1.6, 0.0),
                           grid_size=6.0, grid_divisions=12, axes_size=0.0)
         self.balls, self.paths, self.at_keys = {}, {}, {}
-        for name, color, text in (("pose", "#1f5fa8", "pose to pose"),
-                                  ("straight", "#e4572e", "straight ahead")):
+        for name, color, text in (("pose", BLUE, "pose to pose"),
+                                  ("straight", VERMILION, "straight ahead")):
             dy = np.array([0.0, self.ROWS[name], 0.0])
             self.balls[name] = viewer.add(colored_mesh("sphere", f"pose-{name}-ball", 0.15, color))
             self.paths[name] = viewer.add(polyline_object(f"pose-{name}-path", np.zeros((2, 3)),
                                                           color))
-            viewer.add(points_object(f"pose-{name}-keys", self.POSES + dy, "#111111", 0.16))
+            viewer.add(points_object(f"pose-{name}-keys", self.POSES + dy, INK, 0.16))
             self.at_keys[name] = viewer.add(points_object(f"pose-{name}-at-keys",
                                                           self.POSES + dy, color, 0.1))
             viewer.add(label_sprite(f"pose-{name}-label", text, (-2.95, 0.65 + dy[1], 0.0), color,

@@ -14,10 +14,11 @@ import numpy as np
 import traitlets
 from matplotlib.figure import Figure
 
-from sandbox.keyframing import END_CONDITIONS, INTERPOLATIONS, Keys, Track
+from sandbox.keyframing import END_CONDITIONS, TRACK_INTERPOLATIONS, Keys, Track
 from sandbox.keyframing import delete_key, insert_key, move_key
 
 from .base.blit_canvas import BlitCanvas
+from .base.controls import slider
 from .curve_plots import CURVE_COLOR, KEY_STYLE, SPEED_COLOR
 from .base.messages import MessageLine
 from .base.throttle import Throttle
@@ -64,19 +65,37 @@ class KeyEditor(ipw.VBox):
         self.samples = int(samples)
         self.message = MessageLine()
         self._keys: Keys = track.keys
-        self._settings = dict(interpolation=track.interpolation if track.interpolation in INTERPOLATIONS
-                              else "tcb", extrapolation=track.extrapolation, ends=track.ends)
+        # a track from hand-set tangents ("hermite", no end condition) is edited as TCB keys
+        self._settings = dict(interpolation=track.interpolation
+                              if track.interpolation in TRACK_INTERPOLATIONS else "tcb",
+                              extrapolation=track.extrapolation, ends=track.ends or "natural")
         self._dragging: int | None = None
         self._syncing = False
         self._redraw = Throttle(self._draw, throttle)
+        self._make_controls(track)
+        self._make_figure(figsize)
+        self.children = [
+            ipw.HBox([self.interpolation, self.ends, self.component, self.delete_button]),
+            self.canvas,
+            ipw.HBox([ipw.VBox([self.tension, self.continuity, self.bias]), self.key_label]),
+            self.message.widget,
+        ]
+        self.add_class("anima-key-editor")
+        self._current = track
+        self.track = track
+        self._select(len(self._keys.times) // 2)  # an interior key: its TCB sliders act at once
+        self._draw(rescale=True)
 
-        # -- controls --
+    def _make_controls(self, track: Track) -> None:
+        """The menus, the delete button and the TCB sliders, observed."""
         wide = {"description_width": "initial"}
-        self.interpolation = ipw.Dropdown(options=INTERPOLATIONS, value=self._settings["interpolation"],
+        self.interpolation = ipw.Dropdown(options=TRACK_INTERPOLATIONS,
+                                          value=self._settings["interpolation"],
                                           description="interpolation", style=wide,
                                           layout=ipw.Layout(width="210px"))
-        self.ends = ipw.Dropdown(options=[e for e in END_CONDITIONS if e != "cyclic"],
-                                 value=track.ends if track.ends != "cyclic" else "natural",
+        open_ends = [e for e in END_CONDITIONS if e != "cyclic"]  # a drag breaks a cycle
+        self.ends = ipw.Dropdown(options=open_ends,
+                                 value=track.ends if track.ends in open_ends else "natural",
                                  description="ends", style=wide, layout=ipw.Layout(width="150px"))
         dim = track.dim or 1
         self.component = ipw.Dropdown(options=[(COMPONENT_NAMES[i], i) for i in range(dim)], value=0,
@@ -84,21 +103,20 @@ class KeyEditor(ipw.VBox):
                                       disabled=track.dim is None)
         self.delete_button = ipw.Button(description="Delete key", icon="trash",
                                         layout=ipw.Layout(width="120px"))
-        slider = dict(min=-1.0, max=1.0, step=0.05, continuous_update=True, readout_format="+.2f",
-                      layout=ipw.Layout(width="300px"))
-        self.tension = ipw.FloatSlider(description="tension", **slider)
-        self.continuity = ipw.FloatSlider(description="continuity", **slider)
-        self.bias = ipw.FloatSlider(description="bias", **slider)
+        tcb = dict(readout_format="+.2f", width="300px", label_width="", css_class="anima-tcb-slider")
+        self.tension = slider("tension", 0.0, -1.0, 1.0, 0.05, **tcb)
+        self.continuity = slider("continuity", 0.0, -1.0, 1.0, 0.05, **tcb)
+        self.bias = slider("bias", 0.0, -1.0, 1.0, 0.05, **tcb)
         self.key_label = ipw.HTML()
         for w in (self.tension, self.continuity, self.bias):
-            w.add_class("anima-tcb-slider")
             w.observe(self._on_tcb_slider, "value")
         self.interpolation.observe(self._on_setting, "value")
         self.ends.observe(self._on_setting, "value")
         self.component.observe(lambda change: self._draw(rescale=True), "value")
         self.delete_button.on_click(self._on_delete)
 
-        # -- figure --
+    def _make_figure(self, figsize) -> None:
+        """The curve above its speed, drawn by blitting, with the mouse connected."""
         fig = Figure(figsize=figsize, dpi=100)
         self._ax_curve, self._ax_speed = fig.subplots(
             2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 2]})
@@ -124,18 +142,6 @@ class KeyEditor(ipw.VBox):
         self.canvas.mpl_connect("button_press_event", self._on_press)
         self.canvas.mpl_connect("motion_notify_event", self._on_motion)
         self.canvas.mpl_connect("button_release_event", self._on_release)
-
-        self.children = [
-            ipw.HBox([self.interpolation, self.ends, self.component, self.delete_button]),
-            self.canvas,
-            ipw.HBox([ipw.VBox([self.tension, self.continuity, self.bias]), self.key_label]),
-            self.message.widget,
-        ]
-        self.add_class("anima-key-editor")
-        self._current = track
-        self.track = track
-        self._select(len(self._keys.times) // 2)  # an interior key: its TCB sliders act at once
-        self._draw(rescale=True)
 
     # -- edits: every one builds a new Track through the core, or shows why not -------
     def _rebuild(self, keys: Keys, draw) -> None:

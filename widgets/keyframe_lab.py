@@ -20,6 +20,7 @@ from .base.convert import float32_array
 from .key_editor import KeyEditor
 from .base.playback import ClipPlayer
 from .base.throttle import Debounce
+from .base.style import BLUE, RUST
 from .base.viewer import Viewer3D, make_mesh, points_geometry
 
 __all__ = ["KeyframeLab", "keyframe_lab"]
@@ -65,9 +66,9 @@ class KeyframeLab(ipw.VBox):
         self.ball = self.viewer.add(make_mesh("sphere", "ball", size=0.22))
         t, p = track.sample(self.fps)
         self.path = p3.Line(geometry=points_geometry(self._path_points(track)),
-                            material=p3.LineBasicMaterial(color="#1f5fa8"), name="path")
+                            material=p3.LineBasicMaterial(color=BLUE), name="path")
         self.key_points = p3.Points(geometry=points_geometry(track.keys.values),
-                                    material=p3.PointsMaterial(color="#c4512b", size=0.3), name="keys")
+                                    material=p3.PointsMaterial(color=RUST, size=0.3), name="keys")
         self.viewer.add(self.path)
         self.viewer.add(self.key_points)
         self.player = ClipPlayer(self.viewer, {self.ball: {"position": (t - t[0], p)}},

@@ -22,18 +22,19 @@ from sandbox.keyframing import Track
 from sandbox.motion import ConstantSpeed, from_velocity, reparameterize
 
 from .distance_time_views import TimingPicker
+from .base.controls import slider
 from .base.static_figure import StaticFigure
 from .base.view_parts import (
     ClipView,
     caption,
     colored_mesh,
-    float_slider,
     label_sprite,
     points_object,
     polyline_object,
     sample_times,
     set_points,
 )
+from .base.style import BLUE, GRAY, GREEN, INK, RUST, SAFFRON, VERMILION
 from .base.viewer import Viewer3D
 
 __all__ = [
@@ -67,7 +68,7 @@ def keys_only_figure() -> StaticFigure:
     t = np.linspace(0.0, 10.0, 1001)
     fig = StaticFigure(figsize=(9.0, 2.9), dpi=100)
     ax_s, ax_v = fig.subplots(1, 2)
-    for (name, motion), color in zip(motions.items(), ("#c4512b", "#1f5fa8")):
+    for (name, motion), color in zip(motions.items(), (RUST, BLUE)):
         label = {"jerky": "11 m/s for 1 s, then 1 m/s", "uniform": "2 m/s throughout"}[name]
         ax_s.plot(t, motion(t), color=color, lw=2, label=label)
         ax_v.plot(t, motion.derivative(t), color=color, lw=2)
@@ -99,14 +100,14 @@ class KeysOnlyView(ClipView):
         viewer = Viewer3D(width, height, camera_position=(0.0, 1.25, 3.0), target=(0.0, 0.0, -0.1),
                           grid_size=5.0, grid_divisions=10, axes_size=0.0)
         self.balls, self.ticks = {}, {}
-        for name, color in (("jerky", "#c4512b"), ("uniform", "#1f5fa8")):
+        for name, color in (("jerky", RUST), ("uniform", BLUE)):
             self.balls[name] = viewer.add(colored_mesh("sphere", f"keys-{name}", 0.13, color))
             self.ticks[name] = viewer.add(points_object(f"keys-{name}-ticks", np.zeros((11, 3)),
                                                         color, 0.1))
             viewer.add(label_sprite(f"keys-{name}-label", name, (self.X0 + 0.1, 0.45,
                                                                  self.LANES[name]), color))
         viewer.add(points_object("keys-marks", [[self.X0, 0.02, 0.0], [self.X0 + 4.0, 0.02, 0.0]],
-                                 "#111111", 0.22))
+                                 INK, 0.22))
         self._start(viewer, [], autoplay=autoplay, css_class="anima-keys-view", below=[caption(
             "Dots: where each ball is at t = 0, 1, ..., 10 s. Black squares: the keys, "
             "(0 s, 0 m) and (10 s, 20 m), met by both.")])
@@ -152,11 +153,11 @@ def arc_length_table_figure(curve: Any, u0: float, u1: float, samples: int = 6,
     fig = StaticFigure(figsize=figsize, dpi=100)
     ax_p, ax_s = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.1, 1.0]})
     ax_p.plot(p_fine[:, i], p_fine[:, j], color="0.6", lw=2.5, label="curve p(u)")
-    ax_p.plot(p_nodes[:, i], p_nodes[:, j], "o-", color="#1f5fa8", lw=1.5, ms=6,
+    ax_p.plot(p_nodes[:, i], p_nodes[:, j], "o-", color=BLUE, lw=1.5, ms=6,
               label=f"chords at {samples} equal steps of u")
     for u, point in zip(chord.u_nodes, p_nodes):
         ax_p.annotate(f"u={u:.2g}", point[[i, j]], xytext=(4, 6), textcoords="offset points",
-                      fontsize=8, color="#1f5fa8")
+                      fontsize=8, color=BLUE)
     ax_p.set_aspect("equal", adjustable="datalim")
     ax_p.set_xlabel("xyz"[i])
     ax_p.set_ylabel("xyz"[j])
@@ -167,13 +168,13 @@ def arc_length_table_figure(curve: Any, u0: float, u1: float, samples: int = 6,
     u_lin = float(chord.u(S))
     u_newton = float(exact.u(S, newton=True))
     ax_s.plot(u_fine, exact.s(u_fine, exact=True), color="0.6", lw=2.5, label="s(u), quadrature")
-    ax_s.plot(chord.u_nodes, chord.s_nodes, "o-", color="#1f5fa8", lw=1.5, ms=6,
+    ax_s.plot(chord.u_nodes, chord.s_nodes, "o-", color=BLUE, lw=1.5, ms=6,
               label="chord table")
-    ax_s.axvspan(chord.u_nodes[k], chord.u_nodes[k + 1], color="#f3a712", alpha=0.18,
+    ax_s.axvspan(chord.u_nodes[k], chord.u_nodes[k + 1], color=SAFFRON, alpha=0.18,
                  label="interval holding S")
-    ax_s.axhline(S, color="#c4512b", lw=1, ls="--")
-    ax_s.plot([u_lin], [S], "D", color="#c4512b", ms=7, label=f"linear: u = {u_lin:.4f}")
-    ax_s.plot([u_newton], [S], "*", color="#2f9e44", ms=12, label=f"Newton: u = {u_newton:.4f}")
+    ax_s.axhline(S, color=RUST, lw=1, ls="--")
+    ax_s.plot([u_lin], [S], "D", color=RUST, ms=7, label=f"linear: u = {u_lin:.4f}")
+    ax_s.plot([u_newton], [S], "*", color=GREEN, ms=12, label=f"Newton: u = {u_newton:.4f}")
     ax_s.set_xlabel("curve parameter u")
     ax_s.set_ylabel("arc length s")
     ax_s.set_title(f"looking up S = {S:.3g}", fontsize=10)
@@ -231,18 +232,18 @@ def arc_length_accuracy_figure(curve: Any, u0: float, u1: float,
     fig = StaticFigure(figsize=(9.0, 3.4), dpi=100)
     ax_l, ax_u = fig.subplots(1, 2, sharey=True)
     n = acc["sizes"]
-    ax_l.loglog(n, np.maximum(acc["chord_length"], floor), "o-", color="#1f5fa8",
+    ax_l.loglog(n, np.maximum(acc["chord_length"], floor), "o-", color=BLUE,
                 label="chord table")
-    ax_l.loglog(n, np.maximum(acc["quadrature_length"], floor), "s-", color="#2f9e44",
+    ax_l.loglog(n, np.maximum(acc["quadrature_length"], floor), "s-", color=GREEN,
                 label="Gauss-Legendre table")
     ax_l.loglog(n, 0.5 * acc["chord_length"][0] * (n / n[0]) ** -2.0, ":", color="0.5",
                 label="slope -2 (error ∝ 1/N²)")
     ax_l.set_title("total length: relative error", fontsize=10)
-    ax_u.loglog(n, np.maximum(acc["chord_lookup"], floor), "o-", color="#1f5fa8",
+    ax_u.loglog(n, np.maximum(acc["chord_lookup"], floor), "o-", color=BLUE,
                 label="chord table, linear")
-    ax_u.loglog(n, np.maximum(acc["quadrature_lookup"], floor), "s-", color="#2f9e44",
+    ax_u.loglog(n, np.maximum(acc["quadrature_lookup"], floor), "s-", color=GREEN,
                 label="quadrature table, linear")
-    ax_u.loglog(n, np.maximum(acc["newton_lookup"], floor), "*-", color="#c4512b", ms=9,
+    ax_u.loglog(n, np.maximum(acc["newton_lookup"], floor), "*-", color=RUST, ms=9,
                 label="quadrature table + Newton")
     ax_u.set_title("u(S): largest |s(u(S)) − S| / length", fontsize=10)
     for ax in (ax_l, ax_u):
@@ -290,7 +291,7 @@ class TicksAlongPath(ClipView):
     """
 
     ROWS = {"uniform": 2.45, "fitted": 1.3, "yours": 0.15}
-    COLORS = {"uniform": "#1f5fa8", "fitted": "#868e96", "yours": "#e4572e"}
+    COLORS = {"uniform": BLUE, "fitted": GRAY, "yours": VERMILION}
     LABELS = {"uniform": "uniform speed", "fitted": "as fitted (u = t)", "yours": "your timing"}
     TAIL = 0.8
 
@@ -307,7 +308,7 @@ class TicksAlongPath(ClipView):
                                     breakpoints=self.track.keys.times)
         T = self.track.duration
         self.picker = TimingPicker(self.table.length, T, kind)
-        self.dt_slider = float_slider("tick every Δt (s)", dt, 0.25, 2.0, 0.25, "anima-ticks-dt")
+        self.dt_slider = slider("tick every Δt (s)", dt, 0.25, 2.0, 0.25, "anima-ticks-dt")
         viewer = Viewer3D(width, height, camera_position=(0.0, 2.7, 5.3), target=(0.0, 1.2, 0.0),
                           grid_size=6.0, grid_divisions=12, axes_size=0.0)
         path = self.track(np.linspace(self.track.start, self.track.end, 240))
@@ -317,7 +318,7 @@ class TicksAlongPath(ClipView):
             color = self.COLORS[name]
             viewer.add(polyline_object(f"ticks-{name}-path", path + lift, color))
             viewer.add(points_object(f"ticks-{name}-keys", self.track.keys.values + lift,
-                                     "#111111", 0.17))
+                                     INK, 0.17))
             self.ticks[name] = viewer.add(points_object(f"ticks-{name}-dots", path[:2] + lift,
                                                         color, 0.11))
             self.balls[name] = viewer.add(colored_mesh("sphere", f"ticks-{name}-ball", 0.1, color))

@@ -1,6 +1,6 @@
 """Views of particle systems: tens of thousands of points in 3D, emitter sliders, a scene menu.
 
-The core (:mod:`sandbox.particles.system`) runs a scene into a :class:`~sandbox.particles.system.ParticleClip`
+The core (:mod:`sandbox.particles`) runs a scene into a :class:`~sandbox.particles.ParticleClip`
 (float32 positions, live masks and colours per frame). This module turns every frame into a
 pythreejs ``Points`` cloud of that frame's live particles (12 bytes of position and 3 of
 normalised uint8 colour each) and plays them as a flipbook (:mod:`widgets.base.flipbook`): all
@@ -23,16 +23,26 @@ import ipywidgets as ipw
 import numpy as np
 import pythreejs as p3
 
+from sandbox.checks import check_rng
 from sandbox.particles import (
-    figure_17_29, fireworks, fountain, ParticleClip, ParticleSystem, smoke, SphereCollider,
-    tunnelling_demo, Wind,
+    ParticleClip,
+    ParticleSystem,
+    SphereCollider,
+    Wind,
+    figure_17_29,
+    fireworks,
+    fountain,
+    smoke,
+    tunnelled_fraction,
 )
 
+from .base.controls import slider
 from .base.convert import float32_array
 from .base.flipbook import PARKED, Flipbook, flipbook_duration
 from .base.messages import MessageLine
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
+from .base.style import BRICK, CORNFLOWER, MID_GRAY, NIGHT, PAPER, SMOKE_GRAY
 from .base.view_parts import FigureImage, caption
 from .base.viewer import Viewer3D, make_mesh
 
@@ -52,13 +62,14 @@ SCENES: dict[str, dict[str, Any]] = {
 }
 
 
-def scale_emitters(ps: ParticleSystem, rate: float = 1.0, speed: float = 1.0,
-                   lifetime: float = 1.0, capacity: int | None = None,
-                   rng: np.random.Generator | int = 0) -> ParticleSystem:
-    """A copy of a scene's system with its top-level emitters' rate, speed and lifetime scaled.
+def scale_emitters(ps: ParticleSystem, rng: np.random.Generator | int, rate: float = 1.0,
+                   speed: float = 1.0, lifetime: float = 1.0,
+                   capacity: int | None = None) -> ParticleSystem:
+    """A new system like ``ps``, with its top-level emitters' rate, speed and lifetime scaled.
 
     On-death emitters (fireworks' sparks) keep their own parameters; forces and colliders
-    are shared (they are immutable).
+    are shared (they are immutable). ``rng`` (a Generator or an integer seed) is the new
+    system's; ``capacity`` defaults to that of ``ps``.
     """
     emitters = [replace(em, rate=em.rate * rate, speed=em.speed * speed,
                         speed_sd=em.speed_sd * speed, lifetime=em.lifetime * lifetime,
@@ -79,14 +90,14 @@ def frame_geometries(clip: ParticleClip) -> list[p3.BufferGeometry]:
     attribute. A frame with no live particle holds one black point at
     :data:`widgets.base.flipbook.PARKED` (never in view).
     """
-    if clip.position is None or clip.alive is None or clip.color is None:
-        raise ValueError("`clip` must record the fields ('position', 'alive', 'color')")
+    if clip.positions is None or clip.alive is None or clip.colors is None:
+        raise ValueError("`clip` must record the fields ('positions', 'alive', 'colors')")
     geometries = []
     for k in range(clip.t.shape[0]):
         live = clip.alive[k]
         if live.any():
-            position = clip.position[k][live].astype(np.float32)
-            color = color_buffer(clip.color[k][live])
+            position = clip.positions[k][live].astype(np.float32)
+            color = color_buffer(clip.colors[k][live])
         else:
             position = np.array([PARKED], np.float32)
             color = np.zeros((1, 3), np.uint8)
@@ -109,6 +120,9 @@ class ParticleLab(ipw.VBox):
 
     Parameters
     ----------
+    rng : numpy.random.Generator or int
+        The scene's randomness: an integer seed replays the same births on every Recompute
+        (only the controls change the run); a Generator draws new ones each time.
     scene : str, optional
         A key of :data:`SCENES`.
     capacity : int, optional
@@ -116,11 +130,9 @@ class ParticleLab(ipw.VBox):
     steps : int, optional
         Steps of ``dt`` simulated, each one a frame (default: 4 s).
     dt : float, optional
-        Step and frame time (default 1/30 s). More frames per second is smoother on a fast
-        display but costs the first pass: in software WebGL here a 60 frames/s flipbook of
-        20,000 particles showed 14 new frames/s while each frame was drawn for the first
-        time (34 afterwards), a 30 frames/s one 28 throughout.
-    seed : int, optional
+        Step and frame time (default 1/30 s). Every frame is a geometry the browser uploads
+        the first time it draws it, so more frames per second cost the first pass through
+        the clip more than they smooth it (figures: docs/design-notes/flocking.md).
 
     Attributes
     ----------
@@ -132,33 +144,25 @@ class ParticleLab(ipw.VBox):
     viewer, player (the scene's ClipPlayer), message
     """
 
-    def __init__(self, scene: str = "fountain", capacity: int = 20_000, steps: int = 120,
-                 dt: float = 1 / 30, seed: int = 0) -> None:
+    def __init__(self, rng: np.random.Generator | int, scene: str = "fountain",
+                 capacity: int = 20_000, steps: int = 120, dt: float = 1 / 30) -> None:
         super().__init__()
+        check_rng("rng", rng)
         if scene not in SCENES:
             raise ValueError(f"`scene` must be one of {list(SCENES)}; got {scene!r}")
-        self.steps, self.dt, self.seed = steps, dt, seed
-        style = {"description_width": "120px"}
-        wide = ipw.Layout(width="360px")
+        self.rng, self.steps, self.dt = rng, steps, dt
         self.scene = ipw.Dropdown(options=list(SCENES), value=scene, description="scene",
-                                  style=style)
+                                  style={"description_width": "120px"})
         self.scene.add_class("anima-scene")
-        self.rate = ipw.FloatSlider(value=1.0, min=0.0, max=4.0, step=0.1,
-                                    description="emission rate ×", style=style, layout=wide)
-        self.rate.add_class("anima-rate")
-        self.speed = ipw.FloatSlider(value=1.0, min=0.2, max=2.0, step=0.05,
-                                     description="speed ×", style=style, layout=wide)
-        self.speed.add_class("anima-speed")
-        self.lifetime = ipw.FloatSlider(value=1.0, min=0.2, max=3.0, step=0.1,
-                                        description="lifetime ×", style=style, layout=wide)
-        self.lifetime.add_class("anima-lifetime")
-        self.capacity = ipw.IntSlider(value=capacity, min=500, max=60_000, step=500,
-                                      description="capacity", style=style, layout=wide)
-        self.capacity.add_class("anima-capacity")
-        self.point_size = ipw.FloatSlider(value=SCENES[scene]["size"], min=0.01, max=1.0,
-                                          step=0.01, description="point size", style=style,
-                                          layout=wide)
-        self.point_size.add_class("anima-point-size")
+        size = dict(width="360px", label_width="120px")
+        self.rate = slider("emission rate ×", 1.0, 0.0, 4.0, 0.1, **size, css_class="anima-rate")
+        self.speed = slider("speed ×", 1.0, 0.2, 2.0, 0.05, **size, css_class="anima-speed")
+        self.lifetime = slider("lifetime ×", 1.0, 0.2, 3.0, 0.1, **size,
+                               css_class="anima-lifetime")
+        self.capacity = slider("capacity", int(capacity), 500, 60_000, 500, **size,
+                               css_class="anima-capacity")
+        self.point_size = slider("point size", SCENES[scene]["size"], 0.01, 1.0, 0.01, **size,
+                                 css_class="anima-point-size")
         self.recompute_button = ipw.Button(description="Recompute", icon="refresh",
                                            button_style="primary")
         self.recompute_button.add_class("anima-recompute")
@@ -197,7 +201,7 @@ class ParticleLab(ipw.VBox):
         spec = SCENES[name]
         viewer = Viewer3D(720, 400, camera_position=spec["camera"], target=spec["target"],
                           grid_size=24, grid_divisions=24, axes_size=0, antialias=False,
-                          background="#10131a" if name == "fireworks" else "#f7f7f7")
+                          background=NIGHT if name == "fireworks" else PAPER)
         viewer.controls.enableKeys = False  # arrow keys move the sliders, not the camera
         self._decorate(viewer, spec["build"](0, capacity=16))
         material = p3.PointsMaterial(size=self.point_size.value, vertexColors="VertexColors",
@@ -227,14 +231,14 @@ class ParticleLab(ipw.VBox):
     def _decorate(viewer: Viewer3D, ps: ParticleSystem) -> None:
         """Draw the scene's sphere colliders and its wind boxes that fit in the view."""
         for k, c in enumerate(c for c in ps.colliders if isinstance(c, SphereCollider)):
-            viewer.add(make_mesh("sphere", f"collider{k}", c.radius, color="#7a8a99",
+            viewer.add(make_mesh("sphere", f"collider{k}", c.radius, color=SMOKE_GRAY,
                                  position=tuple(c.center), opacity=0.55))
         for k, f in enumerate(f for f in ps.forces if isinstance(f, Wind)):
             lo, hi = f.box_min, f.box_max
             if np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(hi - lo < 25):
                 edges = p3.BufferGeometry(attributes={"position": p3.BufferAttribute(
                     float32_array("edges", _box_edges(lo, hi)))})
-                viewer.add(p3.LineSegments(edges, p3.LineBasicMaterial(color="#3a78c2"),
+                viewer.add(p3.LineSegments(edges, p3.LineBasicMaterial(color=CORNFLOWER),
                                            name=f"wind{k}"))
 
     def _on_scene(self) -> None:
@@ -243,9 +247,9 @@ class ParticleLab(ipw.VBox):
 
     def build_system(self) -> ParticleSystem:
         """The scene's system with the slider values (not yet run)."""
-        base = SCENES[self.scene.value]["build"](self.seed, capacity=16)
-        return scale_emitters(base, self.rate.value, self.speed.value, self.lifetime.value,
-                              int(self.capacity.value), self.seed)
+        base = SCENES[self.scene.value]["build"](0, capacity=16)  # its emitters, not its run
+        return scale_emitters(base, self.rng, self.rate.value, self.speed.value,
+                              self.lifetime.value, int(self.capacity.value))
 
     def recompute(self) -> None:
         """Run the core with the controls; ship frame 0 of the new clip (errors as a message)."""
@@ -259,7 +263,7 @@ class ParticleLab(ipw.VBox):
                     self.progress.value = done
 
             clip = ps.run(self.steps, self.dt, 1, progress=progress,
-                          fields=("position", "alive", "color"))
+                          fields=("positions", "alive", "colors"))
             if self.player is not None:
                 self.player.pause()
             self._ship(self.scene.value, clip)
@@ -280,15 +284,25 @@ class TunnellingDemo(ipw.VBox):
 
     The dt slider picks a step; a step longer than the radius R can already tunnel (a
     particle found past the centre is pushed out of the far side), one longer than 2R can
-    jump the ball altogether. The plot shows :func:`sandbox.particles.system.tunnelling_demo` for
-    discrete and continuous collisions over a range of steps, with the chosen one marked.
+    jump the ball altogether. The plot shows :func:`sandbox.particles.scenes.tunnelled_fraction`
+    for discrete and continuous collisions over a range of steps, with the chosen one marked.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator or int
+        The beam's randomness (its speeds scatter by 15 %); an integer seed gives every
+        point of the plot the same beam.
+    speed, radius : float, optional
+        The beam's mean speed and the ball's radius.
     """
 
     DTS = (1 / 960, 1 / 480, 1 / 240, 1 / 120, 1 / 60, 1 / 30, 1 / 15)
 
-    def __init__(self, speed: float = 40.0, radius: float = 0.25) -> None:
+    def __init__(self, rng: np.random.Generator | int, speed: float = 40.0,
+                 radius: float = 0.25) -> None:
         super().__init__()
-        self.speed_value, self.radius = speed, radius
+        check_rng("rng", rng)
+        self.rng, self.speed_value, self.radius = rng, speed, radius
         self.dt = ipw.SelectionSlider(options=[(f"1/{round(1 / d)} s", d) for d in self.DTS],
                                       value=1 / 30, description="dt",
                                       layout=ipw.Layout(width="420px"))
@@ -296,16 +310,16 @@ class TunnellingDemo(ipw.VBox):
         self.readout = ipw.HTML()
         self.readout.add_class("anima-tunnel-readout")
         self.message = MessageLine()
-        self.discrete = [tunnelling_demo(d, False, speed, radius) for d in self.DTS]
-        self.continuous = [tunnelling_demo(d, True, speed, radius) for d in self.DTS]
+        self.discrete = [self.fraction(d, False) for d in self.DTS]
+        self.continuous = [self.fraction(d, True) for d in self.DTS]
         fig = StaticFigure(figsize=(6.4, 2.6), dpi=96)
         ax = fig.subplots()
         ax.semilogx(self.DTS, self.discrete, "o-", label="discrete (inside test)")
         ax.semilogx(self.DTS, self.continuous, "s--", label="continuous (swept path)")
         for reach, label in ((radius, "R"), (2 * radius, "2R")):
-            ax.axvline(reach / speed, color="#888888", lw=1)
+            ax.axvline(reach / speed, color=MID_GRAY, lw=1)
             ax.text(reach / speed, 0.95, f" speed·dt = {label}", fontsize=8, va="top")
-        self._mark = ax.axvline(self.dt.value, color="#c0392b", lw=2)
+        self._mark = ax.axvline(self.dt.value, color=BRICK, lw=2)
         ax.set(xlabel="dt (s)", ylabel="fraction through the ball", ylim=(-0.05, 1.05),
                title="tunnelling: particles that pass through a ball")
         ax.legend(fontsize=8, loc="center left")
@@ -318,12 +332,16 @@ class TunnellingDemo(ipw.VBox):
                          caption("Every particle aims at the ball and should bounce back.")]
         self.add_class("anima-tunnel")
 
+    def fraction(self, dt: float, continuous: bool) -> float:
+        """The core's tunnelled fraction for a step dt, with this view's beam and ball."""
+        return tunnelled_fraction(self.rng, dt, continuous, self.speed_value, self.radius)
+
     def update(self) -> None:
         d = float(self.dt.value)
         step = self.speed_value * d
         with self.message.catching():
-            through = tunnelling_demo(d, False, self.speed_value, self.radius)
-            caught = tunnelling_demo(d, True, self.speed_value, self.radius)
+            through = self.fraction(d, False)
+            caught = self.fraction(d, True)
             self.readout.value = (
                 f"<span style='font-size:13px'>a step covers {step:.3f} (the ball is "
                 f"{2 * self.radius:.2f} across): <b>{through:.0%}</b> pass through with discrete "

@@ -2,8 +2,8 @@
 with follow-through and exaggeration, and overlapping action in a spring-chain ponytail.
 
 Each view is a :class:`widgets.base.view_parts.ClipView`: its sliders go to one core computation
-(:mod:`sandbox.principles.easing`, :mod:`sandbox.motion.distance_time`, :mod:`sandbox.principles.principles`), whose frames are
-shipped once to the browser and played there by a :class:`~widgets.base.playback.ClipPlayer`.
+(:mod:`sandbox.principles.easing`, :mod:`sandbox.motion.distance_time`, the modules of
+:mod:`sandbox.principles`), whose frames are shipped once to the browser and played there by a :class:`~widgets.base.playback.ClipPlayer`.
 Sliders are bounded to values the core accepts; a combination it refuses shows a sentence.
 
 Conventions: y up, scene units (metres in the captions), seconds, quaternions scalar-first
@@ -26,19 +26,20 @@ from sandbox.principles import (
 )
 from sandbox.rotations import quat_from_axis_angle, quat_multiply, quat_rotate
 
+from .base.controls import slider
 from .base.static_figure import StaticFigure
 from .base.view_parts import (
     ClipView,
     FigureImage,
     caption,
     colored_mesh,
-    float_slider,
     head_group,
     label_sprite,
     polyline_object,
     sample_times,
     set_points,
 )
+from .base.style import BLUE, BROWN, GREEN, PALE_SILVER, SAFFRON, SILVER_GRAY, SLATE, VERMILION
 from .base.viewer import Viewer3D
 
 __all__ = [
@@ -49,11 +50,6 @@ __all__ = [
 FPS = 60.0
 Y_AXIS = np.array([0.0, 1.0, 0.0])
 Z_AXIS = np.array([0.0, 0.0, 1.0])
-
-
-def _yaw(angle: np.ndarray) -> np.ndarray:
-    """Quaternions (m, 4) turning about +y by ``angle`` (m,) radians."""
-    return quat_from_axis_angle(Y_AXIS, angle)
 
 
 # -- timing -----------------------------------------------------------------------------------
@@ -90,9 +86,9 @@ class TimingView(ClipView):
     def __init__(self, duration: float = 0.8, heavy_mass: float = 5.0, autoplay: bool = False,
                  width: int = 720, height: int = 400) -> None:
         super().__init__()
-        self.duration_slider = float_slider("middle head: turn time (s)", duration, 0.1, 3.0, 0.05,
+        self.duration_slider = slider("middle head: turn time (s)", duration, 0.1, 3.0, 0.05,
                                             "anima-timing-duration")
-        self.mass_slider = float_slider("heavy box: mass (kg)", heavy_mass, 1.0, 12.0, 0.5,
+        self.mass_slider = slider("heavy box: mass (kg)", heavy_mass, 1.0, 12.0, 0.5,
                                         "anima-timing-mass", readout_format=".1f")
         viewer = Viewer3D(width, height, camera_position=(0.0, 2.0, 5.0), target=(0.0, 1.05, 0.2),
                           grid_size=7.0, grid_divisions=14, axes_size=0.0)
@@ -103,7 +99,7 @@ class TimingView(ClipView):
                             for i, x in enumerate((-1.6, 0.0, 1.6))]
         self.boxes, self.box_labels = {}, {}
         self._lanes = {"light": 0.95, "heavy": 0.1}
-        for name, color in (("light", "#f3a712"), ("heavy", "#5c677d")):
+        for name, color in (("light", SAFFRON), ("heavy", SLATE)):
             z = self._lanes[name]
             self.boxes[name] = viewer.add(colored_mesh("box", f"timing-{name}", (1, 1, 1), color))
             self.box_labels[name] = viewer.add(label_sprite(f"timing-{name}-label", "00.0 kg",
@@ -142,7 +138,7 @@ class TimingView(ClipView):
 
     def tracks(self, state: dict) -> dict:
         t = state["t"]
-        tracks = {head: {"quaternion": (t, _yaw(angle))}
+        tracks = {head: {"quaternion": (t, quat_from_axis_angle(Y_AXIS, angle))}
                   for head, angle in zip(self.heads, state["angles"])}
         for name, mass in zip(("light", "heavy"), state["masses"]):
             side = self._box_side(mass)
@@ -184,8 +180,9 @@ def playback_stretch_rotations(Q: np.ndarray) -> np.ndarray:
 class SquashStretchView(ClipView):
     """A bouncing ball that stretches along its velocity and squashes on contact (§17.1.3).
 
-    The trajectory is :func:`sandbox.principles.principles.bouncing_ball` (exact parabolas, one contact
-    frame per impact); the scales and rotations are :func:`sandbox.principles.principles.squash_stretch`
+    The trajectory is :func:`sandbox.principles.bounce.bouncing_ball` (exact parabolas, one
+    contact frame per impact); the scales and rotations are
+    :func:`sandbox.principles.squash_and_stretch.squash_stretch`
     of its velocities. The volume s_x s_y s_z stays 1 on every frame (the readout shows the
     largest deviation); "rigid" keeps the ball round. The clip opens paused just before the
     first impact, the fastest frame, so the stretch shows before Play.
@@ -210,19 +207,19 @@ class SquashStretchView(ClipView):
                  rigid: bool = False, autoplay: bool = False, width: int = 720,
                  height: int = 380) -> None:
         super().__init__()
-        self.gain = float_slider("stretch gain (s/m)", gain, 0.0, 0.6, 0.01, "anima-squash-gain")
-        self.max_stretch = float_slider("largest stretch", max_stretch, 1.0, 3.0, 0.05,
+        self.gain = slider("stretch gain (s/m)", gain, 0.0, 0.6, 0.01, "anima-squash-gain")
+        self.max_stretch = slider("largest stretch", max_stretch, 1.0, 3.0, 0.05,
                                         "anima-squash-max")
-        self.restitution = float_slider("restitution e", restitution, 0.3, 0.95, 0.01,
+        self.restitution = slider("restitution e", restitution, 0.3, 0.95, 0.01,
                                         "anima-squash-restitution")
         self.rigid = ipw.Checkbox(value=bool(rigid), description="rigid (no squash and stretch)",
                                   indent=False)
         self.rigid.add_class("anima-squash-rigid")
         viewer = Viewer3D(width, height, camera_position=(0.0, 1.0, 3.5), target=(0.0, 0.75, 0.0),
                           grid_size=6.0, grid_divisions=12, axes_size=0.0)
-        self.ball = viewer.add(colored_mesh("sphere", "squash-ball", self.RADIUS, "#e4572e",
+        self.ball = viewer.add(colored_mesh("sphere", "squash-ball", self.RADIUS, VERMILION,
                                             segments=40))
-        self.path = viewer.add(polyline_object("squash-path", np.zeros((2, 3)), "#c9ccd1"))
+        self.path = viewer.add(polyline_object("squash-path", np.zeros((2, 3)), PALE_SILVER))
         self.readout = ipw.HTML()
         self.readout.add_class("anima-squash-readout")
         self._start(viewer, [self.gain, self.max_stretch, self.restitution, self.rigid],
@@ -266,8 +263,9 @@ class AnticipationView(ClipView):
     """An arm swing without and with anticipation and follow-through, and an exaggeration gain.
 
     Left arm: the plain swing, eased from the start pose to the target in the action time.
-    Right arm: :func:`sandbox.principles.principles.three_phase_motion` (wind up, swing past the target,
-    settle), then :func:`sandbox.principles.principles.exaggerate` about the plain swing with the gain
+    Right arm: :func:`sandbox.principles.anticipation.three_phase_motion` (wind up, swing past
+    the target, settle), then :func:`sandbox.principles.exaggeration.exaggerate` about the
+    plain swing with the gain
     (0 gives the plain swing back, above 1 exaggerates the wind-up and the overshoot).
     The plot shows both angles and the three phases.
 
@@ -303,20 +301,20 @@ class AnticipationView(ClipView):
             "settle_time": ("settle time (s)", settle_time, 0.1, 1.2, 0.01),
             "gain": ("exaggeration gain", gain, 0.0, 3.0, 0.05),
         }
-        self.sliders = {name: float_slider(label, v, lo, hi, st, f"anima-anticipation-{name}")
+        self.sliders = {name: slider(label, v, lo, hi, st, f"anima-anticipation-{name}")
                         for name, (label, v, lo, hi, st) in spec.items()}
         viewer = Viewer3D(width, height, camera_position=(0.0, 1.15, 4.1), target=(0.0, 0.95, 0.0),
                           grid_size=7.0, grid_divisions=14, axes_size=0.0)
         self.arms = {}
-        for name, x, color, text in (("plain", -1.35, "#5c677d", "plain swing"),
-                                     ("phased", 1.35, "#e4572e", "anticipation + follow-through")):
+        for name, x, color, text in (("plain", -1.35, SLATE, "plain swing"),
+                                     ("phased", 1.35, VERMILION, "anticipation + follow-through")):
             arm = colored_mesh("box", f"arm-{name}-bar", (0.12, self.LENGTH, 0.12), color,
                                position=(0.0, self.LENGTH / 2, 0.0))
             hand = colored_mesh("sphere", f"arm-{name}-hand", 0.11, color,
                                 position=(0.0, self.LENGTH, 0.0))
             self.arms[name] = viewer.add(p3.Group(children=[arm, hand], name=f"arm-{name}",
                                                   position=(x, 0.3, 0.0)))
-            viewer.add(colored_mesh("box", f"arm-{name}-base", (0.4, 0.3, 0.4), "#adb5bd",
+            viewer.add(colored_mesh("box", f"arm-{name}-base", (0.4, 0.3, 0.4), SILVER_GRAY,
                                     position=(x, 0.15, 0.0)))
             viewer.add(label_sprite(f"arm-{name}-label", text, (x, 2.0, 0.0), color, height=0.16))
         self.plot = FigureImage(self._make_figure(), "anima-anticipation-plot")
@@ -352,10 +350,10 @@ class AnticipationView(ClipView):
         fig = StaticFigure(figsize=(7.2, 2.6), dpi=100)
         ax = fig.add_subplot()
         phased_label = "anticipation, action, follow-through (× gain)"
-        self._lines = {"plain": ax.plot([], [], color="#5c677d", lw=2, label="plain swing")[0],
-                       "phased": ax.plot([], [], color="#e4572e", lw=2, label=phased_label)[0]}
-        self._spans = [ax.axvspan(0, 0, color=c, alpha=0.12, lw=0) for c in ("#1f5fa8", "#e4572e",
-                                                                            "#2f9e44")]
+        self._lines = {"plain": ax.plot([], [], color=SLATE, lw=2, label="plain swing")[0],
+                       "phased": ax.plot([], [], color=VERMILION, lw=2, label=phased_label)[0]}
+        self._spans = [ax.axvspan(0, 0, color=c, alpha=0.12, lw=0) for c in (BLUE, VERMILION,
+                                                                            GREEN)]
         self._span_labels = [ax.text(0, 0, name, fontsize=8, color="0.3", ha="center", va="bottom")
                              for name in ("anticipation", "action", "follow-through")]
         ax.axhline(np.rad2deg(self.TARGET), color="0.6", lw=0.8, ls=":")
@@ -388,7 +386,8 @@ class AnticipationView(ClipView):
 # -- overlapping action: a ponytail on a spring chain ------------------------------------------
 class FollowThroughView(ClipView):
     """Two heads turn and stop; on the left the ponytail is rigid, on the right it is a damped
-    spring chain (:func:`sandbox.principles.principles.spring_chain`) dragged by the back of the head.
+    spring chain (:func:`sandbox.principles.follow_through.spring_chain`) dragged by the back of
+    the head.
 
     The spring hair lags behind the turn and keeps swinging after the head has stopped
     (follow-through and overlapping action, §17.1.2); the rigid one stops dead with it. The
@@ -422,7 +421,7 @@ class FollowThroughView(ClipView):
                 "turn_time": ("turn time (s)", turn_time, 0.15, 1.5, 0.05),
                 "stiffness": ("hair stiffness k (N/m)", stiffness, 10.0, 400.0, 5.0),
                 "damping": ("hair damping c (N s/m)", damping, 0.0, 0.5, 0.01)}
-        self.sliders = {name: float_slider(label, v, lo, hi, st, f"anima-hair-{name}")
+        self.sliders = {name: slider(label, v, lo, hi, st, f"anima-hair-{name}")
                         for name, (label, v, lo, hi, st) in spec.items()}
         viewer = Viewer3D(width, height, camera_position=(0.5, 2.1, 3.4), target=(0.0, 1.0, 0.0),
                           grid_size=5.0, grid_divisions=10, axes_size=0.0)
@@ -432,8 +431,8 @@ class FollowThroughView(ClipView):
             self.heads[name] = viewer.add(head_group(f"hair-head-{name}", self.CENTRES[name],
                                                      self.RADIUS))
             segments = [viewer.add(colored_mesh("cylinder", f"hair-{name}-seg{j}", (r, 1.0),
-                                                "#7a4a2a")) for j, r in enumerate(radii)]
-            knots = [viewer.add(colored_mesh("sphere", f"hair-{name}-knot{j}", r, "#7a4a2a",
+                                                BROWN)) for j, r in enumerate(radii)]
+            knots = [viewer.add(colored_mesh("sphere", f"hair-{name}-knot{j}", r, BROWN,
                                              segments=10)) for j, r in enumerate(radii)]
             self.hair[name] = (segments, knots)
             viewer.add(label_sprite(f"hair-{name}-label", text, self.CENTRES[name] + [0, 0.62, 0],
@@ -443,7 +442,8 @@ class FollowThroughView(ClipView):
                         "Both heads make the same turn and stop. The spring hair lags behind "
                         "and swings on after the stop; the rigid hair stops with the head.")])
 
-    def _yaw(self, t: np.ndarray) -> np.ndarray:
+    def _head_angle(self, t: np.ndarray) -> np.ndarray:
+        """Yaw of both heads (rad) at times ``t``: a turn, a hold, the turn back."""
         a, d = np.deg2rad(self.sliders["angle"].value), self.sliders["turn_time"].value
         back = self.START + d + self.HOLD
         start = -0.5 * a  # turn from -a/2 to +a/2 and back
@@ -459,7 +459,7 @@ class FollowThroughView(ClipView):
         sim_dt = 1 / FPS / substeps
         frames = sample_times(total, FPS)
         t_sim = np.arange((frames.shape[0] - 1) * substeps + 1) * sim_dt
-        Q_sim = _yaw(self._yaw(t_sim))
+        Q_sim = quat_from_axis_angle(Y_AXIS, self._head_angle(t_sim))
         centre = self.CENTRES["spring"]
         lead = centre + quat_rotate(Q_sim, self.ANCHOR)
         spring = spring_chain(lead, sim_dt, n_masses=self.MASSES, rest_length=self.REST,

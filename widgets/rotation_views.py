@@ -27,19 +27,23 @@ import numpy.typing as npt
 import pythreejs as p3
 
 from sandbox.checks import as_finite_array, check_choice, check_in_range, check_positive
-from sandbox.rotations import euler_from_quat, EULER_ORDERS, quat_from_euler
+from sandbox.rotations import euler_from_quat, EULER_ORDERS, quat_from_euler, unwrap_euler
 from sandbox.keyframing import Track
 from sandbox.rotations import quat_angle_between, quat_from_axis_angle, quat_multiply
 from sandbox.rotations import align_keys, quat_de_casteljau, quat_nlerp, quat_slerp
 from sandbox.rotations import QuaternionTrack
 from sandbox.rotations import matrix_from_quat, matrix_lerp, quat_from_matrix
 
+from .base.controls import slider
 from .base.convert import float32_array, threejs_quat_tuple
 from .gimbal import label_sprite, make_airplane
 from .base.messages import MessageLine
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
 from .base.viewer import Viewer3D
+from .base.style import (
+    BRIGHT_BLUE, GRAY, GREEN, LIGHT_GRAY, NAVY, ORANGE, PINK, RASPBERRY, VIOLET, WINE,
+)
 
 __all__ = [
     "DEFAULT_METHODS", "METHODS", "InterpolationRace", "MatrixLerpDemo", "airplane_edges",
@@ -50,12 +54,12 @@ __all__ = [
 
 #: Method name -> (label, colour). The colour paints the airplane's wings and its plot line.
 METHODS = {
-    "euler": ("Euler lerp", "#e8590c"),
-    "matrix": ("matrix lerp", "#c2255c"),
-    "nlerp": ("nlerp", "#7048e8"),
-    "slerp": ("slerp", "#1971c2"),
-    "squad": ("squad", "#2f9e44"),
-    "bezier": ("de Casteljau (keys as control points)", "#868e96"),
+    "euler": ("Euler lerp", ORANGE),
+    "matrix": ("matrix lerp", RASPBERRY),
+    "nlerp": ("nlerp", VIOLET),
+    "slerp": ("slerp", BRIGHT_BLUE),
+    "squad": ("squad", GREEN),
+    "bezier": ("de Casteljau (keys as control points)", GRAY),
 }
 DEFAULT_METHODS = ("euler", "matrix", "nlerp", "slerp", "squad")
 
@@ -81,9 +85,9 @@ def sample_method(method: str, times: npt.ArrayLike, Q: npt.ArrayLike, t: npt.Ar
 
     * ``"slerp"``, ``"nlerp"``, ``"squad"``: :class:`QuaternionTrack` with that interpolation.
     * ``"euler"``: the keys' Euler angles (:func:`euler_from_quat`, intrinsic ``order``,
-      unwrapped so that no angle jumps by more than 180° between keys, as an animator keys
-      them) interpolated linearly by :class:`sandbox.keyframing.track.Track`, then
-      :func:`quat_from_euler`.
+      made continuous by :func:`sandbox.rotations.unwrap_euler` so that no angle jumps by
+      more than 180° between keys, as an animator keys them) interpolated linearly by
+      :class:`sandbox.keyframing.track.Track`, then :func:`quat_from_euler`.
     * ``"matrix"``: the keys' rotation matrices interpolated entry by entry (a linear
       :class:`Track` on the 9 entries: :func:`matrix_lerp` on each segment). The blend is not
       a rotation. Between keys that differ by a turn about one of the object's own axes its
@@ -109,7 +113,7 @@ def sample_method(method: str, times: npt.ArrayLike, Q: npt.ArrayLike, t: npt.Ar
         return align_keys(QuaternionTrack(times, Q, interpolation=method)(t)), ones
     keys = QuaternionTrack(times, Q).keys.Q  # validated, unit
     if method == "euler":
-        angles = np.unwrap(euler_from_quat(keys, order), axis=0)  # warns at gimbal lock
+        angles = unwrap_euler(euler_from_quat(keys, order))  # warns at gimbal lock
         return align_keys(quat_from_euler(Track(times, angles, "linear")(t), order)), ones
     if method == "bezier":
         u = (np.clip(t, times[0], times[-1]) - times[0]) / (times[-1] - times[0])
@@ -381,22 +385,20 @@ class MatrixLerpDemo(ipw.VBox):
                                target=(0.0, 0.8, 0.0), grid_size=6.0)
         left, right = (-1.0, 0.95, 0.0), (1.0, 0.95, 0.0)
         self.blended = self.viewer.add(_vertex_mesh(
-            "matrix-blend", self.points, _colours(parts, "#dee2e6", "#c2255c"), left))
+            "matrix-blend", self.points, _colours(parts, LIGHT_GRAY, RASPBERRY), left))
         self.blended_edges = self.viewer.add(_edge_lines("matrix-blend-edges", self.edges,
-                                                         "#5c0f2e", left))
+                                                         WINE, left))
         self.start_ghost = self.viewer.add(_edge_lines(  # where the blend starts (u = 0)
-            "matrix-blend-start", self.edges @ self.R0.T, "#e9b3c8", left))
+            "matrix-blend-start", self.edges @ self.R0.T, PINK, left))
         self.rigid = self.viewer.add(_vertex_mesh(
-            "matrix-slerp", self.points, _colours(parts, "#dee2e6", "#1971c2"), right))
+            "matrix-slerp", self.points, _colours(parts, LIGHT_GRAY, BRIGHT_BLUE), right))
         self.rigid_edges = self.viewer.add(_edge_lines("matrix-slerp-edges", self.edges,
-                                                       "#0b3a66", right))
+                                                       NAVY, right))
         self.viewer.add(label_sprite("matrix-blend-label", "(1-u) R0 + u R1", (-1.0, 0.05, 0.9),
-                                     "#c2255c"))
-        self.viewer.add(label_sprite("matrix-slerp-label", "slerp", (1.0, 0.05, 0.9), "#1971c2"))
-        self.slider = ipw.FloatSlider(value=float(check_in_range("u", u, 0.0, 1.0)), min=0.0,
-                                      max=1.0, step=0.01, description="u",
-                                      continuous_update=True, readout_format=".2f",
-                                      layout=ipw.Layout(width="420px"))
+                                     RASPBERRY))
+        self.viewer.add(label_sprite("matrix-slerp-label", "slerp", (1.0, 0.05, 0.9), BRIGHT_BLUE))
+        self.slider = slider("u", float(check_in_range("u", u, 0.0, 1.0)), 0.0, 1.0, 0.01,
+                             width="420px", label_width="")
         self.slider.add_class("anima-matrix-u")
         self.readout = ipw.HTML()
         self.slider.observe(lambda change: self.update(), "value")
@@ -448,7 +450,7 @@ def matrix_lerp_2d_figure(u_values: Sequence[float] = (0.0, 0.25, 0.5, 0.75, 1.0
     for col, u in enumerate(u_values):
         blend = matrix_lerp(plus, minus, u)
         turn = matrix_from_quat(quat_slerp(q0, q1, u))[:2, :2]
-        for row, (M, colour) in enumerate(((blend, "#c2255c"), (turn, "#1971c2"))):
+        for row, (M, colour) in enumerate(((blend, RASPBERRY), (turn, BRIGHT_BLUE))):
             ax = axes[row, col]
             ax.plot(*_F_SHAPE.T, color="0.85", lw=1)
             ax.fill(*(_F_SHAPE @ M.T).T, color=colour, alpha=0.85)

@@ -33,18 +33,22 @@ from sandbox.kinematics import (
     nearest_joint, rigid_skin, tube_arm, TubeArm,
 )
 
+from .base.controls import slider
 from .base.convert import float32_array
 from .base.messages import MessageLine
 from .base.static_figure import StaticFigure
 from .base.throttle import Throttle
 from .base.view_parts import label_sprite
 from .base.viewer import Viewer3D
+from .base.style import (
+    AMBER, BRIGHT_BLUE, CHARCOAL_GRAY, DARK_GRAY, GRAPHITE, GRAY, GREEN, SILVER_GRAY,
+)
 
 __all__ = ["JOINT_COLOURS", "SkinningLab", "arm_pose", "show_skinning", "skin_thickness",
            "thickness_figure", "weight_colours", "weights_figure"]
 
 #: Colour of each bone's weight (by the joint that owns the bone: shoulder, elbow, wrist).
-JOINT_COLOURS = {"shoulder": "#1971c2", "elbow": "#f08c00", "wrist": "#2f9e44", "hand": "#adb5bd"}
+JOINT_COLOURS = {"shoulder": BRIGHT_BLUE, "elbow": AMBER, "wrist": GREEN, "hand": SILVER_GRAY}
 _BULGE_RADIUS = 0.11   # m: reach of the corrective around the elbow (about twice the radius)
 
 
@@ -54,7 +58,7 @@ def _rgb(colour: str) -> np.ndarray:
 
 def weight_colours(weights: npt.ArrayLike, indices: npt.ArrayLike, names) -> np.ndarray:
     """Vertex colours (V, 3) in [0, 1]: each joint's colour times its weight, summed."""
-    palette = np.array([_rgb(JOINT_COLOURS.get(n, "#868e96")) for n in names])
+    palette = np.array([_rgb(JOINT_COLOURS.get(n, GRAY)) for n in names])
     return dense_weights(weights, indices, len(names)) @ palette
 
 
@@ -124,6 +128,15 @@ class SkinningLab(ipw.VBox):
         self.distances = bone_distances(sk, self.arm.rest_vertices)
         self.rigid_joints = nearest_joint(self.distances)
         self.weights, self.indices = distance_weights(self.distances, falloff)
+        self._build_scene(width, height)
+        self._build_controls(elbow, twist, falloff, bulge)
+        self.children = [self.viewer.widget, self._controls]
+        self.add_class("anima-skinning")
+        self.update()
+
+    def _build_scene(self, width: int, height: int) -> None:
+        """The viewer with both arms side by side, their bones and labels."""
+        sk = self.arm.skeleton
         length = float(self.arm.rest_vertices[:, 0].max())
         gap, lift = 0.28 * length, 0.2 * length  # arms side by side, above the floor grid
         self.offsets = {"rigid": np.array([-length - 0.5 * gap, lift, 0.0]),
@@ -145,25 +158,23 @@ class SkinningLab(ipw.VBox):
             geometry = p3.BufferGeometry(attributes={"position": p3.BufferAttribute(
                 np.zeros((2 * len(sk.bones), 3), dtype=np.float32))})
             self.bones[side] = self.viewer.add(p3.LineSegments(
-                geometry, p3.LineBasicMaterial(color="#212529", depthTest=False, linewidth=2),
+                geometry, p3.LineBasicMaterial(color=GRAPHITE, depthTest=False, linewidth=2),
                 name=f"skin-{side}-bones", position=tuple(self.offsets[side])))
             label = "rigid: nearest bone" if side == "rigid" else "smooth: linear blend"
             self.viewer.add(label_sprite(f"skin-{side}-label", label,
                                          self.offsets[side] + [0.5 * length, -0.17 * length, 0.1 * length],
-                                         "#343a40", height=0.075 * length))
+                                         CHARCOAL_GRAY, height=0.075 * length))
 
-        def slider(description, value, low, high, step, css):
-            s = ipw.FloatSlider(value=float(check_in_range(description, value, low, high)),
-                                min=low, max=high, step=step, description=description,
-                                continuous_update=True, readout_format=".0f" if step >= 1 else ".3f",
-                                style={"description_width": "initial"},
-                                layout=ipw.Layout(width="340px"))
-            s.add_class(css)
-            return s
+    def _build_controls(self, elbow: float, twist: float, falloff: float, bulge: bool) -> None:
+        """Sliders, the bulge toggle, the legend and readout, wired to the updates."""
+        def bounded(description, value, low, high, step, css):
+            value = float(check_in_range(description, value, low, high))
+            return slider(description, value, low, high, step, width="340px", css_class=css,
+                          readout_format=".0f" if step >= 1 else ".3f")
 
-        self.elbow_slider = slider("elbow bend (°)", elbow, 0.0, 150.0, 1.0, "anima-skin-elbow")
-        self.twist_slider = slider("wrist twist (°)", twist, -180.0, 180.0, 1.0, "anima-skin-twist")
-        self.falloff_slider = slider("blend zone (m)", check_positive("falloff", falloff, strict=False),
+        self.elbow_slider = bounded("elbow bend (°)", elbow, 0.0, 150.0, 1.0, "anima-skin-elbow")
+        self.twist_slider = bounded("wrist twist (°)", twist, -180.0, 180.0, 1.0, "anima-skin-twist")
+        self.falloff_slider = bounded("blend zone (m)", check_positive("falloff", falloff, strict=False),
                                      0.0, 0.2, 0.005, "anima-skin-falloff")
         self.bulge_toggle = ipw.Checkbox(value=bool(bulge), description="corrective bulge at the elbow",
                                          indent=False)
@@ -178,11 +189,8 @@ class SkinningLab(ipw.VBox):
             s.observe(lambda change: self._throttled(), names="value")
         self.falloff_slider.observe(lambda change: self.set_falloff(change["new"]), names="value")
         self.bulge_toggle.observe(lambda change: self.update(), names="value")
-        controls = ipw.VBox([self.elbow_slider, self.twist_slider, self.falloff_slider,
-                             self.bulge_toggle, self.legend, self.readout, self.message.widget])
-        self.children = [self.viewer.widget, controls]
-        self.add_class("anima-skinning")
-        self.update()
+        self._controls = ipw.VBox([self.elbow_slider, self.twist_slider, self.falloff_slider,
+                                   self.bulge_toggle, self.legend, self.readout, self.message.widget])
 
     def _mesh(self, name: str, colours: np.ndarray) -> p3.Mesh:
         geometry = p3.BufferGeometry(
@@ -312,13 +320,13 @@ def thickness_figure(arm: TubeArm | None = None, falloff: float = 0.06,
                                                            arm.rest_transforms, P), pose, "wrist"))
     fig = StaticFigure(figsize=figsize, dpi=100)
     ax1, ax2 = fig.subplots(1, 2)
-    for k, (label, colour) in enumerate((("rigid", "#495057"), ("linear blend", "#f08c00"),
-                                         ("linear blend + bulge", "#1971c2"))):
+    for k, (label, colour) in enumerate((("rigid", DARK_GRAY), ("linear blend", AMBER),
+                                         ("linear blend + bulge", BRIGHT_BLUE))):
         ax1.plot(bends, 100 * rows[:, k], color=colour, lw=2, label=label)
     ax1.set_xlabel("elbow bend (°)")
     ax1.set_ylabel("elbow thickness (% of rest)")
     ax1.legend(fontsize=8)
-    ax2.plot(twists, 100 * np.array(wrist), color="#f08c00", lw=2, label="linear blend")
+    ax2.plot(twists, 100 * np.array(wrist), color=AMBER, lw=2, label="linear blend")
     ax2.plot(twists, 100 * np.abs(np.cos(np.deg2rad(twists) / 2)), "k:", lw=1,
              label="|cos(twist / 2)|")
     ax2.set_xlabel("wrist twist (°)")

@@ -149,7 +149,10 @@ def check_jacobian_column(fn: Callable, cases: int = 25, seed: int = 0) -> Check
                     "effector − joint, not the effector's position alone."
                 )
             elif np.allclose(got, x - p, atol=1e-9):
-                hint = " The velocity is perpendicular to the lever arm: take the cross product with the axis."
+                hint = (
+                    " The velocity is perpendicular to the lever arm:"
+                    " take the cross product with the axis."
+                )
             return CheckResult(
                 False,
                 f"for joint {chain.names[j]} (axis {_fmt(axis)}, at {_fmt(p)}) "

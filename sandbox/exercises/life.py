@@ -72,7 +72,10 @@ def check_neighbour_counts(fn: Callable, cases: int = 20, seed: int = 0) -> Chec
             i, j = (int(v) for v in bad[0])
             hint = ""
             if np.array_equal(got, neighbour_counts(board, "torus")):
-                hint = " Your counts wrap around the edges (np.roll does): pad the board with dead cells first."
+                hint = (
+                    " Your counts wrap around the edges (np.roll does):"
+                    " pad the board with dead cells first."
+                )
             elif np.array_equal(got, expected + board):
                 hint = " You count the cell itself too: leave out the offset (0, 0)."
             return CheckResult(

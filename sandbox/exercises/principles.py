@@ -70,7 +70,7 @@ def check_squash_scales(fn: Callable, cases: int = 200, seed: int = 0) -> CheckR
 
     ``k`` has shape (m,), values in (0, 3] (k < 1 is a squash); ``fn`` returns shape (m, 3)
     with s_y = k, s_x = s_z and s_x s_y s_z = 1 to 1e-12: the scales
-    :func:`sandbox.principles.principles.squash_stretch` gives for a stretch (or squash) k along y.
+    :func:`sandbox.principles.squash_stretch` gives for a stretch (or squash) k along y.
     ``cases`` >= 1 stretch factors: 1, 2 and 0.5 first, then seeded random ones.
     """
     cases, rng = check_arguments(fn, cases, seed)

@@ -20,23 +20,25 @@ from .environment import (
 )
 from .flock import (
     COMBINERS,
+    URGES,
     Flock,
     FlockClip,
     FlockParams,
-    obstacle_course,
     order_parameter,
-    random_flock,
     spread,
-    turnback_scene,
-    URGES,
 )
 from .heading import (
     quat_from_heading,
 )
 from .neighbours import (
+    Neighbours,
     find_neighbours,
     nearest_neighbour_distances,
-    Neighbours,
+)
+from .scenes import (
+    obstacle_course,
+    random_flock,
+    turnback,
 )
 from .urges import (
     alignment_velocity,
@@ -83,7 +85,7 @@ __all__ = [
     "separation_velocity",
     "SphereObstacle",
     "spread",
-    "turnback_scene",
+    "turnback",
     "URGES",
     "wander_velocity",
 ]

@@ -14,6 +14,9 @@ velocities (n, 3); budgets and weights non-negative. Any finite magnitude is ser
 are taken with each row scaled by its largest component, so that neither huge nor tiny
 requests overflow or vanish.
 
+Each function checks its arguments and runs its formula from :mod:`sandbox.flocking._kernel`,
+the code a flock's step runs (there with the plain norms, exact within a flock's ±1e100).
+
 References
 ----------
 Reynolds, C. W. (1987). Flocks, herds and schools: a distributed behavioral model.
@@ -27,7 +30,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ..vectors import EPS, bounded_array, bounded_positive, row_norms, row_norms_scaled
+from ..vectors import bounded_array, bounded_positive, row_norms_scaled
+from . import _kernel
 
 __all__ = [
     "allocate_acceleration",
@@ -60,13 +64,7 @@ def clamp_norm(x: npt.ArrayLike, max_norm: float | npt.ArrayLike) -> np.ndarray:
     if limit.size and limit.min() < 0:
         raise ValueError(f"`max_norm` must be non-negative; got {limit.min():g}")
     _check_broadcast("max_norm", limit, x.shape[:-1])
-    return _clamp_norm(x, limit, row_norms_scaled)
-
-
-def _clamp_norm(x: np.ndarray, max_norm: float | np.ndarray, norm_of=row_norms) -> np.ndarray:
-    norm = norm_of(x)
-    scale = np.minimum(1.0, np.divide(max_norm, norm, out=np.ones_like(norm), where=norm > EPS))
-    return x * scale[..., None]
+    return _kernel.clamp_norm(x, limit, row_norms_scaled)
 
 
 def _check_broadcast(name: str, value: np.ndarray, shape: tuple[int, ...]) -> None:
@@ -102,16 +100,7 @@ def clamp_speed(v: npt.ArrayLike, min_speed: float, max_speed: float) -> np.ndar
     high = bounded_positive("max_speed", max_speed, strict=False, bounded=False)
     if low > high:
         raise ValueError(f"`min_speed` must not exceed `max_speed` ({high:g}); got {low:g}")
-    return _clamp_speed(v, low, high, row_norms_scaled)
-
-
-def _clamp_speed(
-    v: np.ndarray, min_speed: float, max_speed: float, norm_of=row_norms
-) -> np.ndarray:
-    speed = norm_of(v)
-    target = np.clip(speed, min_speed, max_speed)
-    scale = np.divide(target, speed, out=np.zeros_like(speed), where=speed > EPS)
-    return v * scale[..., None]
+    return _kernel.clamp_speed(v, low, high, row_norms_scaled)
 
 
 def allocation_fractions(magnitudes: npt.ArrayLike, budget: float | npt.ArrayLike) -> np.ndarray:
@@ -145,8 +134,7 @@ def allocation_fractions(magnitudes: npt.ArrayLike, budget: float | npt.ArrayLik
         )
     if np.any(m < 0):
         raise ValueError(f"`magnitudes` must be non-negative; got {m.min():g}")
-    budget = _budget(budget, m.shape[1:])
-    return _allocation_fractions(m, budget)
+    return _kernel.allocation_fractions(m, _budget(budget, m.shape[1:]))
 
 
 def _budget(budget: npt.ArrayLike, shape: tuple[int, ...]) -> np.ndarray:
@@ -155,18 +143,6 @@ def _budget(budget: npt.ArrayLike, shape: tuple[int, ...]) -> np.ndarray:
         raise ValueError(f"`budget` must be non-negative; got {b.min():g}")
     _check_broadcast("budget", b, shape)
     return b
-
-
-def _allocation_fractions(m: np.ndarray, budget: np.ndarray | float) -> np.ndarray:
-    # Exclusive prefix sums, added up rather than subtracted from the inclusive ones: a tiny
-    # request after a large one would otherwise vanish (1.0 + 1e-60 - 1.0 == 0), and the next
-    # urge would be served from a budget the first had already taken.
-    before = np.zeros_like(m)
-    np.cumsum(m[:-1], axis=0, out=before[1:])
-    remaining = np.maximum(budget - before, 0.0)
-    partly = (m > 0) & (remaining < m)  # remaining / m < 1 here: no overflow
-    fractions = np.divide(remaining, m, out=np.ones_like(m), where=partly)
-    return np.where(m > 0, fractions, (remaining > 0).astype(float))
 
 
 def allocate_acceleration(requests: npt.ArrayLike, budget: float | npt.ArrayLike) -> np.ndarray:
@@ -198,14 +174,7 @@ def allocate_acceleration(requests: npt.ArrayLike, budget: float | npt.ArrayLike
     [[1.0, 0.0, 0.0]]
     """
     r = bounded_array("requests", requests, ndim=3, last_axis=3, bounded=False)
-    return _allocate_acceleration(r, _budget(budget, r.shape[1:2]), row_norms_scaled)
-
-
-def _allocate_acceleration(
-    r: np.ndarray, budget: np.ndarray | float, norm_of=row_norms
-) -> np.ndarray:
-    f = _allocation_fractions(norm_of(r), budget)
-    return np.einsum("un,uni->ni", f, r)
+    return _kernel.allocate_acceleration(r, _budget(budget, r.shape[1:2]), row_norms_scaled)
 
 
 def average_urges(requests: npt.ArrayLike, weights: npt.ArrayLike) -> np.ndarray:
@@ -236,9 +205,4 @@ def average_urges(requests: npt.ArrayLike, weights: npt.ArrayLike) -> np.ndarray
         )
     if np.any(w < 0) or not w.max(initial=0.0) > 0:  # the max: a sum could overflow
         raise ValueError(f"`weights` must be non-negative with a positive sum; got {w.tolist()}")
-    return _average_urges(r, w)
-
-
-def _average_urges(r: np.ndarray, w: np.ndarray) -> np.ndarray:
-    share = w / w.max()  # shares of one: no overflow in the sum
-    return np.einsum("u,uni->ni", share / share.sum(), r)
+    return _kernel.average_urges(r, w)

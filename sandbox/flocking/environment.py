@@ -24,12 +24,13 @@ Taught in: chapters/14_flocking.ipynb
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
-from ..checks import check_int
+from ..checks import check_flag, check_int
 from ..vectors import (
     EPS,
     bounded_array,
@@ -40,13 +41,12 @@ from ..vectors import (
     row_norms,
     unit_rows,
 )
+from . import _geometry
 
 __all__ = ["LeaderGoal", "MigrationGoal", "PathGoal", "PlaneObstacle", "SphereObstacle"]
 
-_PROJECT_BLOCK = 1 << 18
 
-
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class SphereObstacle:
     """A solid ball the boids must stay out of.
 
@@ -56,12 +56,12 @@ class SphereObstacle:
     radius : float, > 0
     """
 
-    center: npt.ArrayLike
+    center: np.ndarray
     radius: float
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "center", check_vec3("center", self.center))
-        object.__setattr__(self, "radius", bounded_positive("radius", self.radius))
+    def __init__(self, center: npt.ArrayLike, radius: float) -> None:
+        object.__setattr__(self, "center", check_vec3("center", center))
+        object.__setattr__(self, "radius", bounded_positive("radius", radius))
 
     def signed_distance(self, p: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Distance to the surface (negative inside), shape (n,), and outward normals (n, 3).
@@ -72,17 +72,10 @@ class SphereObstacle:
         >>> d.tolist(), normal.tolist()
         ([2.0], [[1.0, 0.0, 0.0]])
         """
-        return self._signed_distance(check_points("p", p))
-
-    def _signed_distance(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        rel = p - self.center
-        r = row_norms(rel)
-        normal = unit_rows(rel)
-        normal[r <= EPS] = (0.0, 1.0, 0.0)  # at the very centre any way out will do
-        return r - self.radius, normal
+        return _geometry.sphere_distance(self.center, self.radius, check_points("p", p))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class PlaneObstacle:
     """The half-space behind a plane (the ground, a wall): boids keep to the normal's side.
 
@@ -94,12 +87,12 @@ class PlaneObstacle:
         Points to the free side; normalised here.
     """
 
-    point: npt.ArrayLike
-    normal: npt.ArrayLike
+    point: np.ndarray
+    normal: np.ndarray
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "point", check_vec3("point", self.point))
-        object.__setattr__(self, "normal", check_unit("normal", self.normal))
+    def __init__(self, point: npt.ArrayLike, normal: npt.ArrayLike) -> None:
+        object.__setattr__(self, "point", check_vec3("point", point))
+        object.__setattr__(self, "normal", check_unit("normal", normal))
 
     def signed_distance(self, p: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Distance to the plane (negative behind it), shape (n,), and normals (n, 3).
@@ -110,13 +103,10 @@ class PlaneObstacle:
         >>> d.tolist(), normal.tolist()
         ([-3.0], [[0.0, 1.0, 0.0]])
         """
-        return self._signed_distance(check_points("p", p))
-
-    def _signed_distance(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return (p - self.point) @ self.normal, np.broadcast_to(self.normal, p.shape)
+        return _geometry.plane_distance(self.point, self.normal, check_points("p", p))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class PathGoal:
     """Follow a polyline: seek the point ``lookahead`` further along it than the nearest one.
 
@@ -128,20 +118,27 @@ class PathGoal:
         Join the last vertex back to the first (a circuit).
     lookahead : float, > 0
         Arc length ahead of the boid's projection onto the path that it steers for.
+
+    Attributes
+    ----------
+    points : ndarray, shape (k + 1, 3)
+        The vertices of the k segments (a closed path repeats the first at the end).
+    arc_lengths : ndarray, shape (k + 1,)
+        Arc length s at each vertex, from 0 to :attr:`length`.
     """
 
-    points: npt.ArrayLike
-    closed: bool = False
-    lookahead: float = 2.0
+    points: np.ndarray
+    closed: bool
+    lookahead: float
+    arc_lengths: np.ndarray = field(init=False, repr=False)
 
-    def __post_init__(self) -> None:
-        if not isinstance(self.closed, (bool, np.bool_)):
-            raise ValueError(f"`closed` must be True or False; got {self.closed!r}")
-        object.__setattr__(self, "closed", bool(self.closed))
-        pts = check_points("points", self.points)
+    def __init__(self, points: npt.ArrayLike, closed: bool = False, lookahead: float = 2.0) -> None:
+        closed = check_flag("closed", closed)
+        object.__setattr__(self, "closed", closed)
+        pts = check_points("points", points)
         if pts.shape[0] < 2:
             raise ValueError(f"`points` must hold at least 2 vertices; got {pts.shape[0]}")
-        if self.closed:
+        if closed:
             pts = np.vstack([pts, pts[:1]])
         seg = np.diff(pts, axis=0)
         length = row_norms(seg)
@@ -151,13 +148,13 @@ class PathGoal:
                 " has zero length"
             )
         object.__setattr__(self, "points", pts)
-        object.__setattr__(self, "lookahead", bounded_positive("lookahead", self.lookahead))
-        object.__setattr__(self, "_s", np.concatenate([[0.0], np.cumsum(length)]))
+        object.__setattr__(self, "lookahead", bounded_positive("lookahead", lookahead))
+        object.__setattr__(self, "arc_lengths", np.concatenate([[0.0], np.cumsum(length)]))
 
     @property
     def length(self) -> float:
         """Total arc length of the path."""
-        return float(self._s[-1])
+        return float(self.arc_lengths[-1])
 
     def project(self, p: npt.ArrayLike) -> np.ndarray:
         """Arc length s of the nearest point of the path to each of p (n, 3); shape (n,).
@@ -167,28 +164,7 @@ class PathGoal:
         >>> PathGoal([[0, 0, 0], [4, 0, 0]]).project([[1.0, 2.0, 0.0]]).tolist()
         [1.0]
         """
-        return self._project(check_points("p", p))
-
-    def _project(self, p: np.ndarray) -> np.ndarray:
-        # every point against every segment, in blocks of points so that the (rows, k, 3)
-        # temporaries stay near a million numbers however many points and vertices
-        k = self.points.shape[0] - 1
-        rows = max(1, _PROJECT_BLOCK // k)
-        if p.shape[0] <= rows:
-            return self._project_block(p)
-        return np.concatenate(
-            [self._project_block(p[i : i + rows]) for i in range(0, p.shape[0], rows)]
-        )
-
-    def _project_block(self, p: np.ndarray) -> np.ndarray:
-        a, b = self.points[:-1], self.points[1:]
-        ab = b - a
-        rel = p[:, None, :] - a[None]  # (n, k, 3)
-        frac = np.clip(np.einsum("nki,ki->nk", rel, ab) / np.einsum("ki,ki->k", ab, ab), 0, 1)
-        gap = rel - frac[..., None] * ab
-        best = np.argmin(np.einsum("nki,nki->nk", gap, gap), axis=1)
-        rows = np.arange(p.shape[0])
-        return self._s[best] + frac[rows, best] * (self._s[best + 1] - self._s[best])
+        return _geometry.project_on_path(self.points, self.arc_lengths, check_points("p", p))
 
     def point_at(self, s: npt.ArrayLike) -> np.ndarray:
         """Points at arc lengths s (wrapped on a closed path, clamped on an open one).
@@ -200,11 +176,8 @@ class PathGoal:
         >>> PathGoal([[0, 0, 0], [4, 0, 0]]).point_at([1.0, 9.0]).tolist()
         [[1.0, 0.0, 0.0], [4.0, 0.0, 0.0]]
         """
-        return self._point_at(bounded_array("s", s))
-
-    def _point_at(self, s: np.ndarray) -> np.ndarray:
-        s = np.mod(s, self.length) if self.closed else np.clip(s, 0.0, self.length)
-        return np.stack([np.interp(s, self._s, self.points[:, c]) for c in range(3)], axis=-1)
+        s = bounded_array("s", s)
+        return _geometry.point_on_path(self.points, self.arc_lengths, self.closed, s)
 
 
 @dataclass(frozen=True, eq=False)
@@ -224,7 +197,7 @@ class LeaderGoal:
         )
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class MigrationGoal:
     """A migratory urge: fly in ``direction`` at ``speed``.
 
@@ -236,11 +209,27 @@ class MigrationGoal:
         Desired speed; defaults to the flock's ``cruise_speed``.
     """
 
-    direction: npt.ArrayLike
-    speed: float | None = None
+    direction: np.ndarray
+    speed: float | None
 
-    def __post_init__(self) -> None:
-        d = bounded_array("direction", self.direction, ndim=(1, 2), last_axis=3)
+    def __init__(self, direction: npt.ArrayLike, speed: float | None = None) -> None:
+        d = bounded_array("direction", direction, ndim=(1, 2), last_axis=3)
         object.__setattr__(self, "direction", unit_rows(d))
-        if self.speed is not None:
-            object.__setattr__(self, "speed", bounded_positive("speed", self.speed))
+        object.__setattr__(
+            self, "speed", None if speed is None else bounded_positive("speed", speed)
+        )
+
+
+def check_obstacles(name: str, obstacles: object) -> tuple[SphereObstacle | PlaneObstacle, ...]:
+    """Raise unless ``obstacles`` is a sequence of SphereObstacle or PlaneObstacle; a tuple."""
+    if isinstance(obstacles, (str, bytes)) or not isinstance(obstacles, (Sequence, set, frozenset)):
+        raise ValueError(
+            f"`{name}` must be a sequence of SphereObstacle or PlaneObstacle; "
+            f"got {type(obstacles).__name__}"
+        )
+    for k, ob in enumerate(obstacles):
+        if not isinstance(ob, (SphereObstacle, PlaneObstacle)):
+            raise ValueError(
+                f"`{name}[{k}]` must be a SphereObstacle or PlaneObstacle; got {type(ob).__name__}"
+            )
+    return tuple(obstacles)

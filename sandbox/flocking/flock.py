@@ -25,12 +25,20 @@ orientation for a model (:func:`quat_from_heading`).
 Neighbours come from a k-d tree (scipy's ``cKDTree.query_pairs``), so a step costs about
 N log N for a flock of bounded density instead of the N^2 of comparing every pair.
 
-The parts live in modules of their own, re-exported here so that ``sandbox.flocking.flock``
-stays the one import: :mod:`sandbox.flocking.neighbours` (who sees whom),
-:mod:`sandbox.flocking.environment` (obstacles and goals), :mod:`sandbox.flocking.urges`
-(the desired velocities), :mod:`sandbox.flocking.allocation` (negotiating them) and
-:mod:`sandbox.flocking.heading` (an orientation for the model); this module holds the
-parameters, the flock that steps them, its metrics and the scenes.
+The parts live in modules of their own, all re-exported by :mod:`sandbox.flocking`:
+:mod:`~sandbox.flocking.neighbours` (who sees whom), :mod:`~sandbox.flocking.environment`
+(obstacles and goals), :mod:`~sandbox.flocking.urges` (the desired velocities),
+:mod:`~sandbox.flocking.allocation` (negotiating them), :mod:`~sandbox.flocking.heading` (an
+orientation for the model) and :mod:`~sandbox.flocking.scenes` (ready-made flocks); this
+module holds the parameters, the flock that steps them, its clips and its metrics. A step
+runs the same math as those public functions, from :mod:`sandbox.flocking._kernel`, on state
+the flock checked once.
+
+The simulation contract, shared with :class:`sandbox.particles.ParticleSystem`: the state is
+``positions`` and ``velocities`` (n, 3) at time ``t``; ``step(dt)`` advances it and returns
+the simulation; ``run(steps, dt, record_every=1, progress=None)`` records a clip whose fields
+hold, frame by frame, the attributes of the same name (``positions``, ``velocities``,
+``quaternions`` ...); ``rng``, a numpy Generator or an integer seed, is a required argument.
 
 Conventions: positions ``p`` and velocities ``v`` of shape (n, 3), y up, seconds, angles in
 degrees only for ``fov``; quaternions scalar-first ``[s, x, y, z]``. Coordinates, lengths,
@@ -56,50 +64,40 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from ..checks import check_choice, check_int
+from ..checks import check_choice, check_int, check_rng
 from ..vectors import (
     MAX_MAGNITUDE,
     bounded_in_range,
     bounded_positive,
     bounded_real,
+    check_frames,
     check_points,
-    check_rng_arg,
-    check_unit,
     check_vec3,
     row_norms,
     unit_rows,
 )
-from .allocation import (
-    _allocate_acceleration,
-    _average_urges,
-    _clamp_norm,
-    _clamp_speed,
+from . import _kernel
+from .environment import (
+    LeaderGoal,
+    MigrationGoal,
+    PathGoal,
+    PlaneObstacle,
+    SphereObstacle,
+    check_obstacles,
 )
-from .environment import LeaderGoal, MigrationGoal, PathGoal, PlaneObstacle, SphereObstacle
 from .heading import quat_from_heading
 from .neighbours import (
     Neighbours,
     check_neighbours,
     find_neighbours,
     nearest_neighbour_distances,
-)
-from .urges import (
-    _alignment,
-    _avoidance,
-    _cohesion,
-    _external,
-    _leader,
-    _migration,
-    _path,
-    _separation,
-    _wander,
 )
 
 __all__ = [
@@ -111,11 +109,8 @@ __all__ = [
     "Flock",
     "FlockClip",
     "FlockParams",
-    "obstacle_course",
     "order_parameter",
-    "random_flock",
     "spread",
-    "turnback_scene",
 ]
 
 #: Urge names, in the default priority order (most important first).
@@ -138,6 +133,21 @@ purpose."""
 MAX_BOID_STEPS = 100_000_000
 """Most boid-steps (steps times boids) one :meth:`Flock.run` takes, a bound on its work;
 raise it (``sandbox.flocking.flock.MAX_BOID_STEPS = ...``) on purpose."""
+_CLIP_BYTES = 1 << 30
+
+
+def check_boids(name: str, n: object, low: int = 1, others: int = 0) -> int:
+    """A number of boids in [low, MAX_BOIDS - others] (``others`` boids join them); or raise.
+
+    Reads :data:`MAX_BOIDS` at the call, so that raising it on purpose reaches every entry.
+    """
+    return check_int(
+        name,
+        n,
+        low=low,
+        high=MAX_BOIDS - others,
+        hint=" (raise sandbox.flocking.flock.MAX_BOIDS on purpose)",
+    )
 
 
 # --------------------------------------------------------------------------- parameters
@@ -154,7 +164,7 @@ _DEFAULT_WEIGHTS = {
 }
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class FlockParams:
     """Everything a flock's behaviour depends on, validated once.
 
@@ -197,120 +207,160 @@ class FlockParams:
     drag : float, >= 0
         Linear drag coefficient: force drag (wind - v).
     mass : float, > 0
+
+    Raises
+    ------
+    ValueError
+        A value out of range or of the wrong kind, named.
+
+    Warns
+    -----
+    UserWarning
+        Obstacles with an avoidance field shorter than a boid's stopping distance
+        ``max_speed² / (2 max_accel)``.
     """
 
-    radius: float = 3.0
-    fov: float = 270.0
-    separation_radius: float = 1.0
-    max_neighbours: int | None = None
-    min_speed: float = 0.5
-    cruise_speed: float = 2.0
-    max_speed: float = 4.0
-    max_accel: float = 10.0
-    response_time: float = 0.5
-    combine: str = "allocate"
-    weights: Mapping[str, float] = field(default_factory=dict)
-    priorities: Sequence[str] = URGES
-    obstacles: Sequence[SphereObstacle | PlaneObstacle] = ()
-    avoid_distance: float = 2.0
-    avoid_strength: float = 20.0
-    path: PathGoal | None = None
-    leader: LeaderGoal | None = None
-    migration: MigrationGoal | None = None
-    gravity: npt.ArrayLike = (0.0, 0.0, 0.0)
-    wind: npt.ArrayLike = (0.0, 0.0, 0.0)
-    drag: float = 0.0
-    mass: float = 1.0
+    radius: float
+    fov: float
+    separation_radius: float
+    max_neighbours: int | None
+    min_speed: float
+    cruise_speed: float
+    max_speed: float
+    max_accel: float
+    response_time: float
+    combine: str
+    weights: Mapping[str, float]
+    priorities: tuple[str, ...]
+    obstacles: tuple[SphereObstacle | PlaneObstacle, ...]
+    avoid_distance: float
+    avoid_strength: float
+    path: PathGoal | None
+    leader: LeaderGoal | None
+    migration: MigrationGoal | None
+    gravity: np.ndarray
+    wind: np.ndarray
+    drag: float
+    mass: float
 
-    def __post_init__(self) -> None:
-        set_ = object.__setattr__  # frozen dataclass: normalise fields once here
-        for name in (
-            "radius",
-            "separation_radius",
-            "cruise_speed",
-            "max_speed",
-            "max_accel",
-            "response_time",
-            "avoid_distance",
-            "avoid_strength",
-            "mass",
+    def __init__(
+        self,
+        radius: float = 3.0,
+        fov: float = 270.0,
+        separation_radius: float = 1.0,
+        max_neighbours: int | None = None,
+        min_speed: float = 0.5,
+        cruise_speed: float = 2.0,
+        max_speed: float = 4.0,
+        max_accel: float = 10.0,
+        response_time: float = 0.5,
+        combine: str = "allocate",
+        weights: Mapping[str, float] | None = None,
+        priorities: Sequence[str] = URGES,
+        obstacles: Sequence[SphereObstacle | PlaneObstacle] = (),
+        avoid_distance: float = 2.0,
+        avoid_strength: float = 20.0,
+        path: PathGoal | None = None,
+        leader: LeaderGoal | None = None,
+        migration: MigrationGoal | None = None,
+        gravity: npt.ArrayLike = (0.0, 0.0, 0.0),
+        wind: npt.ArrayLike = (0.0, 0.0, 0.0),
+        drag: float = 0.0,
+        mass: float = 1.0,
+    ) -> None:
+        set_ = object.__setattr__  # a frozen dataclass: the fields are set once, here
+        for name, value in (
+            ("radius", radius),
+            ("separation_radius", separation_radius),
+            ("cruise_speed", cruise_speed),
+            ("max_speed", max_speed),
+            ("max_accel", max_accel),
+            ("response_time", response_time),
+            ("avoid_distance", avoid_distance),
+            ("avoid_strength", avoid_strength),
+            ("mass", mass),
         ):
-            set_(self, name, bounded_positive(name, getattr(self, name)))
-        set_(self, "drag", bounded_positive("drag", self.drag, strict=False))
-        set_(self, "fov", bounded_in_range("fov", self.fov, 0.0, 360.0))
-        set_(self, "min_speed", bounded_positive("min_speed", self.min_speed, strict=False))
-        if self.min_speed > self.max_speed:
+            set_(self, name, bounded_positive(name, value))
+        set_(self, "drag", bounded_positive("drag", drag, strict=False))
+        set_(self, "fov", bounded_in_range("fov", fov, 0.0, 360.0))
+        set_(self, "min_speed", self._speeds(min_speed))
+        if max_neighbours is not None:
+            max_neighbours = check_int("max_neighbours", max_neighbours, low=1)
+        set_(self, "max_neighbours", max_neighbours)
+        set_(self, "combine", check_choice("combine", combine, COMBINERS))
+        set_(self, "weights", _weights({} if weights is None else weights))
+        set_(self, "priorities", _priorities(priorities))
+        set_(self, "obstacles", check_obstacles("obstacles", obstacles))
+        set_(self, "path", _goal("path", path, PathGoal))
+        set_(self, "leader", _goal("leader", leader, LeaderGoal))
+        set_(self, "migration", _goal("migration", migration, MigrationGoal))
+        set_(self, "gravity", check_vec3("gravity", gravity))
+        set_(self, "wind", check_vec3("wind", wind))
+        if self.obstacles:
+            self._warn_if_boids_cannot_stop()
+
+    def _speeds(self, min_speed: float) -> float:
+        """The checked ``min_speed``, once ``cruise_speed`` and ``max_speed`` are set."""
+        low = bounded_positive("min_speed", min_speed, strict=False)
+        if low > self.max_speed:
             raise ValueError(
-                f"`min_speed` must lie in [0, `max_speed` = {self.max_speed:g}]; "
-                f"got {self.min_speed:g}"
+                f"`min_speed` must lie in [0, `max_speed` = {self.max_speed:g}]; got {low:g}"
             )
         if self.cruise_speed > self.max_speed:
             raise ValueError(
                 f"`cruise_speed` must not exceed `max_speed` ({self.max_speed:g}); "
                 f"got {self.cruise_speed:g}"
             )
-        if self.max_neighbours is not None:
-            set_(self, "max_neighbours", check_int("max_neighbours", self.max_neighbours, low=1))
-        check_choice("combine", self.combine, COMBINERS)
-        if not isinstance(self.weights, Mapping):
-            raise ValueError(
-                f"`weights` must be a mapping of urge name to weight; got "
-                f"{type(self.weights).__name__}"
-            )
-        weights = dict(_DEFAULT_WEIGHTS)
-        for name, w in dict(self.weights).items():
-            check_choice("weights key", name, URGES)
-            weights[name] = bounded_positive(f"weights[{name!r}]", w, strict=False)
-        set_(self, "weights", MappingProxyType(weights))  # read-only: change via replace()
-        if isinstance(self.priorities, str):
-            order = [self.priorities]
-        elif isinstance(self.priorities, (Sequence, set, frozenset)):
-            order = list(self.priorities)
-        else:
-            raise ValueError(
-                f"`priorities` must be a sequence of urge names; got "
-                f"{type(self.priorities).__name__}"
-            )
-        for name in order:
-            check_choice("priorities entry", name, URGES)
-        dupes = sorted({n for n in order if order.count(n) > 1})
-        if dupes:
-            raise ValueError(f"`priorities` must name each urge once; got {dupes} repeated")
-        set_(self, "priorities", tuple(order) + tuple(u for u in URGES if u not in order))
-        if isinstance(self.obstacles, (str, bytes)) or not isinstance(
-            self.obstacles, (Sequence, set, frozenset)
-        ):
-            raise ValueError(
-                f"`obstacles` must be a sequence of SphereObstacle or PlaneObstacle; "
-                f"got {type(self.obstacles).__name__}"
-            )
-        for k, ob in enumerate(self.obstacles):
-            if not isinstance(ob, (SphereObstacle, PlaneObstacle)):
-                raise ValueError(
-                    f"`obstacles[{k}]` must be a SphereObstacle or PlaneObstacle; "
-                    f"got {type(ob).__name__}"
-                )
-        set_(self, "obstacles", tuple(self.obstacles))
-        for name, kind in (
-            ("path", PathGoal),
-            ("leader", LeaderGoal),
-            ("migration", MigrationGoal),
-        ):
-            value = getattr(self, name)
-            if value is not None and not isinstance(value, kind):
-                raise ValueError(
-                    f"`{name}` must be None or a {kind.__name__}; got {type(value).__name__}"
-                )
-        set_(self, "gravity", check_vec3("gravity", self.gravity))
-        set_(self, "wind", check_vec3("wind", self.wind))
+        return low
+
+    def _warn_if_boids_cannot_stop(self) -> None:
+        """Warn when a boid at full speed cannot brake within the avoidance field."""
         stopping = self.max_speed**2 / (2 * self.max_accel)
-        if self.obstacles and stopping > self.avoid_distance:
+        if stopping > self.avoid_distance:
             warnings.warn(
                 f"a boid at max_speed {self.max_speed:g} needs {stopping:.3g} to stop with "
                 f"max_accel {self.max_accel:g}, more than avoid_distance "
                 f"{self.avoid_distance:g}: boids may enter obstacles",
                 stacklevel=3,
             )
+
+
+def _goal(name: str, goal: object, kind: type) -> Any:
+    """``goal`` if it is None or a ``kind``; or raise."""
+    if goal is not None and not isinstance(goal, kind):
+        raise ValueError(f"`{name}` must be None or a {kind.__name__}; got {type(goal).__name__}")
+    return goal
+
+
+def _weights(weights: object) -> Mapping[str, float]:
+    """The urge weights over the defaults, read-only (change them through replace())."""
+    if not isinstance(weights, Mapping):
+        raise ValueError(
+            f"`weights` must be a mapping of urge name to weight; got {type(weights).__name__}"
+        )
+    out = dict(_DEFAULT_WEIGHTS)
+    for name, w in dict(weights).items():
+        check_choice("weights key", name, URGES)
+        out[name] = bounded_positive(f"weights[{name!r}]", w, strict=False)
+    return MappingProxyType(out)
+
+
+def _priorities(priorities: object) -> tuple[str, ...]:
+    """The priority order: the names given, then the other urges in the default order."""
+    if isinstance(priorities, str):
+        order = [priorities]
+    elif isinstance(priorities, (Sequence, set, frozenset)):
+        order = list(priorities)
+    else:
+        raise ValueError(
+            f"`priorities` must be a sequence of urge names; got {type(priorities).__name__}"
+        )
+    for name in order:
+        check_choice("priorities entry", name, URGES)
+    dupes = sorted({n for n in order if order.count(n) > 1})
+    if dupes:
+        raise ValueError(f"`priorities` must name each urge once; got {dupes} repeated")
+    return tuple(order) + tuple(u for u in URGES if u not in order)
 
 
 # --------------------------------------------------------------------------- metrics
@@ -342,25 +392,72 @@ def spread(p: npt.ArrayLike) -> float:
     return float(np.sqrt(np.mean(np.sum((p - p.mean(axis=0)) ** 2, axis=1))))
 
 
-# --------------------------------------------------------------------------- the flock
+# --------------------------------------------------------------------------- the clip
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class FlockClip:
-    """A precomputed run: frames at times ``t`` (m,) of n boids.
+    """A recorded run of n boids: m frames at times ``t``, checked when it is made.
 
-    Attributes: ``t`` (m,), ``position`` and ``velocity`` (m, n, 3), ``quaternion``
-    (m, n, 4) scalar-first headings with bank, ``order`` (m,) mean alignment,
-    ``nearest_mean`` and ``nearest_min`` (m,) nearest-neighbour distances.
+    Each field holds, frame by frame, the flock's attribute of the same name.
+
+    Parameters
+    ----------
+    t : array-like, shape (m,)
+        Times (s), non-decreasing.
+    positions, velocities : array-like, shape (m, n, 3)
+    quaternions : array-like, shape (m, n, 4)
+        Scalar-first headings with bank ([s, x, y, z], unit).
+    order : array-like, shape (m,)
+        Mean alignment (:func:`order_parameter`) in [0, 1].
+    nearest_mean, nearest_min : array-like, shape (m,)
+        Mean and smallest nearest-neighbour distance, >= 0; NaN for a flock of one boid.
+
+    Examples
+    --------
+    >>> clip = FlockClip([0.0], [[[0, 0, 0]]], [[[1, 0, 0]]], [[[1, 0, 0, 0]]], [1.0],
+    ...                  [np.nan], [np.nan])
+    >>> clip.positions.shape, clip.quaternions.shape
+    ((1, 1, 3), (1, 1, 4))
     """
 
     t: np.ndarray
-    position: np.ndarray
-    velocity: np.ndarray
-    quaternion: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    quaternions: np.ndarray
     order: np.ndarray
     nearest_mean: np.ndarray
     nearest_min: np.ndarray
+
+    def __init__(
+        self,
+        t: npt.ArrayLike,
+        positions: npt.ArrayLike,
+        velocities: npt.ArrayLike,
+        quaternions: npt.ArrayLike,
+        order: npt.ArrayLike,
+        nearest_mean: npt.ArrayLike,
+        nearest_min: npt.ArrayLike,
+    ) -> None:
+        times = check_frames("t", t, (None,))
+        if times.size == 0 or np.any(np.diff(times) < 0):
+            raise ValueError(f"`t` must hold at least one time, non-decreasing; got {times}")
+        p = check_frames("positions", positions, (times.size, None, 3))
+        m, n = p.shape[:2]
+        set_ = object.__setattr__
+        set_(self, "t", times)
+        set_(self, "positions", p)
+        set_(self, "velocities", check_frames("velocities", velocities, (m, n, 3)))
+        set_(self, "quaternions", check_frames("quaternions", quaternions, (m, n, 4)))
+        set_(self, "order", check_frames("order", order, (m,)))
+        for name, value in (("nearest_mean", nearest_mean), ("nearest_min", nearest_min)):
+            d = check_frames(name, value, (m,), allow_nan=n == 1)  # one boid: nobody to measure
+            if np.any(d < 0):
+                raise ValueError(f"`{name}` must be non-negative; got {np.nanmin(d):g}")
+            set_(self, name, d)
+
+
+# --------------------------------------------------------------------------- the flock
 
 
 class Flock:
@@ -374,9 +471,17 @@ class Flock:
     rng : numpy.random.Generator or int
         Randomness of the wander urge; the same seed gives the same run.
 
+    Attributes
+    ----------
+    positions, velocities : ndarray, shape (n, 3)
+        Read-only views of the current state.
+    t : float
+        Time simulated so far.
+
     Examples
     --------
-    >>> flock = random_flock(50, np.random.default_rng(1))
+    >>> from sandbox.flocking import random_flock
+    >>> flock = random_flock(np.random.default_rng(1), 50)
     >>> flock.step(1 / 30).positions.shape
     (50, 3)
 
@@ -391,7 +496,7 @@ class Flock:
         rng: np.random.Generator | int,
     ) -> None:
         shape = np.shape(positions)
-        if len(shape) == 2 and shape[0] > MAX_BOIDS:
+        if len(shape) == 2 and shape[0] > MAX_BOIDS:  # before the positions are copied
             raise ValueError(
                 f"`positions`: {shape[0]:,} boids exceed the limit {MAX_BOIDS:,} "
                 "(raise sandbox.flocking.flock.MAX_BOIDS on purpose)"
@@ -404,7 +509,7 @@ class Flock:
         self._v = check_points("velocities", velocities, n)
         self._a = np.zeros_like(p)
         self.params = params
-        self._rng = check_rng_arg(rng)
+        self._rng = check_rng("rng", rng)
         self._warned_dt = False
         self.t = 0.0
 
@@ -416,19 +521,15 @@ class Flock:
     def params(self, value: FlockParams) -> None:
         if not isinstance(value, FlockParams):
             raise ValueError(f"`params` must be a FlockParams; got {type(value).__name__}")
-        if value.leader is not None and value.leader.index >= self._p.shape[0]:
+        n = self._p.shape[0]
+        if value.leader is not None and value.leader.index >= n:
             raise ValueError(
-                f"`leader.index` must be below the flock size {self._p.shape[0]}; "
-                f"got {value.leader.index}"
+                f"`leader.index` must be below the flock size {n}; got {value.leader.index}"
             )
-        if (
-            value.migration is not None
-            and value.migration.direction.ndim == 2
-            and value.migration.direction.shape[0] != self._p.shape[0]
-        ):
+        direction = None if value.migration is None else value.migration.direction
+        if direction is not None and direction.ndim == 2 and direction.shape[0] != n:
             raise ValueError(
-                f"`migration.direction` must have shape (3,) or "
-                f"({self._p.shape[0]}, 3); got {value.migration.direction.shape}"
+                f"`migration.direction` must have shape (3,) or ({n}, 3); got {direction.shape}"
             )
         self._params = value
 
@@ -464,28 +565,31 @@ class Flock:
 
         Urges with weight 0 or no goal set are left out. Wander draws from the flock's rng.
         ``neighbours``, when given, must be this flock's (``neighbours.n == len(flock)``).
-        The urges are those of :mod:`sandbox.flocking.urges`, called on the flock's own
-        checked state and parameters.
+        The urges are those of :mod:`sandbox.flocking.urges`, on the flock's own checked
+        state and parameters.
         """
-        pr = self._params
-        p, v = self._p, self._v
-        nb = self.neighbours() if neighbours is None else check_neighbours(neighbours, len(self))
+        pr, p, v = self._params, self._p, self._v
+        if neighbours is None:
+            nb = self.neighbours()
+        else:
+            nb = check_neighbours("neighbours", neighbours, len(self))
         make: dict[str, Callable[[], np.ndarray]] = {
-            "separation": lambda: _separation(v, nb, pr.separation_radius, pr.cruise_speed),
-            "alignment": lambda: _alignment(v, nb),
-            "cohesion": lambda: _cohesion(v, nb, pr.radius, pr.cruise_speed),
-            "wander": lambda: _wander(v, self._rng, pr.cruise_speed),
+            "separation": lambda: _kernel.separation(v, nb, pr.separation_radius, pr.cruise_speed),
+            "alignment": lambda: _kernel.alignment(v, nb),
+            "cohesion": lambda: _kernel.cohesion(v, nb, pr.radius, pr.cruise_speed),
+            "wander": lambda: _kernel.wander(v, self._rng, pr.cruise_speed),
         }
         if pr.obstacles:
-            make["avoidance"] = lambda: _avoidance(
+            make["avoidance"] = lambda: _kernel.avoidance(
                 p, v, pr.obstacles, pr.avoid_distance, pr.avoid_strength, pr.response_time
             )
-        if pr.path is not None:
-            make["path"] = lambda: _path(p, pr.path, pr.cruise_speed)
-        if pr.leader is not None:
-            make["leader"] = lambda: _leader(p, v, pr.leader, pr.max_speed, pr.response_time)
-        if pr.migration is not None:
-            make["migration"] = lambda: _migration(v, pr.migration, pr.cruise_speed)
+        path, leader, migration = pr.path, pr.leader, pr.migration
+        if path is not None:
+            make["path"] = lambda: _kernel.path(p, path, pr.cruise_speed)
+        if leader is not None:
+            make["leader"] = lambda: _kernel.leader(p, v, leader, pr.max_speed, pr.response_time)
+        if migration is not None:
+            make["migration"] = lambda: _kernel.migration(v, migration, pr.cruise_speed)
         return {
             name: make[name]() for name in pr.priorities if name in make and pr.weights[name] > 0
         }
@@ -497,17 +601,17 @@ class Flock:
         allocation (as :meth:`desired_velocities` returns them); None computes them.
         """
         pr = self._params
-        desired = self.desired_velocities() if desired is None else self._check_desired(desired)
-        if not desired:
+        wanted = self.desired_velocities() if desired is None else self._check_desired(desired)
+        if not wanted:
             return np.zeros_like(self._v)
-        names = list(desired)
-        requests = np.stack([(desired[k] - self._v) / pr.response_time for k in names])
+        names = list(wanted)
+        requests = np.stack([(wanted[k] - self._v) / pr.response_time for k in names])
         w = np.array([pr.weights[k] for k in names])
         if pr.combine == "allocate":
-            return _allocate_acceleration(requests * w[:, None, None], pr.max_accel)
+            return _kernel.allocate_acceleration(requests * w[:, None, None], pr.max_accel)
         if not w.sum() > 0:
             return np.zeros_like(self._v)
-        return _clamp_norm(_average_urges(requests, w), pr.max_accel)
+        return _kernel.clamp_norm(_kernel.average_urges(requests, w), pr.max_accel)
 
     def _check_desired(self, desired: object) -> dict[str, np.ndarray]:
         if not isinstance(desired, Mapping):
@@ -538,8 +642,8 @@ class Flock:
                 "dt)",
                 stacklevel=2,
             )
-        a = self.steering() + _external(self._v, pr.gravity, pr.wind, pr.drag / pr.mass)
-        v_new = _clamp_speed(self._v + a * dt, pr.min_speed, pr.max_speed)
+        a = self.steering() + _kernel.external(self._v, pr.gravity, pr.wind, pr.drag / pr.mass)
+        v_new = _kernel.clamp_speed(self._v + a * dt, pr.min_speed, pr.max_speed)
         p_new = self._p + v_new * dt
         reach = float(np.max(np.abs(p_new))) if p_new.size else 0.0
         if not reach <= MAX_MAGNITUDE:
@@ -590,32 +694,9 @@ class Flock:
             boid-steps, or a clip over 1 GiB; all checked before the first step.
         """
         dt = bounded_positive("dt", dt)
-        n = len(self)
-        steps = check_int(
-            "steps",
-            steps,
-            low=1,
-            high=MAX_STEPS,
-            hint=" (raise sandbox.flocking.flock.MAX_STEPS on purpose)",
-        )
-        if steps * n > MAX_BOID_STEPS:
-            raise ValueError(
-                f"`steps` = {steps:,} of {n:,} boids is {steps * n:,} boid-steps, "
-                f"above the limit {MAX_BOID_STEPS:,} (take fewer steps or boids, "
-                "or raise sandbox.flocking.flock.MAX_BOID_STEPS on purpose)"
-            )
-        record_every = check_int("record_every", record_every, low=1)
-        if progress is not None and not callable(progress):
-            raise ValueError(
-                f"`progress` must be None or a callable(done, total); got {type(progress).__name__}"
-            )
+        steps, record_every = self._check_run(steps, record_every, progress)
         bank = bounded_real("bank", bank)
-        m = steps // record_every + 1
-        if m * n * 13 * 8 > 1 << 30:
-            raise ValueError(
-                f"a clip of {m:,} frames of {n:,} boids needs over 1 GiB; "
-                "record fewer frames (record_every) or fewer boids"
-            )
+        n, m = len(self), steps // record_every + 1
         t = np.empty(m)
         P, V, Q = np.empty((m, n, 3)), np.empty((m, n, 3)), np.empty((m, n, 4))
         order, near_mean, near_min = np.empty(m), np.empty(m), np.empty(m)
@@ -639,134 +720,31 @@ class Flock:
                 progress(k, steps)
         return FlockClip(t, P, V, Q, order, near_mean, near_min)
 
-
-# --------------------------------------------------------------------------- scenes
-
-
-def random_flock(
-    n: int,
-    rng: np.random.Generator | int,
-    params: FlockParams | None = None,
-    center: npt.ArrayLike = (0.0, 0.0, 0.0),
-    size: float = 5.0,
-    heading: npt.ArrayLike = (1.0, 0.0, 0.0),
-    jitter: float = 0.5,
-    speed: float | None = None,
-) -> Flock:
-    """A flock of n boids uniform in a cube of edge ``size``, flying roughly along ``heading``.
-
-    Velocities are ``speed`` (default cruise speed) along heading plus Gaussian jitter of
-    that relative size.
-    """
-    n = check_int(
-        "n", n, low=1, high=MAX_BOIDS, hint=" (raise sandbox.flocking.flock.MAX_BOIDS on purpose)"
-    )
-    gen = check_rng_arg(rng)
-    params = FlockParams() if params is None else params
-    if not isinstance(params, FlockParams):
-        raise ValueError(f"`params` must be None or a FlockParams; got {type(params).__name__}")
-    c = check_vec3("center", center)
-    size = bounded_positive("size", size)
-    speed = params.cruise_speed if speed is None else bounded_positive("speed", speed)
-    h = check_unit("heading", heading)
-    jitter = bounded_positive("jitter", jitter, strict=False)
-    p = c + gen.uniform(-size / 2, size / 2, (n, 3))
-    v = speed * (h + jitter * gen.standard_normal((n, 3)))
-    return Flock(p, v, params, gen)
-
-
-def obstacle_course(
-    n: int, rng: np.random.Generator | int, combine: str = "allocate", **overrides: Any
-) -> Flock:
-    """A flock migrating along +x through a row of spheres above a ground plane (y = 0).
-
-    The flock starts round (-14, 4, 0); spheres of radius 1.5-2.5 stand between x = -4 and
-    x = 10. ``overrides`` replace fields of the scene's :class:`FlockParams`.
-    """
-    n = check_int(
-        "n", n, low=1, high=MAX_BOIDS, hint=" (raise sandbox.flocking.flock.MAX_BOIDS on purpose)"
-    )
-    obstacles = (
-        SphereObstacle((-4.0, 4.0, 1.5), 2.0),
-        SphereObstacle((1.0, 3.0, -2.5), 2.5),
-        SphereObstacle((2.0, 5.5, 3.5), 1.5),
-        SphereObstacle((7.0, 4.0, 0.0), 2.0),
-        PlaneObstacle((0.0, 0.0, 0.0), (0.0, 1.0, 0.0)),
-    )
-    base = dict(
-        radius=2.5,
-        fov=270.0,
-        separation_radius=0.9,
-        min_speed=1.0,
-        cruise_speed=3.0,
-        max_speed=4.0,
-        max_accel=12.0,
-        response_time=0.4,
-        combine=combine,
-        obstacles=obstacles,
-        avoid_distance=1.5,
-        avoid_strength=30.0,
-        migration=MigrationGoal((1.0, 0.0, 0.0)),
-        weights={"cohesion": 0.5, "migration": 0.6, "wander": 0.3},
-    )
-    base.update(overrides)
-    params = FlockParams(**base)
-    gen = check_rng_arg(rng)
-    flock = random_flock(
-        n,
-        gen,
-        params,
-        center=(-14.0, 4.0, 0.0),
-        size=max(3.0, n ** (1 / 3)),
-        heading=(1.0, 0.0, 0.0),
-        jitter=0.3,
-    )
-    return flock
-
-
-def turnback_scene(
-    combine: str = "allocate", n_followers: int = 12, rng: np.random.Generator | int = 0
-) -> Flock:
-    """Opposing urges: the leader turns back west while the followers' migration says east.
-
-    Everyone starts flying east. Boid 0, the leader, 4 ahead of the followers (spread round
-    (0, 5, 0)), migrates along -x and so turns back. The followers feel a leader urge and a
-    migratory urge along +x of the same weight and the same speed (both saturate at
-    ``max_speed``). Plain averaging cancels the two: the followers slow down and hover,
-    "moving nowhere", while the leader flies off. Allocation (leader before migration)
-    serves the leader urge first, and they turn and follow; the budget left over still goes
-    to migration, so they trail the leader at about half its speed.
-    """
-    check_choice("combine", combine, COMBINERS)
-    n_followers = check_int(
-        "n_followers",
-        n_followers,
-        low=0,
-        high=MAX_BOIDS - 1,
-        hint=" (raise sandbox.flocking.flock.MAX_BOIDS on purpose)",
-    )
-    gen = check_rng_arg(rng)
-    n = n_followers + 1
-    direction = np.tile([1.0, 0.0, 0.0], (n, 1))
-    direction[0] = (-1.0, 0.0, 0.0)
-    params = FlockParams(
-        radius=2.0,
-        fov=360.0,
-        separation_radius=0.8,
-        min_speed=0.0,
-        cruise_speed=3.0,
-        max_speed=3.0,
-        max_accel=6.0,
-        response_time=0.5,
-        combine=combine,
-        leader=LeaderGoal(0, distance=1.5),
-        migration=MigrationGoal(direction),
-        weights={"alignment": 0.0, "cohesion": 0.0},
-        priorities=("separation", "leader", "migration"),
-    )
-    p = np.empty((n, 3))
-    p[0] = (4.0, 5.0, 0.0)
-    p[1:] = (0.0, 5.0, 0.0) + gen.uniform(-1.5, 1.5, (n_followers, 3))
-    v = np.zeros((n, 3))
-    v[:, 0] = 3.0
-    return Flock(p, v, params, gen)
+    def _check_run(self, steps: object, record_every: object, progress: object) -> tuple[int, int]:
+        """Checked ``steps`` and ``record_every`` of a run, within its guards."""
+        n = len(self)
+        steps = check_int(
+            "steps",
+            steps,
+            low=1,
+            high=MAX_STEPS,
+            hint=" (raise sandbox.flocking.flock.MAX_STEPS on purpose)",
+        )
+        if steps * n > MAX_BOID_STEPS:
+            raise ValueError(
+                f"`steps` = {steps:,} of {n:,} boids is {steps * n:,} boid-steps, "
+                f"above the limit {MAX_BOID_STEPS:,} (take fewer steps or boids, "
+                "or raise sandbox.flocking.flock.MAX_BOID_STEPS on purpose)"
+            )
+        every = check_int("record_every", record_every, low=1)
+        if progress is not None and not callable(progress):
+            raise ValueError(
+                f"`progress` must be None or a callable(done, total); got {type(progress).__name__}"
+            )
+        m = steps // every + 1
+        if m * n * 13 * 8 > _CLIP_BYTES:
+            raise ValueError(
+                f"a clip of {m:,} frames of {n:,} boids needs over 1 GiB; "
+                "record fewer frames (record_every) or fewer boids"
+            )
+        return steps, every

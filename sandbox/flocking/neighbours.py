@@ -41,6 +41,7 @@ from scipy.spatial.distance import cdist
 
 from ..checks import check_choice, check_int
 from ..vectors import (
+    EPS,
     bounded_array,
     bounded_in_range,
     bounded_positive,
@@ -48,6 +49,7 @@ from ..vectors import (
     row_norms,
     unit_rows,
 )
+from . import _kernel
 
 __all__ = ["MAX_PAIRS", "Neighbours", "find_neighbours", "nearest_neighbour_distances"]
 
@@ -146,30 +148,18 @@ class Neighbours:
             raise ValueError(
                 f"`values` must have one row per pair ({self.i.shape[0]}); got shape {arr.shape}"
             )
-        return self._sum(arr)
-
-    def _sum(self, values: np.ndarray) -> np.ndarray:
-        if values.ndim == 1:
-            return np.bincount(self.i, weights=values, minlength=self.n)
-        return np.stack(
-            [
-                np.bincount(self.i, weights=values[:, c], minlength=self.n)
-                for c in range(values.shape[1])
-            ],
-            axis=-1,
-        )
+        return _kernel.pair_sum(self, arr)
 
 
-def check_neighbours(neighbours: object, n: int) -> Neighbours:
+def check_neighbours(name: str, neighbours: object, n: int) -> Neighbours:
     """Raise unless ``neighbours`` is a :class:`Neighbours` of a flock of n boids; return it."""
     if not isinstance(neighbours, Neighbours):
         raise ValueError(
-            f"`neighbours` must be a Neighbours (from find_neighbours); got "
-            f"{type(neighbours).__name__}"
+            f"`{name}` must be a Neighbours (from find_neighbours); got {type(neighbours).__name__}"
         )
     if neighbours.n != n:
         raise ValueError(
-            f"`neighbours` must belong to a flock of {n} boids; got one built for {neighbours.n}"
+            f"`{name}` must belong to a flock of {n} boids; got one built for {neighbours.n}"
         )
     return neighbours
 
@@ -268,45 +258,12 @@ def find_neighbours(
         v = check_points("v", v, n)
     elif fov < 360.0:
         raise ValueError("`v` is needed to apply a field of view below 360 degrees")
-    tree = None
-    if n * (n - 1) / 2 > MAX_PAIRS and _pair_bound(p, radius) > MAX_PAIRS:
-        tree = cKDTree(p, balanced_tree=False, compact_nodes=False)
-        pairs = (int(tree.count_neighbors(tree, radius)) - n) // 2
-        if pairs > MAX_PAIRS:
-            raise ValueError(
-                f"`radius` {radius:g} is large for these {n:,} boids: {pairs:,} neighbour "
-                f"pairs, above the limit {MAX_PAIRS:,} (lower the radius or raise "
-                "sandbox.flocking.neighbours.MAX_PAIRS)"
-            )
-    if method == "kdtree":
-        # the sliding-midpoint tree without node compaction builds in about half the time
-        # of the default median tree and answers as fast (benchmarks/bench_boids.py)
-        if tree is None:
-            tree = cKDTree(p, balanced_tree=False, compact_nodes=False)
-        pairs = tree.query_pairs(radius, output_type="ndarray")
-        a, b = pairs[:, 0], pairs[:, 1]
-    else:
-        a, b = _brute_pairs(p, radius)
-    # np.take and np.compress: several times faster than fancy and boolean indexing here
+    a, b = _candidate_pairs(p, radius, method)
+    # np.take and np.compress rather than fancy and boolean indexing: faster here
     half = np.take(p, b, axis=0) - np.take(p, a, axis=0)  # p_b - p_a, pairs a < b
     half_distance = row_norms(half)
-    if fov < 360.0:
-        unit = unit_rows(v)
-        at_rest = row_norms(unit) < 0.5  # no heading: sees all round
-        limit = np.cos(np.radians(fov / 2)) * half_distance - 1e-12
-        a_sees_b = np.einsum("mi,mi->m", np.take(unit, a, axis=0), half) >= limit
-        b_sees_a = -np.einsum("mi,mi->m", np.take(unit, b, axis=0), half) >= limit
-        if at_rest.any():
-            a_sees_b |= np.take(at_rest, a)
-            b_sees_a |= np.take(at_rest, b)
-        i = np.concatenate([np.compress(a_sees_b, a), np.compress(b_sees_a, b)])
-        j = np.concatenate([np.compress(a_sees_b, b), np.compress(b_sees_a, a)])
-        offset = np.concatenate(
-            [np.compress(a_sees_b, half, axis=0), -np.compress(b_sees_a, half, axis=0)]
-        )
-        distance = np.concatenate(
-            [np.compress(a_sees_b, half_distance), np.compress(b_sees_a, half_distance)]
-        )
+    if fov < 360.0 and v is not None:  # v is given whenever fov < 360 (checked above)
+        i, j, offset, distance = _in_view(a, b, half, half_distance, v, fov)
     else:
         i, j = np.concatenate([a, b]), np.concatenate([b, a])
         offset = np.concatenate([half, -half])
@@ -318,6 +275,61 @@ def find_neighbours(
         order = order[rank < max_neighbours]
         i, j, offset, distance = i[order], j[order], offset[order], distance[order]
     return Neighbours._trusted(i, j, offset, distance, n)
+
+
+def _candidate_pairs(p: np.ndarray, radius: float, method: str) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs a < b of points within ``radius``, after the :data:`MAX_PAIRS` guard."""
+    n = p.shape[0]
+    tree = None
+    if n * (n - 1) / 2 > MAX_PAIRS and _pair_bound(p, radius) > MAX_PAIRS:
+        tree = cKDTree(p, balanced_tree=False, compact_nodes=False)
+        pairs = (int(tree.count_neighbors(tree, radius)) - n) // 2
+        if pairs > MAX_PAIRS:
+            raise ValueError(
+                f"`radius` {radius:g} is large for these {n:,} boids: {pairs:,} neighbour "
+                f"pairs, above the limit {MAX_PAIRS:,} (lower the radius or raise "
+                "sandbox.flocking.neighbours.MAX_PAIRS)"
+            )
+    if method != "kdtree":
+        return _brute_pairs(p, radius)
+    if tree is None:
+        # the sliding-midpoint tree without node compaction: it builds faster than the
+        # default median tree and answers as fast (benchmarks/bench_boids.py, design notes)
+        tree = cKDTree(p, balanced_tree=False, compact_nodes=False)
+    found = tree.query_pairs(radius, output_type="ndarray")
+    return found[:, 0], found[:, 1]
+
+
+def _in_view(
+    a: np.ndarray,
+    b: np.ndarray,
+    half: np.ndarray,
+    half_distance: np.ndarray,
+    v: np.ndarray,
+    fov: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The directed pairs (i, j, offset, distance) of the pairs a < b that see each other.
+
+    ``half`` is p_b - p_a; i sees j when the angle between v_i and p_j - p_i is at most
+    fov / 2, and a boid at rest has no heading and sees all round.
+    """
+    unit = unit_rows(v)
+    at_rest = row_norms(unit) < 0.5
+    limit = np.cos(np.radians(fov / 2)) * half_distance - EPS
+    a_sees_b = np.einsum("mi,mi->m", np.take(unit, a, axis=0), half) >= limit
+    b_sees_a = -np.einsum("mi,mi->m", np.take(unit, b, axis=0), half) >= limit
+    if at_rest.any():
+        a_sees_b |= np.take(at_rest, a)
+        b_sees_a |= np.take(at_rest, b)
+    i = np.concatenate([np.compress(a_sees_b, a), np.compress(b_sees_a, b)])
+    j = np.concatenate([np.compress(a_sees_b, b), np.compress(b_sees_a, a)])
+    offset = np.concatenate(
+        [np.compress(a_sees_b, half, axis=0), -np.compress(b_sees_a, half, axis=0)]
+    )
+    distance = np.concatenate(
+        [np.compress(a_sees_b, half_distance), np.compress(b_sees_a, half_distance)]
+    )
+    return i, j, offset, distance
 
 
 def nearest_neighbour_distances(p: npt.ArrayLike) -> np.ndarray:

@@ -11,7 +11,9 @@ budget of :mod:`sandbox.flocking.allocation`.
 
 Each function is pure: arrays and a :class:`~sandbox.flocking.neighbours.Neighbours` in, a new
 (n, 3) array of desired velocities out; :class:`sandbox.flocking.flock.Flock` turns them into
-requests ``w (v_desired - v) / τ`` and negotiates them.
+requests ``w (v_desired - v) / τ`` and negotiates them. Each checks its arguments and runs
+its formula from :mod:`sandbox.flocking._kernel`, the code a flock's step runs on its own
+checked state.
 
 Conventions: positions ``p`` and velocities ``v`` of shape (n, 3), y up, seconds; a boid
 with nothing to respond to keeps its own velocity (no request). Coordinates and parameters
@@ -35,17 +37,17 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from ..vectors import (
-    EPS,
-    bounded_positive,
-    check_points,
-    check_rng_arg,
-    check_vec3,
-    row_norms,
-    unit_rows,
+from ..checks import check_rng
+from ..vectors import bounded_positive, check_points, check_vec3
+from . import _kernel
+from .environment import (
+    LeaderGoal,
+    MigrationGoal,
+    PathGoal,
+    PlaneObstacle,
+    SphereObstacle,
+    check_obstacles,
 )
-from .allocation import _clamp_norm
-from .environment import LeaderGoal, MigrationGoal, PathGoal, PlaneObstacle, SphereObstacle
 from .neighbours import Neighbours, check_neighbours
 
 __all__ = [
@@ -62,10 +64,10 @@ __all__ = [
 ]
 
 
-def _state(p: npt.ArrayLike | None, v: npt.ArrayLike) -> tuple[np.ndarray | None, np.ndarray]:
-    """Checked velocities (n, 3) and, when given, positions of the same shape."""
+def _state(p: npt.ArrayLike, v: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Checked positions and velocities, both (n, 3)."""
     v = check_points("v", v)
-    return (None if p is None else check_points("p", p, v.shape[0])), v
+    return check_points("p", p, v.shape[0]), v
 
 
 def _check_kind(name: str, value: object, kind: type | tuple[type, ...]) -> None:
@@ -112,20 +114,12 @@ def separation_velocity(
     [[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
     """
     _, v = _state(p, v)
-    nb = check_neighbours(neighbours, v.shape[0])
-    return _separation(
+    return _kernel.separation(
         v,
-        nb,
+        check_neighbours("neighbours", neighbours, v.shape[0]),
         bounded_positive("separation_radius", separation_radius),
         bounded_positive("speed", speed, strict=False),
     )
-
-
-def _separation(v: np.ndarray, nb: Neighbours, rs: float, speed: float) -> np.ndarray:
-    d = nb.distance
-    w = np.divide(np.clip(1.0 - d / rs, 0.0, None), d, out=np.zeros_like(d), where=d > EPS)
-    push = -nb._sum(nb.offset * w[:, None])
-    return v + speed * push
 
 
 def alignment_velocity(v: npt.ArrayLike, neighbours: Neighbours) -> np.ndarray:
@@ -151,17 +145,8 @@ def alignment_velocity(v: npt.ArrayLike, neighbours: Neighbours) -> np.ndarray:
     >>> alignment_velocity(v, find_neighbours(p, 2.0)).tolist()
     [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
     """
-    _, v = _state(None, v)
-    return _alignment(v, check_neighbours(neighbours, v.shape[0]))
-
-
-def _alignment(v: np.ndarray, nb: Neighbours) -> np.ndarray:
-    count = nb.count()
-    total = nb._sum(np.take(v, nb.j, axis=0))
-    seen = count > 0
-    out = v.copy()
-    out[seen] = total[seen] / count[seen, None]
-    return out
+    v = check_points("v", v)
+    return _kernel.alignment(v, check_neighbours("neighbours", neighbours, v.shape[0]))
 
 
 def cohesion_velocity(
@@ -196,19 +181,12 @@ def cohesion_velocity(
     [[1.5, 0.0, 0.0], [-1.5, 0.0, 0.0]]
     """
     _, v = _state(p, v)
-    nb = check_neighbours(neighbours, v.shape[0])
-    return _cohesion(
-        v, nb, bounded_positive("radius", radius), bounded_positive("speed", speed, strict=False)
+    return _kernel.cohesion(
+        v,
+        check_neighbours("neighbours", neighbours, v.shape[0]),
+        bounded_positive("radius", radius),
+        bounded_positive("speed", speed, strict=False),
     )
-
-
-def _cohesion(v: np.ndarray, nb: Neighbours, r: float, speed: float) -> np.ndarray:
-    count = nb.count()
-    seen = count > 0
-    mean_offset = nb._sum(nb.offset)
-    out = v.copy()
-    out[seen] = speed * mean_offset[seen] / (count[seen, None] * r)
-    return out
 
 
 def avoidance_velocity(
@@ -253,48 +231,14 @@ def avoidance_velocity(
     [[1.0, 1.0, 0.0]]
     """
     p, v = _state(p, v)
-    obstacles = _obstacles(obstacles)
-    return _avoidance(
+    return _kernel.avoidance(
         p,
         v,
-        obstacles,
+        check_obstacles("obstacles", obstacles),
         bounded_positive("distance", distance),
         bounded_positive("strength", strength),
         bounded_positive("response_time", response_time),
     )
-
-
-def _obstacles(obstacles: object) -> tuple[SphereObstacle | PlaneObstacle, ...]:
-    if isinstance(obstacles, (str, bytes)) or not isinstance(obstacles, (Sequence, set, frozenset)):
-        raise ValueError(
-            f"`obstacles` must be a sequence of SphereObstacle or PlaneObstacle; "
-            f"got {type(obstacles).__name__}"
-        )
-    for k, ob in enumerate(obstacles):
-        if not isinstance(ob, (SphereObstacle, PlaneObstacle)):
-            raise ValueError(
-                f"`obstacles[{k}]` must be a SphereObstacle or PlaneObstacle; "
-                f"got {type(ob).__name__}"
-            )
-    return tuple(obstacles)
-
-
-def _avoidance(
-    p: np.ndarray,
-    v: np.ndarray,
-    obstacles: Sequence[SphereObstacle | PlaneObstacle],
-    D: float,
-    k: float,
-    tau: float,
-) -> np.ndarray:
-    accel = np.zeros_like(p)
-    for ob in obstacles:
-        d, normal = ob._signed_distance(p)
-        near = d < D
-        if near.any():
-            dn = np.maximum(d[near], D * 1e-3)
-            accel[near] += (k * (1.0 / dn - 1.0 / D))[:, None] * normal[near]
-    return v + tau * accel
 
 
 def path_velocity(p: npt.ArrayLike, v: npt.ArrayLike, path: PathGoal, speed: float) -> np.ndarray:
@@ -311,19 +255,7 @@ def path_velocity(p: npt.ArrayLike, v: npt.ArrayLike, path: PathGoal, speed: flo
     """
     p, v = _state(p, v)
     _check_kind("path", path, PathGoal)
-    return _path(p, path, bounded_positive("speed", speed, strict=False))
-
-
-def _path(p: np.ndarray, path: PathGoal, speed: float) -> np.ndarray:
-    s = path._project(p) + path.lookahead
-    target = path._point_at(s)
-    to_target = target - p
-    gap = row_norms(to_target)
-    if path.closed:
-        scale = np.full_like(gap, speed)
-    else:
-        scale = speed * np.minimum(1.0, gap / path.lookahead)
-    return unit_rows(to_target) * scale[:, None]
+    return _kernel.path(p, path, bounded_positive("speed", speed, strict=False))
 
 
 def leader_velocity(
@@ -349,23 +281,13 @@ def leader_velocity(
     n = p.shape[0]
     if leader.index >= n:
         raise ValueError(f"`leader.index` must be below the flock size {n}; got {leader.index}")
-    return _leader(
+    return _kernel.leader(
         p,
         v,
         leader,
         bounded_positive("max_speed", max_speed),
         bounded_positive("response_time", response_time),
     )
-
-
-def _leader(
-    p: np.ndarray, v: np.ndarray, leader: LeaderGoal, max_speed: float, tau: float
-) -> np.ndarray:
-    vl = v[leader.index]
-    slot = p[leader.index] - leader.distance * unit_rows(vl)
-    out = _clamp_norm(vl + (slot - p) / tau, max_speed)
-    out[leader.index] = vl
-    return out
 
 
 def migration_velocity(v: npt.ArrayLike, migration: MigrationGoal, speed: float) -> np.ndarray:
@@ -379,23 +301,14 @@ def migration_velocity(v: npt.ArrayLike, migration: MigrationGoal, speed: float)
     >>> migration_velocity([[1.0, 0, 0]], MigrationGoal((0, 2.0, 0)), 3.0).tolist()
     [[0.0, 3.0, 0.0]]
     """
-    _, v = _state(None, v)
+    v = check_points("v", v)
     _check_kind("migration", migration, MigrationGoal)
     if migration.direction.ndim == 2 and migration.direction.shape[0] != v.shape[0]:
         raise ValueError(
             f"`migration.direction` must have shape (3,) or ({v.shape[0]}, 3); "
             f"got {migration.direction.shape}"
         )
-    return _migration(v, migration, bounded_positive("speed", speed, strict=False))
-
-
-def _migration(v: np.ndarray, migration: MigrationGoal, speed: float) -> np.ndarray:
-    d = np.broadcast_to(migration.direction, v.shape)
-    speed = migration.speed if migration.speed is not None else speed
-    out = d * speed
-    idle = ~d.any(axis=1)
-    out[idle] = v[idle]
-    return out
+    return _kernel.migration(v, migration, bounded_positive("speed", speed, strict=False))
 
 
 def wander_velocity(v: npt.ArrayLike, rng: np.random.Generator | int, speed: float) -> np.ndarray:
@@ -409,12 +322,8 @@ def wander_velocity(v: npt.ArrayLike, rng: np.random.Generator | int, speed: flo
     >>> np.allclose(np.linalg.norm(out, axis=1), 2.0)
     True
     """
-    _, v = _state(None, v)
-    return _wander(v, check_rng_arg(rng), bounded_positive("speed", speed, strict=False))
-
-
-def _wander(v: np.ndarray, rng: np.random.Generator, speed: float) -> np.ndarray:
-    return v + speed * unit_rows(rng.standard_normal(v.shape))
+    v = check_points("v", v)
+    return _kernel.wander(v, check_rng("rng", rng), bounded_positive("speed", speed, strict=False))
 
 
 def external_acceleration(
@@ -431,14 +340,10 @@ def external_acceleration(
     >>> external_acceleration([[1.0, 0, 0]], gravity=(0, -10, 0), drag=2.0, mass=2.0).tolist()
     [[-1.0, -10.0, 0.0]]
     """
-    _, v = _state(None, v)
+    v = check_points("v", v)
     g, w = check_vec3("gravity", gravity), check_vec3("wind", wind)
     k = bounded_positive("drag", drag, strict=False) / bounded_positive("mass", mass)
-    return _external(v, g, w, k)
-
-
-def _external(v: np.ndarray, g: np.ndarray, w: np.ndarray, k: float) -> np.ndarray:
-    return np.broadcast_to(g, v.shape) + k * (w - v)
+    return _kernel.external(v, g, w, k)
 
 
 def external_velocity(
@@ -456,5 +361,5 @@ def external_velocity(
     >>> external_velocity([[1.0, 0.0, 0.0]], 0.5, gravity=(0, -10, 0)).tolist()
     [[1.0, -5.0, 0.0]]
     """
-    _, v = _state(None, v)
+    v = check_points("v", v)
     return v + bounded_positive("dt", dt) * external_acceleration(v, gravity, wind, drag, mass)

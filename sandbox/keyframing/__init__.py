@@ -8,6 +8,13 @@ from .interval_lookup import (
     IntervalLookup,
     search_interval,
 )
+from .keyed_curve import (
+    Interpolant,
+    KeyedCurve,
+    SegmentTimes,
+    check_key_times,
+    frame_times,
+)
 from .keysets import (
     Animation,
     delete_key,
@@ -16,36 +23,37 @@ from .keysets import (
     nearest_key,
 )
 from .track import (
-    check_keys,
     END_CONDITIONS,
-    EXTRAPOLATIONS,
-    frame_times,
-    hermite_segment,
-    INTERPOLATIONS,
-    KeyedSpan,
+    TRACK_EXTRAPOLATIONS,
+    TRACK_INTERPOLATIONS,
     Keys,
+    Track,
+    check_keys,
+    hermite_segment,
     printed_tcb_tangents,
     tcb_tangents,
-    Track,
 )
 
 __all__ = [
     "Animation",
+    "check_key_times",
     "check_keys",
     "delete_key",
     "END_CONDITIONS",
-    "EXTRAPOLATIONS",
     "frame_times",
     "hermite_segment",
     "insert_key",
-    "INTERPOLATIONS",
+    "Interpolant",
     "IntervalLookup",
-    "KeyedSpan",
+    "KeyedCurve",
     "Keys",
     "move_key",
     "nearest_key",
     "printed_tcb_tangents",
     "search_interval",
+    "SegmentTimes",
     "tcb_tangents",
     "Track",
+    "TRACK_EXTRAPOLATIONS",
+    "TRACK_INTERPOLATIONS",
 ]

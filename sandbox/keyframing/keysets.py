@@ -1,5 +1,6 @@
-"""Key sets: editing the keys of a track, and animations made of several tracks that are
-each keyed on their own times (a position keyed every second, a colour keyed twice).
+"""Key sets: editing the keys of a track, and animations made of several keyed curves that
+are each keyed on their own times (a position keyed every second, a colour keyed twice, an
+orientation keyed as quaternions).
 
 Edits are pure functions: they take :class:`sandbox.keyframing.track.Keys` and return new ones,
 so an editor can rebuild a :class:`~sandbox.keyframing.track.Track` after every change and an
@@ -16,7 +17,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ..checks import as_finite_array, check_int, check_positive, per_key
-from .track import Keys, Track, check_keys, frame_times
+from .keyed_curve import KeyedCurve, frame_times
+from .track import Keys, check_keys
 
 __all__ = ["Animation", "delete_key", "insert_key", "move_key", "nearest_key"]
 
@@ -129,6 +131,7 @@ def nearest_key(
 
     Examples
     --------
+    >>> from sandbox.keyframing import Track
     >>> keys = Track([0.0, 1.0, 2.0], [0.0, 1.0, 0.0]).keys
     >>> nearest_key(keys, 1.5, 1.0, value_scale=0.5)  # key 1: 0.5 s away at the same value
     (1, 0.5)
@@ -164,15 +167,18 @@ def nearest_key(
 
 
 class Animation:
-    """Several named tracks, each keyed on its own times, sampled together.
+    """Several named keyed curves, each keyed on its own times, sampled together.
 
     Parameters
     ----------
-    tracks : mapping of str to Track
-        For example ``{"position": Track(t_p, P), "color": Track(t_c, C)}``.
+    tracks : mapping of str to KeyedCurve
+        Any keyed curves: :class:`~sandbox.keyframing.track.Track` for positions, colours
+        or scales, :class:`~sandbox.rotations.quaternion_track.QuaternionTrack` for
+        orientations; for example ``{"position": Track(t_p, P), "turn": QuaternionTrack(t_q, Q)}``.
 
     Examples
     --------
+    >>> from sandbox.keyframing import Track
     >>> anim = Animation({"x": Track([0, 2], [0.0, 1.0]), "y": Track([1, 3], [5.0, 6.0])})
     >>> anim.start, anim.end
     (0.0, 3.0)
@@ -182,14 +188,18 @@ class Animation:
     Taught in: chapters/02_keyframing.ipynb
     """
 
-    def __init__(self, tracks: Mapping[str, Track]) -> None:
+    def __init__(self, tracks: Mapping[str, KeyedCurve]) -> None:
         if not isinstance(tracks, Mapping) or not tracks:
             raise ValueError(
-                f"`tracks` must be a non-empty mapping of names to Track; got {tracks!r}"
+                "`tracks` must be a non-empty mapping of names to keyed curves (Track, "
+                f"QuaternionTrack); got {tracks!r}"
             )
         for name, track in tracks.items():
-            if not isinstance(track, Track):
-                raise ValueError(f"`tracks[{name!r}]` must be a Track; got {type(track).__name__}")
+            if not isinstance(track, KeyedCurve):
+                raise ValueError(
+                    f"`tracks[{name!r}]` must be a Track, a QuaternionTrack or another "
+                    f"KeyedCurve; got {type(track).__name__}"
+                )
         self.tracks = dict(tracks)
 
     @property
@@ -204,7 +214,7 @@ class Animation:
 
     def key_times(self) -> dict[str, np.ndarray]:
         """The key times of every track, by name."""
-        return {name: tr.keys.times for name, tr in self.tracks.items()}
+        return {name: tr.key_times for name, tr in self.tracks.items()}
 
     def __call__(self, t: npt.ArrayLike) -> dict[str, np.ndarray]:
         """Every track evaluated at ``t``, by name."""

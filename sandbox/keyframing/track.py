@@ -3,7 +3,10 @@ Kochanek-Bartels (TCB) interpolation.
 
 A key fixes the value of one animated parameter at one moment. Between keys a track
 fills in the value with a piecewise cubic Hermite curve whose tangents come from the
-neighbouring keys (see §17.2 of *Fundamentals of Computer Graphics*).
+neighbouring keys (see §17.2 of *Fundamentals of Computer Graphics*), with straight lines or
+with steps. A :class:`Track` is a :class:`~sandbox.keyframing.keyed_curve.KeyedCurve`: the
+key times, span, segment lookup and extrapolation are shared with every keyed curve; the
+interpolants here are what a track adds.
 
 Conventions: times ``t`` in seconds, strictly increasing; values of shape (n,) for a
 scalar parameter or (n, d) for a vector parameter (a position key is (n, 3)); tangents
@@ -14,46 +17,32 @@ Taught in: chapters/02_keyframing.ipynb
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import NamedTuple, cast
 
 import numpy as np
 import numpy.typing as npt
 
-from ..checks import (
-    as_finite_array,
-    check_choice,
-    check_in_range,
-    check_positive,
-    check_strictly_increasing,
-    per_key,
-)
-from .interval_lookup import IntervalLookup
+from ..checks import as_finite_array, check_choice, check_in_range, per_key
+from .keyed_curve import Interpolant, KeyedCurve, SegmentTimes, check_key_times
 
 __all__ = [
     "END_CONDITIONS",
-    "EXTRAPOLATIONS",
-    "INTERPOLATIONS",
-    "MAX_FRAMES",
+    "TRACK_EXTRAPOLATIONS",
+    "TRACK_INTERPOLATIONS",
     "Keys",
     "Track",
-    "KeyedSpan",
     "check_keys",
-    "frame_times",
     "hermite_segment",
     "printed_tcb_tangents",
     "tcb_tangents",
 ]
 
-INTERPOLATIONS = ("step", "linear", "catmull-rom", "tcb")
-EXTRAPOLATIONS = ("clamp", "linear", "cycle")
+TRACK_INTERPOLATIONS = ("step", "linear", "catmull-rom", "tcb")
+"""How a :class:`Track` fills the segments between its keys."""
+TRACK_EXTRAPOLATIONS = ("clamp", "linear", "cycle")
+"""What a :class:`Track` does outside its keys."""
 END_CONDITIONS = ("natural", "chord", "zero", "cyclic")
-MAX_FRAMES = 1_000_000
-"""Most frames :func:`frame_times` (and so ``sample``) produces; raise it
-(``sandbox.keyframing.track.MAX_FRAMES = ...``) on purpose."""
-_BLOCK = 16384
-"""Samples a long evaluation handles at a time, so that a block's segment indices, offsets
-and Horner temporaries stay in cache (at 10^6 samples 1.3x faster than one pass over all
-for a scalar track, 2x for a 3-vector track, here)."""
+"""End conditions of the tangents of :func:`tcb_tangents` (and of cubic Tracks)."""
 
 
 class Keys(NamedTuple):
@@ -83,23 +72,10 @@ def check_keys(times: npt.ArrayLike, values: npt.ArrayLike) -> tuple[np.ndarray,
         mismatched lengths, or times or values so far apart that their differences
         overflow.
     """
-    times = as_finite_array("times", times, ndim=1)
     values = as_finite_array("values", values, ndim=(1, 2))
-    if times.shape[0] < 2:
-        raise ValueError(f"`times` must hold at least 2 keys; got {times.shape[0]}")
-    if values.shape[0] != times.shape[0]:
-        raise ValueError(
-            f"`values` must have one entry per key time ({times.shape[0]}); got {values.shape[0]}"
-        )
-    with np.errstate(over="ignore"):  # a difference of huge times is +inf: still increasing
-        check_strictly_increasing("times", times)
+    times = check_key_times(times, values.shape[0])
     with np.errstate(over="ignore", invalid="ignore"):
-        span, jumps = times[-1] - times[0], np.diff(values, axis=0)
-    if not np.isfinite(span):
-        raise ValueError(
-            f"`times` must span a finite duration; got {times[0]:g} to "
-            f"{times[-1]:g} s, whose difference overflows"
-        )
+        jumps = np.diff(values, axis=0)
     if not np.isfinite(jumps).all():
         k = int(np.argwhere(~np.isfinite(jumps))[0][0])
         raise ValueError(
@@ -107,11 +83,6 @@ def check_keys(times: npt.ArrayLike, values: npt.ArrayLike) -> tuple[np.ndarray,
             f"difference between keys {k} and {k + 1} overflows"
         )
     return times, values
-
-
-def _shown(value: object) -> object:
-    """A choice argument as check_choice can compare it (an array by its repr)."""
-    return value if isinstance(value, (str, int, float, type(None))) else repr(value)
 
 
 def _check_finite_curve(times: np.ndarray, per_segment: np.ndarray) -> None:
@@ -290,7 +261,7 @@ def tcb_tangents(
     Taught in: chapters/02_keyframing.ipynb
     """
     times, values = check_keys(times, values)
-    check_choice("ends", _shown(ends), END_CONDITIONS)
+    check_choice("ends", ends, END_CONDITIONS)
     return _tcb_core(times, values, tension, continuity, bias, ends)
 
 
@@ -381,71 +352,14 @@ def hermite_segment(
     return out
 
 
-def frame_times(start: float, end: float, fps: float) -> np.ndarray:
-    """Frame times every 1/fps seconds from ``start`` to ``end`` (s), both ends included.
-
-    Raises ValueError for ``end <= start``, a non-positive ``fps``, or more than
-    :data:`MAX_FRAMES` frames (lower ``fps``, or raise ``sandbox.keyframing.track.MAX_FRAMES``).
-
-    Examples
-    --------
-    >>> frame_times(0.0, 1.0, 4).tolist()
-    [0.0, 0.25, 0.5, 0.75, 1.0]
-    """
-    start = float(as_finite_array("start", start, ndim=0))
-    end = float(as_finite_array("end", end, ndim=0))
-    fps = check_positive("fps", fps)
-    if not end > start:
-        raise ValueError(f"`end` must be later than `start`; got start={start:g}, end={end:g}")
-    with np.errstate(over="ignore"):
-        steps = np.ceil((end - start) * fps)  # inf when the span or fps is huge
-    if not steps + 1 <= MAX_FRAMES:
-        shown = (
-            f"{steps + 1:,.0f}"
-            if steps < 1e15
-            else f"about {steps:.3g}"
-            if np.isfinite(steps)
-            else "more than can be counted"
-        )
-        raise ValueError(
-            f"`fps` = {fps:g} over [`start`, `end`] = [{start:g}, {end:g}] s gives "
-            f"{shown} frames, more than the limit {MAX_FRAMES:,}; lower `fps` or "
-            "raise sandbox.keyframing.track.MAX_FRAMES"
-        )
-    return np.linspace(start, end, max(int(steps) + 1, 2))
-
-
-class KeyedSpan:
-    """The time span of a keyed curve (keys in ``self._keys.times``) and its sampling;
-    shared by :class:`Track` and :class:`sandbox.rotations.quaternion_track.QuaternionTrack`."""
-
-    @property
-    def start(self) -> float:
-        """Time of the first key (s)."""
-        return float(self._keys.times[0])
-
-    @property
-    def end(self) -> float:
-        """Time of the last key (s)."""
-        return float(self._keys.times[-1])
-
-    @property
-    def duration(self) -> float:
-        """Keyed time span t_{n-1} - t_0 (s)."""
-        return self.end - self.start
-
-    def sample(self, fps: float = 30.0) -> tuple[np.ndarray, np.ndarray]:
-        """Times every 1/fps seconds over the keyed span (both ends included) and the values there."""
-        times = frame_times(self.start, self.end, fps)
-        return times, self(times)
-
-
-class Track(KeyedSpan):
+class Track(KeyedCurve):
     """A keyframed parameter: a curve through keys, evaluated at any time.
 
     Between keys the curve is a cubic Hermite segment using the tangents of
     :func:`tcb_tangents` ("tcb"; "catmull-rom" is the case t = c = b = 0), a straight
-    line ("linear"), or the previous key's value ("step").
+    line ("linear"), or the previous key's value ("step"). The times, span, segment lookup
+    and extrapolation are those of every :class:`~sandbox.keyframing.keyed_curve.KeyedCurve`;
+    a Track only chooses how to fill the segments.
 
     Parameters
     ----------
@@ -454,11 +368,12 @@ class Track(KeyedSpan):
     values : array-like, shape (n,) or (n, d)
         Key values; (n, 3) for a position key.
     interpolation : {"step", "linear", "catmull-rom", "tcb"}
+        One of :data:`TRACK_INTERPOLATIONS`.
     tension, continuity, bias : float or array-like, shape (n,)
         TCB parameters in [-1, 1]; only used by "tcb".
     extrapolation : {"clamp", "linear", "cycle"}
         Outside [t_0, t_{n-1}]: hold the end values, continue along the end tangents,
-        or repeat the keyed interval.
+        or repeat the keyed interval (:data:`TRACK_EXTRAPOLATIONS`).
     ends : {"natural", "chord", "zero", "cyclic"}
         End condition of the cubic interpolants (see :func:`tcb_tangents`).
 
@@ -479,6 +394,9 @@ class Track(KeyedSpan):
     Taught in: chapters/02_keyframing.ipynb
     """
 
+    interpolation: str
+    ends: str | None
+
     def __init__(
         self,
         times: npt.ArrayLike,
@@ -491,28 +409,20 @@ class Track(KeyedSpan):
         ends: str = "natural",
     ) -> None:
         times, values = check_keys(times, values)
-        self.interpolation = check_choice("interpolation", _shown(interpolation), INTERPOLATIONS)
-        self.extrapolation = check_choice("extrapolation", _shown(extrapolation), EXTRAPOLATIONS)
-        self.ends = check_choice("ends", _shown(ends), END_CONDITIONS)
-        interpolation, ends = self.interpolation, self.ends
-        n = times.shape[0]
-        tcb = _tcb_parameters(n, tension, continuity, bias)
-        self._keys = Keys(times, values, *tcb)
-        if interpolation in ("catmull-rom", "tcb"):
-            used = tcb if interpolation == "tcb" else (0.0, 0.0, 0.0)
-            incoming, outgoing = _tcb_core(times, values, *used, ends)
+        interpolation = check_choice("interpolation", interpolation, TRACK_INTERPOLATIONS)
+        extrapolation = check_choice("extrapolation", extrapolation, TRACK_EXTRAPOLATIONS)
+        ends = check_choice("ends", ends, END_CONDITIONS)
+        tcb = _tcb_parameters(times.shape[0], tension, continuity, bias)
+        interpolant: _TrackInterpolant
+        if interpolation == "step":
+            interpolant = _StepInterpolant(times, values)
         elif interpolation == "linear":
-            with np.errstate(over="ignore"):
-                slopes = np.diff(values, axis=0) / _column(np.diff(times), values)
-            _check_finite_curve(times, ~np.isfinite(slopes.reshape(n - 1, -1)).all(axis=1))
-            incoming = np.concatenate([slopes[:1], slopes])
-            outgoing = np.concatenate([slopes, slopes[-1:]])
-        else:  # step: flat between keys
-            incoming = np.zeros_like(values)
-            outgoing = np.zeros_like(values)
-        self._incoming, self._outgoing = incoming, outgoing
-        self._coefficients = self._segment_coefficients()
-        self._lookup = IntervalLookup(times)  # segment of a sample: two gathers, no search
+            interpolant = _LinearInterpolant(times, values)
+        else:
+            tension, continuity, bias = tcb if interpolation == "tcb" else (0.0, 0.0, 0.0)
+            incoming, outgoing = _tcb_core(times, values, tension, continuity, bias, ends)
+            interpolant = _HermiteInterpolant(times, values, incoming, outgoing)
+        self._setup(Keys(times, values, *tcb), interpolation, ends, interpolant, extrapolation)
 
     @classmethod
     def from_tangents(
@@ -522,25 +432,49 @@ class Track(KeyedSpan):
         incoming: npt.ArrayLike,
         outgoing: npt.ArrayLike,
         extrapolation: str = "clamp",
-    ) -> "Track":
+    ) -> Track:
         """A cubic Hermite track with tangents set by hand (df/dt per key, shape like ``values``).
 
         Animation systems let an animator edit the computed tangents directly; this is
-        that curve. Its ``interpolation`` is "hermite" and its TCB values are zero.
+        that curve. Its ``interpolation`` is "hermite", its ``ends`` None (the end tangents
+        are given) and its TCB values are zero.
+
+        Examples
+        --------
+        >>> track = Track.from_tangents([0.0, 1.0], [0.0, 1.0], [0.0, 0.0], [0.0, 0.0])
+        >>> float(track(0.5)), track.interpolation
+        (0.5, 'hermite')
         """
-        track = cls(times, values, "step", extrapolation=extrapolation)
-        shape = track._keys.values.shape
-        incoming = as_finite_array("incoming", incoming)
-        outgoing = as_finite_array("outgoing", outgoing)
-        for name, arr in (("incoming", incoming), ("outgoing", outgoing)):
-            if arr.shape != shape:
+        times, values = check_keys(times, values)
+        extrapolation = check_choice("extrapolation", extrapolation, TRACK_EXTRAPOLATIONS)
+        tangents = []
+        for name, given in (("incoming", incoming), ("outgoing", outgoing)):
+            arr = as_finite_array(name, given)
+            if arr.shape != values.shape:
                 raise ValueError(
-                    f"`{name}` must have the shape of `values` {shape}; got {arr.shape}"
+                    f"`{name}` must have the shape of `values` {values.shape}; got {arr.shape}"
                 )
-        track.interpolation = "hermite"
-        track._incoming, track._outgoing = incoming, outgoing
-        track._coefficients = track._segment_coefficients()
+            tangents.append(arr)
+        interpolant = _HermiteInterpolant(times, values, *tangents)
+        zero = np.zeros(times.shape[0])
+        keys = Keys(times, values, zero, zero.copy(), zero.copy())
+        track = cls.__new__(cls)
+        track._setup(keys, "hermite", None, interpolant, extrapolation)
         return track
+
+    def _setup(
+        self,
+        keys: Keys,
+        interpolation: str,
+        ends: str | None,
+        interpolant: _TrackInterpolant,
+        extrapolation: str,
+    ) -> None:
+        """What every way of building a Track ends with: checked keys and their interpolant."""
+        self._keys = keys
+        self.interpolation = interpolation
+        self.ends = ends
+        super().__init__(keys.times, interpolant, extrapolation)
 
     # -- public read-only views -------------------------------------------------------
     @property
@@ -551,7 +485,8 @@ class Track(KeyedSpan):
     @property
     def tangents(self) -> tuple[np.ndarray, np.ndarray]:
         """(incoming, outgoing) df/dt at each key, shape like the values."""
-        return self._incoming.copy(), self._outgoing.copy()
+        interpolant = cast(_TrackInterpolant, self._interpolant)
+        return interpolant.incoming.copy(), interpolant.outgoing.copy()
 
     @property
     def dim(self) -> int | None:
@@ -565,99 +500,85 @@ class Track(KeyedSpan):
             f"interpolation={self.interpolation!r}, extrapolation={self.extrapolation!r})"
         )
 
-    # -- evaluation -----------------------------------------------------------------
-    def _segment_coefficients(self) -> np.ndarray:
-        """Coefficients per segment in time units, shape (4, n-1[, d]):
-        f(t) = a0 + a1 d + a2 d^2 + a3 d^3 with d = t - t_k on segment [t_k, t_{k+1}]."""
-        times, values = self._keys.times, self._keys.values
+
+# -- the interpolants: what a Track does between two keys -------------------------------------
+class _TrackInterpolant(Interpolant):
+    """A piecewise polynomial through the keys with its tangents at each key (per second)."""
+
+    def __init__(
+        self, times: np.ndarray, values: np.ndarray, incoming: np.ndarray, outgoing: np.ndarray
+    ) -> None:
+        self.times, self.values = times, values
+        self.incoming, self.outgoing = incoming, outgoing
+        width = 1 if values.ndim == 1 else values.shape[1]
+        # index, offset and the lookup's temporaries, the value and one gathered coefficient
+        self.row_bytes = 8 * (5 + 2 * width)
+
+    def end_slopes(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.outgoing[0], self.incoming[-1]
+
+    def _offset(self, at: SegmentTimes) -> np.ndarray:
+        """d = t - t_k, with a trailing axis for a vector track."""
+        return at.offset[:, None] if self.values.ndim == 2 else at.offset
+
+
+class _StepInterpolant(_TrackInterpolant):
+    """Hold each key's value until the next key (the last key's value from the last key on)."""
+
+    def __init__(self, times: np.ndarray, values: np.ndarray) -> None:
+        super().__init__(times, values, np.zeros_like(values), np.zeros_like(values))
+
+    def value(self, at: SegmentTimes) -> np.ndarray:
+        return np.take(self.values, at.segment + (at.local >= self.times[-1]), axis=0)
+
+    def derivative(self, at: SegmentTimes) -> np.ndarray:
+        return np.zeros(at.segment.shape + self.values.shape[1:])
+
+
+class _LinearInterpolant(_TrackInterpolant):
+    """Straight lines between the keys: f = f_k + d (f_{k+1} - f_k) / (t_{k+1} - t_k)."""
+
+    def __init__(self, times: np.ndarray, values: np.ndarray) -> None:
+        n = times.shape[0]
         h = _column(np.diff(times), values)
-        p0, p1 = values[:-1], values[1:]
-        zeros = np.zeros_like(p0)
-        if self.interpolation == "step":
-            return np.stack([p0, zeros, zeros, zeros])
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            jump = p1 - p0
-            if self.interpolation == "linear":  # f stays between the two key values
-                out = np.stack([p0, jump / h, zeros, zeros])
-                unit = [jump]  # what a_i h^i must give back: the coefficients per unit of d/h
-            else:
-                m0, m1 = self._outgoing[:-1], self._incoming[1:]  # cubic Hermite in power form
-                chord = jump / h
-                a2 = (3 * chord - 2 * m0 - m1) / h
-                a3 = (m0 + m1 - 2 * chord) / h / h  # not h**2, which overflows for h > 1e154
-                out = np.stack([p0, m0, a2, a3])
-                unit = [m0 * h, 3 * jump - (2 * m0 + m1) * h, (m0 + m1) * h - 2 * jump]
-            # The power form is exact when each a_i h^i gives back its coefficient per unit
-            # of d/h, b_i (a_i underflows when keys are very far apart), and safe when the
-            # bound sum |b_i| >= |f| on the segment is finite (very close keys overflow it).
-            bound = np.abs(p0) + sum(np.abs(b) for b in unit)
-            if self.interpolation == "linear":
-                bound = np.abs(p0)
-            scale = np.maximum(np.abs(p0), np.abs(p1))
-            lost = np.zeros(scale.shape, dtype=bool)
-            for i, (a, b) in enumerate(zip(out[1:], unit, strict=False), start=1):
-                scale = np.maximum(scale, np.abs(b))
-                back = a
-                for _ in range(i):
-                    back = back * h
-                lost |= np.abs(back - b) > 1e-9 * scale
-        bad = ~(np.isfinite(out).all(axis=0) & np.isfinite(bound)) | lost
-        _check_finite_curve(times, bad.reshape(bad.shape[0], -1).any(axis=1))
-        return out
+        with np.errstate(over="ignore", invalid="ignore"):
+            jump = np.diff(values, axis=0)
+            slopes = jump / h
+        _check_finite_curve(times, ~np.isfinite(slopes.reshape(n - 1, -1)).all(axis=1))
+        # f stays between the two key values; slope * h must give the jump back (a slope
+        # underflows when keys are very far apart for their values)
+        scale = np.maximum(np.maximum(np.abs(values[:-1]), np.abs(values[1:])), np.abs(jump))
+        with np.errstate(over="ignore", invalid="ignore"):
+            lost = np.abs(slopes * h - jump) > 1e-9 * scale
+        _check_finite_curve(times, lost.reshape(n - 1, -1).any(axis=1))
+        incoming = np.concatenate([slopes[:1], slopes])
+        outgoing = np.concatenate([slopes, slopes[-1:]])
+        super().__init__(times, values, incoming, outgoing)
+        self.slopes = slopes
 
-    def _segment_index(self, local: np.ndarray) -> np.ndarray:
-        """Index k of the segment [t_k, t_{k+1}) holding each time in the keyed span, in [0, n-2]."""
-        return self._lookup(local)
+    def value(self, at: SegmentTimes) -> np.ndarray:
+        f = np.take(self.slopes, at.segment, axis=0)
+        f *= self._offset(at)
+        f += np.take(self.values, at.segment, axis=0)
+        return f
 
-    def _locate(self, t: npt.ArrayLike):
-        """Validate ``t``; return it (m,), the time mapped into the keyed span, the
-        segment index and the offset d = t - t_k into the segment."""
-        t = _as_times(t)
-        if t.ndim > 1:
-            raise ValueError(f"`t` must be a scalar or have shape (m,); got shape {t.shape}")
-        scalar = t.ndim == 0
-        t = np.atleast_1d(t)
-        low, high = (t.min(), t.max()) if t.size else (self.start, self.start)
-        if not (np.isfinite(low) and np.isfinite(high)):
-            as_finite_array("t", t)  # raises with the index of the first bad sample
-        t0, t1 = self._keys.times[0], self._keys.times[-1]
-        if self.extrapolation == "cycle" and (low < t0 or high > t1):
-            with np.errstate(over="ignore", invalid="ignore"):
-                local = t0 + np.mod(t - t0, t1 - t0)
-            if not np.isfinite(local).all():
-                k = int(np.argmax(~np.isfinite(local)))
-                raise ValueError(
-                    f"`t` = {t[k]:g} is too far from the keys to repeat them: its "
-                    f"distance from t_0 = {t0:g} overflows"
-                )
-            # A time that lands exactly on a period boundary after the start maps to the end.
-            local = np.where((local == t0) & (t > t0), t1, local)
-        elif low < t0 or high > t1:
-            local = np.clip(t, t0, t1)
-        else:
-            local = t  # read only below
-        index = self._segment_index(local)
-        offset = local - np.take(self._keys.times, index)
-        if self._keys.values.ndim == 2:
-            offset = offset[:, None]
-        return t, local, index, offset, scalar
+    def derivative(self, at: SegmentTimes) -> np.ndarray:
+        return np.take(self.slopes, at.segment, axis=0)
 
-    def __call__(self, t: npt.ArrayLike) -> np.ndarray:
-        """Value at time(s) ``t``: scalar -> shape () or (d,); (m,) -> (m,) or (m, d)."""
-        times = _as_times(t)
-        if times.ndim != 1 or times.shape[0] <= _BLOCK:
-            return self._value(times)
-        if not (np.isfinite(times.min()) and np.isfinite(times.max())):
-            as_finite_array("t", times)  # raises with the index of the first bad sample
-        out = np.empty(times.shape + self._keys.values.shape[1:])
-        for start in range(0, times.shape[0], _BLOCK):
-            out[start : start + _BLOCK] = self._value(times[start : start + _BLOCK])
-        return out
 
-    def _value(self, t: npt.ArrayLike) -> np.ndarray:
-        """:meth:`__call__` in one pass over ``t``."""
-        t, local, index, d, scalar = self._locate(t)
-        a0, a1, a2, a3 = self._coefficients
+class _HermiteInterpolant(_TrackInterpolant):
+    """Cubic Hermite segments from the key tangents, kept in power form in time units:
+    f(t) = a0 + a1 d + a2 d^2 + a3 d^3 with d = t - t_k on [t_k, t_{k+1}], by Horner's rule."""
+
+    def __init__(
+        self, times: np.ndarray, values: np.ndarray, incoming: np.ndarray, outgoing: np.ndarray
+    ) -> None:
+        super().__init__(times, values, incoming, outgoing)
+        self.coefficients = _hermite_coefficients(times, values, incoming, outgoing)
+
+    def value(self, at: SegmentTimes) -> np.ndarray:
+        d, index = self._offset(at), at.segment
+        a0, a1, a2, a3 = self.coefficients
         f = np.take(a3, index, axis=0)  # Horner's rule, in place
         f *= d
         f += np.take(a2, index, axis=0)
@@ -665,57 +586,60 @@ class Track(KeyedSpan):
         f += np.take(a1, index, axis=0)
         f *= d
         f += np.take(a0, index, axis=0)
-        if self.interpolation == "step":
-            f = np.where(_column(local >= self.end, f), self._keys.values[-1], f)
-        if self.extrapolation == "linear":
-            with np.errstate(over="ignore", invalid="ignore"):
-                f = f + self._linear_extension(t)
-            if not np.isfinite(f).all():
-                k = int(np.argwhere(~np.isfinite(f))[0][0])
-                raise ValueError(
-                    f"`t` = {t[k]:g} is too far outside the keys: the linear "
-                    "extrapolation overflows the floating-point range"
-                )
-        return f[0] if scalar else f
+        return f
 
-    def derivative(self, t: npt.ArrayLike) -> np.ndarray:
-        """df/dt at time(s) ``t`` (per second), shaped like :meth:`__call__`.
-
-        At a key the value from the right (the outgoing tangent) is returned, except at
-        the last key. Clamped extrapolation has zero derivative outside the keys.
-        """
-        t, local, index, d, scalar = self._locate(t)
-        a1, a2, a3 = (np.take(c, index, axis=0) for c in self._coefficients[1:])
-        df = (3 * a3 * d + 2 * a2) * d + a1
-        outside = (t < self.start) | (t > self.end)
-        if self.extrapolation == "clamp":
-            df = np.where(_column(outside, df), 0.0, df)
-        elif self.extrapolation == "linear":
-            before = _column(t < self.start, df)
-            after = _column(t > self.end, df)
-            df = np.where(before, self._outgoing[0], np.where(after, self._incoming[-1], df))
-        return df[0] if scalar else df
-
-    def _linear_extension(self, t: np.ndarray) -> np.ndarray:
-        """Offset added to the clamped value so the curve continues along its end tangents."""
-        values = self._keys.values
-        before = np.minimum(t - self.start, 0.0)
-        after = np.maximum(t - self.end, 0.0)
-        if values.ndim == 2:
-            before, after = before[:, None], after[:, None]
-        return before * self._outgoing[0] + after * self._incoming[-1]
+    def derivative(self, at: SegmentTimes) -> np.ndarray:
+        d = self._offset(at)
+        a1, a2, a3 = (np.take(c, at.segment, axis=0) for c in self.coefficients[1:])
+        return (3 * a3 * d + 2 * a2) * d + a1
 
 
-def _as_times(t: npt.ArrayLike) -> np.ndarray:
-    """``t`` as a float array without a copy when it is one; complex, text or other objects
-    go through :func:`as_finite_array`, which refuses them by name."""
-    try:
-        arr = None if isinstance(t, (str, bytes)) else np.asarray(t)
-    except (TypeError, ValueError):  # ragged nesting, say
-        arr = None
-    if arr is None or arr.dtype.kind not in "fiu":
-        return as_finite_array("t", t)
-    return arr.astype(float, copy=False)
+def _hermite_coefficients(
+    times: np.ndarray, values: np.ndarray, incoming: np.ndarray, outgoing: np.ndarray
+) -> np.ndarray:
+    """Power-form coefficients (a0, a1, a2, a3) of each Hermite segment, shape (4, n-1[, d]),
+    refused when floating point cannot represent them (see :func:`_check_power_form`)."""
+    h = _column(np.diff(times), values)
+    p0, p1 = values[:-1], values[1:]
+    m0, m1 = outgoing[:-1], incoming[1:]
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        jump = p1 - p0
+        chord = jump / h
+        a2 = (3 * chord - 2 * m0 - m1) / h
+        a3 = (m0 + m1 - 2 * chord) / h / h  # not h**2, which overflows for h > 1e154
+        # what a_i h^i must give back: the coefficients per unit of the fraction d / h
+        unit = [m0 * h, 3 * jump - (2 * m0 + m1) * h, (m0 + m1) * h - 2 * jump]
+    coefficients = np.stack([p0, m0, a2, a3])
+    _check_power_form(times, h, coefficients, unit, p1)
+    return coefficients
+
+
+def _check_power_form(
+    times: np.ndarray,
+    h: np.ndarray,
+    coefficients: np.ndarray,
+    unit: list[np.ndarray],
+    p1: np.ndarray,
+) -> None:
+    """Refuse power-form coefficients that lose the curve.
+
+    The power form is exact when each a_i h^i gives back its coefficient per unit of d/h,
+    b_i (a_i underflows when keys are very far apart), and safe when the bound
+    sum |b_i| >= |f| on the segment is finite (very close keys overflow it).
+    """
+    p0 = coefficients[0]
+    with np.errstate(over="ignore", invalid="ignore"):
+        bound = np.abs(p0) + sum(np.abs(b) for b in unit)
+        scale = np.maximum(np.abs(p0), np.abs(p1))
+        lost = np.zeros(scale.shape, dtype=bool)
+        for i, (a, b) in enumerate(zip(coefficients[1:], unit, strict=True), start=1):
+            scale = np.maximum(scale, np.abs(b))
+            back = a
+            for _ in range(i):
+                back = back * h
+            lost |= np.abs(back - b) > 1e-9 * scale
+    bad = ~(np.isfinite(coefficients).all(axis=0) & np.isfinite(bound)) | lost
+    _check_finite_curve(times, bad.reshape(bad.shape[0], -1).any(axis=1))
 
 
 def _column(arr: np.ndarray, like: np.ndarray) -> np.ndarray:

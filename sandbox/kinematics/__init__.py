@@ -10,30 +10,32 @@ from .examples import (
     serial_chain,
 )
 from .forward import (
-    finite_difference_jacobian,
+    MIN_STEP,
     FKStep,
+    dof_axes,
+    finite_difference_jacobian,
     forward_kinematics,
     forward_kinematics_vectorized,
     jacobian,
     joint_positions,
     local_transforms,
-    MIN_STEP,
 )
 from .ik import (
+    METHODS,
     Goal,
     IKReport,
-    METHODS,
+    TwoLinkSolution,
     solve,
     two_link_ik,
-    TwoLinkSolution,
 )
 from .skeleton import (
-    check_skeleton,
     JOINT_TYPES,
-    rotvec_from_matrix,
     Skeleton,
+    check_limits,
+    check_skeleton,
 )
 from .skinning import (
+    TubeArm,
     bone_distances,
     corrective_bulge,
     dense_weights,
@@ -45,15 +47,16 @@ from .skinning import (
     rigid_skin,
     skinning_matrices,
     tube_arm,
-    TubeArm,
 )
 
 __all__ = [
     "bone_distances",
+    "check_limits",
     "check_skeleton",
     "corrective_bulge",
     "dense_weights",
     "distance_weights",
+    "dof_axes",
     "finite_difference_jacobian",
     "FKStep",
     "forward_kinematics",
@@ -73,7 +76,6 @@ __all__ = [
     "planar_chain",
     "point_segment_distance",
     "rigid_skin",
-    "rotvec_from_matrix",
     "serial_chain",
     "Skeleton",
     "skinning_matrices",

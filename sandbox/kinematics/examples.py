@@ -11,8 +11,9 @@ import numpy as np
 import numpy.typing as npt
 
 from ..checks import as_finite_array, check_choice, check_int, preview
+from ..vectors import row_norms_scaled
 from . import skeleton as _skeleton
-from .skeleton import Skeleton, _limit_array, _norms
+from .skeleton import Skeleton, check_limits
 
 __all__ = ["humanoid", "planar_chain", "serial_chain"]
 
@@ -48,9 +49,9 @@ def serial_chain(
     Raises
     ------
     ValueError
-        Non-positive lengths or lengths above :data:`sandbox.kinematics.skeleton.MAX_OFFSET`, more than
-        ``MAX_JOINTS - 1`` links (:data:`sandbox.kinematics.skeleton.MAX_JOINTS`), a zero direction,
-        an unknown axis name, or wrong shapes.
+        Non-positive lengths or lengths above :data:`sandbox.kinematics.skeleton.MAX_OFFSET`,
+        more than ``MAX_JOINTS - 1`` links (:data:`sandbox.kinematics.skeleton.MAX_JOINTS`),
+        a zero direction, an unknown axis name, or wrong shapes.
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
@@ -74,12 +75,14 @@ def _serial_chain(lengths: Any, axes: Any, limits: Any, direction: Any, name: st
             f"MAX_OFFSET); got {lengths.max():g}"
         )
     d = as_finite_array("direction", direction, ndim=1, last_axis=3)
-    size = float(_norms(d))
+    size = float(row_norms_scaled(d))
     if size < 1e-12:
         raise ValueError(f"`direction` must be a non-zero vector; got {preview(d)}")
     d = d / size
-    named = {"x": [1.0, 0, 0], "y": [0, 1.0, 0], "z": [0, 0, 1.0]}
-    if isinstance(axes, str) or axes is None:
+    named = {"x": np.array([1.0, 0, 0]), "y": np.array([0, 1.0, 0]), "z": np.array([0, 0, 1.0])}
+    if axes is None:
+        raise ValueError("`axes` must be one of 'x', 'y', 'z', 'alternate' or vectors; got None")
+    if isinstance(axes, str):
         if axes == "alternate":
             rows = np.array([named["z"] if k % 2 == 0 else named["y"] for k in range(n)])
         else:
@@ -95,7 +98,7 @@ def _serial_chain(lengths: Any, axes: Any, limits: Any, direction: Any, name: st
     all_axes = np.vstack([rows, [[0.0, 0.0, 1.0]]])
     box = None
     if limits is not None:
-        box = _limit_array("limits", limits)
+        box = check_limits("limits", limits)
         box = np.broadcast_to(box, (n, 2)) if box.shape == (2,) else box
     return Skeleton(
         names, parents, offsets, joint_types=["revolute"] * n + ["fixed"], axes=all_axes, limits=box

@@ -5,9 +5,10 @@ Forward kinematics (FK) evaluates every joint's world transform
 :func:`forward_kinematics` walks the tree depth first with an explicit stack of matrices,
 as the chapter describes (push the current matrix going down, pop it when backtracking),
 and can record each step; :func:`forward_kinematics_vectorized` gives the same numbers for
-a whole batch of poses, one tree level at a time. :func:`jacobian` maps joint-parameter
-rates to the effector's linear and angular velocity, the matrix that inverse kinematics
-(:mod:`sandbox.kinematics.ik`) inverts.
+a whole batch of poses, one tree level at a time (the FK that inverse kinematics,
+:mod:`sandbox.kinematics.ik`, runs at every iteration). :func:`jacobian` maps
+joint-parameter rates to the effector's linear and angular velocity (from the world axes
+of :func:`dof_axes`), the matrix that inverse kinematics inverts.
 
 Conventions (the project's): right-handed, y-up, active rotations of column vectors,
 4x4 homogeneous matrices ``[[R, p], [0, 1]]`` acting on column vectors ``[x, y, z, 1]``,
@@ -18,18 +19,20 @@ Taught in: chapters/06_skeletons_ik.ipynb
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Literal, NamedTuple, overload
 
 import numpy as np
 import numpy.typing as npt
 
-from ..checks import check_flag, check_positive
-from .skeleton import Skeleton, _homogeneous, _rotvec_from_matrix, check_skeleton
+from ..checks import as_finite_array, check_flag, check_positive
+from ..rotations.conversions import rotvec_from_matrix
+from .skeleton import Skeleton, check_skeleton
 
 __all__ = [
     "FKStep",
     "MAX_STEP",
     "MIN_STEP",
+    "dof_axes",
     "finite_difference_jacobian",
     "forward_kinematics",
     "forward_kinematics_vectorized",
@@ -82,9 +85,35 @@ def local_transforms(skeleton: Skeleton, pose: npt.ArrayLike) -> np.ndarray:
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    theta = check_skeleton("skeleton", skeleton).check_pose(pose)
-    R = skeleton._local_rotations(theta)
+    R = check_skeleton("skeleton", skeleton).local_rotations(pose)
     return _homogeneous(R, np.broadcast_to(skeleton.offsets, R.shape[:-1]))
+
+
+def _homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """4x4 matrices [[R, p], [0, 1]] of rotations (..., 3, 3) and translations (..., 3)."""
+    out = np.zeros(R.shape[:-2] + (4, 4))
+    out[..., :3, :3] = R
+    out[..., :3, 3] = p
+    out[..., 3, 3] = 1.0
+    return out
+
+
+@overload
+def forward_kinematics(
+    skeleton: Skeleton, pose: npt.ArrayLike, trace: Literal[False] = False
+) -> np.ndarray: ...
+
+
+@overload
+def forward_kinematics(
+    skeleton: Skeleton, pose: npt.ArrayLike, trace: Literal[True]
+) -> tuple[np.ndarray, list[FKStep]]: ...
+
+
+@overload
+def forward_kinematics(
+    skeleton: Skeleton, pose: npt.ArrayLike, trace: bool
+) -> np.ndarray | tuple[np.ndarray, list[FKStep]]: ...
 
 
 def forward_kinematics(
@@ -174,8 +203,8 @@ def forward_kinematics_vectorized(skeleton: Skeleton, pose: npt.ArrayLike) -> np
     """World transforms of every joint for one pose or a batch, one tree level at a time.
 
     All local transforms are built at once; then for each depth d = 1, 2, ... every joint at
-    that depth gets :math:`W_j = W_{\\text{parent}(j)} L_j` in one batched product. The loop
-    runs over the tree's height, not its joints or the batch.
+    that depth gets :math:`W_j = W_{\\text{parent}(j)} L_j` in one batched product
+    (``skeleton.levels``). The loop runs over the tree's height, not its joints or the batch.
 
     Parameters
     ----------
@@ -205,8 +234,8 @@ def forward_kinematics_vectorized(skeleton: Skeleton, pose: npt.ArrayLike) -> np
     local = local_transforms(skeleton, pose)
     world = np.empty_like(local)
     world[..., skeleton.root, :, :] = local[..., skeleton.root, :, :]
-    for idx, par in skeleton._levels:
-        world[..., idx, :, :] = world[..., par, :, :] @ local[..., idx, :, :]
+    for joints, parents in skeleton.levels:
+        world[..., joints, :, :] = world[..., parents, :, :] @ local[..., joints, :, :]
     return world
 
 
@@ -216,6 +245,59 @@ def joint_positions(skeleton: Skeleton, pose: npt.ArrayLike) -> np.ndarray:
     Taught in: chapters/06_skeletons_ik.ipynb
     """
     return forward_kinematics_vectorized(skeleton, pose)[..., :3, 3]
+
+
+def dof_axes(
+    skeleton: Skeleton, pose: npt.ArrayLike, world: npt.ArrayLike | None = None
+) -> np.ndarray:
+    """World axis of every parameter's turn, shape (..., n_dof, 3) (unit vectors).
+
+    Parameter k belongs to joint j = ``skeleton.dof_joint[k]``; its axis in the joint's own
+    frame is :meth:`Skeleton.local_dof_axes`, carried into the world by the joint's world
+    rotation:
+
+    .. math::
+
+        \\mathbf{a}_k = W_j[{:}3, {:}3]\\; \\mathbf{a}^{\\text{local}}_k
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+    pose : array-like, shape (..., n_dof)
+        Joint parameters in radians.
+    world : array-like, shape (..., n, 4, 4), optional
+        The world transforms of ``pose`` if already computed
+        (:func:`forward_kinematics_vectorized`); computed here otherwise.
+
+    Returns
+    -------
+    ndarray, shape (..., n_dof, 3)
+
+    Raises
+    ------
+    ValueError
+        A bad pose, or ``world`` of the wrong shape, NaN or infinity.
+
+    Examples
+    --------
+    >>> from sandbox.kinematics import planar_chain
+    >>> dof_axes(planar_chain(2), [0.3, 0.5])
+    array([[0., 0., 1.],
+           [0., 0., 1.]])
+
+    Taught in: chapters/06_skeletons_ik.ipynb
+    """
+    local = check_skeleton("skeleton", skeleton).local_dof_axes(pose)
+    theta_shape = local.shape[:-2]
+    if world is None:
+        W = forward_kinematics_vectorized(skeleton, pose)
+    else:
+        W = as_finite_array("world", world)
+        want = theta_shape + (skeleton.n_joints, 4, 4)
+        if W.shape != want:
+            raise ValueError(f"`world` must have shape {want} (one pose's FK); got {W.shape}")
+    R = W[..., skeleton.dof_joint, :3, :3]
+    return np.einsum("...dij,...dj->...di", R, local)
 
 
 def jacobian(
@@ -282,10 +364,11 @@ def jacobian(
     orientation = check_flag("orientation", orientation)
     if theta.ndim != 1:
         raise ValueError(f"`pose` must be one pose of shape ({skeleton.n_dof},); got {theta.shape}")
-    e = skeleton._lookup(effector, "effector")
-    cols = skeleton._chain_dofs(e, root, ("effector", "root"))
-    Rw, pw = skeleton._world(theta)
-    axes = skeleton._dof_axes(theta, Rw)[cols]
+    e = skeleton.index(effector, "effector")
+    cols = skeleton.chain_dofs(e, root, ("effector", "root"))
+    world = forward_kinematics_vectorized(skeleton, theta)
+    axes = dof_axes(skeleton, theta, world)[cols]
+    pw = world[:, :3, 3]
     J = np.zeros((6 if orientation else 3, skeleton.n_dof))
     J[:3, cols] = np.cross(axes, pw[e] - pw[skeleton.dof_joint[cols]]).T
     if orientation:
@@ -342,8 +425,8 @@ def finite_difference_jacobian(
             "error of about 1e-16 / h swamps the difference; above, the difference "
             f"no longer approximates a derivative); got {h:g}"
         )
-    e = skeleton._lookup(effector, "effector")
-    cols = skeleton._chain_dofs(e, root, ("effector", "root"))
+    e = skeleton.index(effector, "effector")
+    cols = skeleton.chain_dofs(e, root, ("effector", "root"))
     up, down = theta[cols] + h, theta[cols] - h
     taken = up - down  # the step floating point actually made, at most a few ulps off 2h
     if (taken == 0).any():
@@ -362,8 +445,5 @@ def finite_difference_jacobian(
     J[:3, cols] = (plus[:, :3, 3] - minus[:, :3, 3]).T / taken
     if orientation:
         turn = plus[:, :3, :3] @ np.swapaxes(minus[:, :3, :3], -1, -2)
-        J[3:, cols] = _rotvec_from_matrix(turn).T / taken
+        J[3:, cols] = rotvec_from_matrix(turn).T / taken
     return J
-
-
-# -- builders -----------------------------------------------------------------------------

@@ -51,10 +51,11 @@ import numpy as np
 import numpy.typing as npt
 
 from ..checks import as_finite_array, check_choice, check_flag, check_int, check_positive, preview
-from ..rotations.conversions import matrix_from_quat
+from ..rotations.conversions import matrix_from_axis_angle, matrix_from_quat, rotvec_from_matrix
 from ..rotations.quaternion import check_quat
 from . import skeleton as _skeleton
-from .skeleton import Skeleton, _rotvec_from_matrix, check_skeleton
+from .forward import dof_axes, forward_kinematics_vectorized
+from .skeleton import Skeleton, check_skeleton
 
 __all__ = [
     "MAX_ITER",
@@ -309,6 +310,7 @@ def _as_goals(goals: Any) -> list[Goal]:
 
 
 def _prepare(skeleton: Skeleton, goals: list[Goal]) -> tuple[list[_Goal], np.ndarray]:
+    """The checked goals and the parameters they move (every chain's, sorted)."""
     if not goals:
         raise ValueError("`goals` must hold at least one goal; got none")
     chains = []
@@ -318,8 +320,7 @@ def _prepare(skeleton: Skeleton, goals: list[Goal]) -> tuple[list[_Goal], np.nda
                 f"`goals[{i}]` for {g.effector!r} must set a position, an orientation "
                 "or both; got neither"
             )
-        params = (f"goals[{i}].effector", f"goals[{i}].root")
-        cols = skeleton._chain_dofs(g.effector, g.root, params)
+        cols = skeleton.chain_dofs(g.effector, g.root, (f"goals[{i}].effector", f"goals[{i}].root"))
         if cols.size == 0:
             raise ValueError(
                 f"`goals[{i}]`: the chain from {g.root or skeleton.names[skeleton.root]!r} "
@@ -327,45 +328,39 @@ def _prepare(skeleton: Skeleton, goals: list[Goal]) -> tuple[list[_Goal], np.nda
             )
         chains.append(cols)
     active = np.unique(np.concatenate(chains))
-    out = []
-    for i, (g, cols) in enumerate(zip(goals, chains, strict=True)):
-        position = None
-        if g.position is not None:
-            position = as_finite_array(f"goals[{i}].position", g.position, ndim=1, last_axis=3)
-            if np.abs(position).max() > _skeleton.MAX_OFFSET:
-                raise ValueError(
-                    f"`goals[{i}].position` must have coordinates of at most "
-                    f"{_skeleton.MAX_OFFSET:g} in size (sandbox.kinematics.skeleton.MAX_OFFSET: "
-                    f"squared distances must stay finite); got {preview(position)}"
-                )
-        rotation = None
-        if g.orientation is not None:
-            name = f"goals[{i}].orientation"
-            q = as_finite_array(name, g.orientation, ndim=1, last_axis=4)
-            q = _scaled_quat(q)
-            rotation = matrix_from_quat(check_quat(name, q, normalize=True).reshape(4))
-        weight = check_positive(f"goals[{i}].weight", g.weight)
-        if weight > MAX_WEIGHT:
-            raise ValueError(
-                f"`goals[{i}].weight` must be at most {MAX_WEIGHT:g} (weights are "
-                f"relative; weighted errors are squared); got {weight:g}"
-            )
-        joints = skeleton._chain(g.effector, g.root, (f"goals[{i}].effector", f"goals[{i}].root"))
-        reach = float(skeleton.link_lengths[joints[1:]].sum())
-        mask = np.isin(active, cols).astype(float)
-        out.append(
-            _Goal(
-                skeleton.names[joints[-1]],
-                int(joints[-1]),
-                int(joints[0]),
-                mask,
-                position,
-                rotation,
-                weight,
-                reach,
-            )
-        )
+    out = [
+        _check_goal(skeleton, i, g, np.isin(active, cols).astype(float))
+        for i, (g, cols) in enumerate(zip(goals, chains, strict=True))
+    ]
     return out, active
+
+
+def _check_goal(skeleton: Skeleton, i: int, g: Goal, mask: np.ndarray) -> _Goal:
+    """Goal ``i`` with its target checked: position, rotation matrix, weight, reach."""
+    position = None
+    if g.position is not None:
+        position = as_finite_array(f"goals[{i}].position", g.position, ndim=1, last_axis=3)
+        if np.abs(position).max() > _skeleton.MAX_OFFSET:
+            raise ValueError(
+                f"`goals[{i}].position` must have coordinates of at most "
+                f"{_skeleton.MAX_OFFSET:g} in size (sandbox.kinematics.skeleton.MAX_OFFSET: "
+                f"squared distances must stay finite); got {preview(position)}"
+            )
+    rotation = None
+    if g.orientation is not None:
+        name = f"goals[{i}].orientation"
+        q = _scaled_quat(as_finite_array(name, g.orientation, ndim=1, last_axis=4))
+        rotation = matrix_from_quat(check_quat(name, q, normalize=True).reshape(4))
+    weight = check_positive(f"goals[{i}].weight", g.weight)
+    if weight > MAX_WEIGHT:
+        raise ValueError(
+            f"`goals[{i}].weight` must be at most {MAX_WEIGHT:g} (weights are "
+            f"relative; weighted errors are squared); got {weight:g}"
+        )
+    joints = skeleton.chain(g.effector, g.root, (f"goals[{i}].effector", f"goals[{i}].root"))
+    reach = float(skeleton.link_lengths[joints[1:]].sum())
+    name = skeleton.names[joints[-1]]
+    return _Goal(name, int(joints[-1]), int(joints[0]), mask, position, rotation, weight, reach)
 
 
 def _scaled_quat(q: np.ndarray) -> np.ndarray:
@@ -397,7 +392,7 @@ def _evaluate(goals: list[_Goal], Rw: np.ndarray, pw: np.ndarray) -> tuple[np.nd
             rows.append(g.weight * ep)
             err[i] = np.sqrt(ep @ ep)
         if g.rotation is not None:
-            eo = _rotvec_from_matrix(g.rotation @ Rw[g.effector].T)
+            eo = rotvec_from_matrix(g.rotation @ Rw[g.effector].T)
             rows.append(g.weight * eo)
             err[i] = max(err[i], float(np.sqrt(eo @ eo)))
     return np.concatenate(rows), err
@@ -443,65 +438,125 @@ def _linear_step(method: str, J: np.ndarray, e: np.ndarray, damping: float) -> n
     return Vt.T @ (gain * (U.T @ e))
 
 
-def _rodrigues(a: np.ndarray, angle: float) -> np.ndarray:
-    K = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
-    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
+@dataclass(frozen=True)
+class _Problem:
+    """What one solve works on: the checked goals, the parameters they move (``active``),
+    those parameters' limits and joints, and the method's settings."""
+
+    skeleton: Skeleton
+    goals: list[_Goal]
+    active: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    pivots: np.ndarray  # the joint each active parameter turns
+    method: str
+    damping: float
+    max_step: float
+
+
+class _State(NamedTuple):
+    """A pose with its forward kinematics, stacked weighted error and per-goal errors."""
+
+    theta: np.ndarray
+    world: np.ndarray  # (n, 4, 4), from sandbox.kinematics.forward
+    e: np.ndarray
+    err: np.ndarray
+
+
+class _History(NamedTuple):
+    reason: str
+    residuals: list[float]
+    steps: list[float]
+    poses: list[np.ndarray] | None
+    escapes: list[int]
+
+
+def _state(problem: _Problem, theta: np.ndarray) -> _State:
+    """Run the chapter's FK at ``theta`` and measure every goal's error there."""
+    world = forward_kinematics_vectorized(problem.skeleton, theta)
+    e, err = _evaluate(problem.goals, world[:, :3, :3], world[:, :3, 3])
+    return _State(theta, world, e, err)
+
+
+def _active_axes(problem: _Problem, state: _State) -> np.ndarray:
+    """World axes (n_active, 3) of the parameters the goals move, at ``state``."""
+    return dof_axes(problem.skeleton, state.theta, state.world)[problem.active]
+
+
+def _ccd_plan(problem: _Problem) -> tuple[np.ndarray, list[list[int]]]:
+    """CCD's visiting order of the active parameters (deepest joint first; z, y, x within a
+    ball joint) and, per parameter, the goals whose chains it is on."""
+    skeleton, active = problem.skeleton, problem.active
+    order = np.lexsort((-active, -skeleton.depth[problem.pivots]))
+    users = [[i for i, g in enumerate(problem.goals) if g.mask[k]] for k in range(active.size)]
+    return order, users
+
+
+def _ccd_objective(
+    goals: list[_Goal], users: list[int], a: np.ndarray, p: np.ndarray, x: list, Re: list
+) -> tuple[float, float]:
+    """(A, B) with A cos δ + B sin δ the weighted alignment, up to a constant, of the goals
+    after turning by δ about the axis ``a`` through ``p``."""
+    A = B = 0.0
+    for i in users:
+        g = goals[i]
+        if g.position is not None:
+            u, v = x[i] - p, g.position - p
+            A += g.weight * (u @ v - (a @ u) * (a @ v))
+            B += g.weight * (v @ _cross_rows(a[None], u[None])[:, 0])
+        if g.rotation is not None:
+            U, V = Re[i], g.rotation  # columns: the frames' axes
+            A += g.weight * (np.sum(U * V) - (a @ U) @ (a @ V))
+            B += g.weight * np.sum(V * _cross_rows(np.broadcast_to(a, (3, 3)), U.T))
+    return A, B
+
+
+def _ccd_turn(A: float, B: float, th: float, lo: float, hi: float) -> float:
+    """The new angle: the turn maximising A cos δ + B sin δ, kept within [lo, hi]."""
+    best = np.arctan2(B, A)  # maximises A cos δ + B sin δ: the best single turn
+    inside = [d for d in (best, best - 2 * np.pi, best + 2 * np.pi) if lo <= th + d <= hi]
+    if inside:
+        delta = min(inside, key=abs)
+    else:  # the objective is unimodal on the circle: the better bound is the answer
+        bounds = [b - th for b in (lo, hi) if np.isfinite(b)]
+        delta = max(bounds, key=lambda d: A * np.cos(d) + B * np.sin(d))
+    return float(np.clip(th + delta, lo, hi))
 
 
 def _ccd_sweep(
-    skeleton: Skeleton,
-    theta: np.ndarray,
-    goals: list[_Goal],
-    active: np.ndarray,
-    order: np.ndarray,
-    users: list[list[int]],
-    Rw: np.ndarray,
-    pw: np.ndarray,
-    axes: np.ndarray,
-) -> float:
-    """One CCD sweep in place on ``theta``; returns the largest |change| made.
+    problem: _Problem, state: _State, plan: tuple[np.ndarray, list[list[int]]]
+) -> tuple[np.ndarray, float]:
+    """One CCD sweep from ``state``: the new pose and the largest |change| made.
 
     Parameters are visited deepest first, so the pivots and axes still to be visited do not
     move; the effectors they carry are turned along incrementally (one FK per sweep).
     """
+    skeleton, goals, active = problem.skeleton, problem.goals, problem.active
+    theta = state.theta.copy()
+    Rw, pw = state.world[:, :3, :3], state.world[:, :3, 3]
+    axes = _active_axes(problem, state)
     x = [pw[g.effector].copy() for g in goals]
     Re = [Rw[g.effector].copy() for g in goals]
     largest = 0.0
+    order, users = plan
     for k in order:
         dof = active[k]
         a, p = axes[k], pw[skeleton.dof_joint[dof]]
-        A = B = 0.0
-        for i in users[k]:
-            g = goals[i]
-            if g.position is not None:
-                u, v = x[i] - p, g.position - p
-                A += g.weight * (u @ v - (a @ u) * (a @ v))
-                B += g.weight * (v @ _cross_rows(a[None], u[None])[:, 0])
-            if g.rotation is not None:
-                U, V = Re[i], g.rotation  # columns: the frames' axes
-                A += g.weight * (np.sum(U * V) - (a @ U) @ (a @ V))
-                B += g.weight * np.sum(V * _cross_rows(np.broadcast_to(a, (3, 3)), U.T))
+        A, B = _ccd_objective(goals, users[k], a, p, x, Re)
         if A == 0.0 and B == 0.0:
             continue
-        best = np.arctan2(B, A)  # maximises A cos δ + B sin δ: the best single turn
-        lo, hi, th = skeleton.lower[dof], skeleton.upper[dof], theta[dof]
-        inside = [d for d in (best, best - 2 * np.pi, best + 2 * np.pi) if lo <= th + d <= hi]
-        if inside:
-            delta = min(inside, key=abs)
-        else:  # the objective is unimodal on the circle: the better bound is the answer
-            bounds = [b - th for b in (lo, hi) if np.isfinite(b)]
-            delta = max(bounds, key=lambda d: A * np.cos(d) + B * np.sin(d))
-        new = float(np.clip(th + delta, lo, hi))
+        th = theta[dof]
+        new = _ccd_turn(A, B, th, skeleton.lower[dof], skeleton.upper[dof])
         delta = new - th
         if delta == 0.0:
             continue
         theta[dof] = new
         largest = max(largest, abs(delta))
-        R = _rodrigues(a, delta)
+        R = matrix_from_axis_angle(a, delta)
         for i in users[k]:
             x[i] = p + R @ (x[i] - p)
             Re[i] = R @ Re[i]
-    return largest
+    return theta, largest
 
 
 def solve(
@@ -618,19 +673,33 @@ def solve(
     max_step = check_positive("max_step", max_step)
     record = check_flag("record", record)
     goal_list, active = _prepare(skeleton, _as_goals(goals))
-    lo, hi = skeleton.lower[active], skeleton.upper[active]
-    pivot_joint = skeleton.dof_joint[active]
-    if method == "ccd":
-        key = np.lexsort((-active, -skeleton.depth[pivot_joint]))  # deepest first; z, y, x
-        users = [[i for i, g in enumerate(goal_list) if g.mask[k]] for k in range(active.size)]
+    problem = _Problem(
+        skeleton,
+        goal_list,
+        active,
+        skeleton.lower[active],
+        skeleton.upper[active],
+        skeleton.dof_joint[active],
+        method,
+        damping,
+        max_step,
+    )
+    state, history = _iterate(problem, _state(problem, theta), max_iter, tol, record)
+    return state.theta, _report(problem, state, history, tol)
 
-    residuals, steps, poses = [], [], [theta.copy()] if record else None
+
+def _iterate(
+    problem: _Problem, state: _State, max_iter: int, tol: float, record: bool
+) -> tuple[_State, _History]:
+    """The IK loop: step, check, repeat, until converged, stalled or out of iterations."""
+    residuals: list[float] = []
+    steps: list[float] = []
+    poses = [state.theta.copy()] if record else None
     escapes: list[int] = []
+    plan = _ccd_plan(problem) if problem.method == "ccd" else None
     reason = "max_iter"
-    Rw, pw = skeleton._world(theta)
-    e, goal_err = _evaluate(goal_list, Rw, pw)
     for it in range(max_iter + 1):
-        residuals.append(float(goal_err.max()))
+        residuals.append(float(state.err.max()))
         if residuals[-1] <= tol:
             reason = "converged"
             break
@@ -638,72 +707,88 @@ def solve(
             break
         since = it - (escapes[-1] if escapes else 0)  # the patience rule restarts after a bend
         stalled = since >= _PATIENCE and residuals[-1] > (1 - _PROGRESS) * residuals[-1 - _PATIENCE]
-        accepted = False
+        trial = None
         if not stalled:
-            axes = skeleton._dof_axes(theta, Rw)[active]
-            if method == "ccd":
-                steps.append(
-                    _ccd_sweep(skeleton, theta, goal_list, active, key, users, Rw, pw, axes)
-                )
-                Rw, pw = skeleton._world(theta)
-                e, goal_err = _evaluate(goal_list, Rw, pw)
-                accepted = steps[-1] > 0.0
-            else:
-                J = _jacobian_rows(goal_list, pw, axes, pw[pivot_joint])
-                d, largest = _limited_step(method, J, e, theta[active], lo, hi, damping)
-                steps.append(largest)
-                if largest > max_step:
-                    d *= max_step / largest
-                trial = _line_search(skeleton, theta, active, d, lo, hi, goal_list, e @ e)
-                if trial is not None:
-                    theta, Rw, pw, e, goal_err = trial
-                    accepted = True
-        if not accepted and len(escapes) < _ESCAPES:
-            bent = _escape_singular(skeleton, theta, goal_list, active, pivot_joint, lo, hi, e)
+            trial, size = _step(problem, state, plan)
+            steps.append(size)
+        if trial is None and len(escapes) < _ESCAPES:
+            bent = _escape_singular(problem, state)
             if bent is not None:  # a saddle of the error, not a minimum: bend out of it
-                theta, Rw, pw, e, goal_err, size = bent
+                trial, size = bent
                 if stalled:
                     steps.append(size)
                 else:
                     steps[-1] = size
                 escapes.append(it)
-                accepted = True
-        if not accepted and stalled:
+        if trial is None and stalled:
             reason = "stalled"
             break
-        if record:
-            poses.append(theta.copy())
-        if not accepted:
-            residuals.append(float(goal_err.max()))
+        if trial is not None:
+            state = trial
+        if poses is not None:
+            poses.append(state.theta.copy())
+        if trial is None:
+            residuals.append(float(state.err.max()))
             reason = "stalled"
             break
+    return state, _History(reason, residuals, steps, poses, escapes)
 
-    root_pos = pw[[g.root for g in goal_list]]
+
+def _step(
+    problem: _Problem, state: _State, plan: tuple[np.ndarray, list[list[int]]] | None
+) -> tuple[_State | None, float]:
+    """One update from ``state`` (None if it lowers nothing) and the largest |δθ| asked for.
+
+    CCD sweeps the parameters; the Jacobian methods solve the linear system, clip the step
+    to ``max_step`` and halve it until the squared error falls (:func:`_line_search`).
+    """
+    if plan is not None:
+        theta, largest = _ccd_sweep(problem, state, plan)
+        # CCD lowers the error by construction; it failed only when nothing turned
+        return (_state(problem, theta) if largest > 0.0 else None), largest
+    pw = state.world[:, :3, 3]
+    J = _jacobian_rows(problem.goals, pw, _active_axes(problem, state), pw[problem.pivots])
+    d, largest = _limited_step(
+        problem.method,
+        J,
+        state.e,
+        state.theta[problem.active],
+        problem.lo,
+        problem.hi,
+        problem.damping,
+    )
+    if largest > problem.max_step:
+        d *= problem.max_step / largest
+    return _line_search(problem, state, d), largest
+
+
+def _report(problem: _Problem, state: _State, history: _History, tol: float) -> IKReport:
+    """The :class:`IKReport` of a finished solve."""
+    skeleton, goals, theta = problem.skeleton, problem.goals, state.theta
+    pw = state.world[:, :3, 3]
     distance = np.array(
         [
-            0.0 if g.position is None else float(np.linalg.norm(g.position - r))
-            for g, r in zip(goal_list, root_pos, strict=True)
+            0.0 if g.position is None else float(np.linalg.norm(g.position - pw[g.root]))
+            for g in goals
         ]
     )
     pinned = (theta <= skeleton.lower + _AT_LIMIT) | (theta >= skeleton.upper - _AT_LIMIT)
-    at_limit = tuple(skeleton.dof_names[k] for k in np.flatnonzero(pinned))
-    report = IKReport(
-        method=method,
-        converged=reason == "converged",
-        reason=reason,
-        iterations=len(residuals) - 1,
-        residuals=np.array(residuals),
-        goal_residuals=goal_err,
-        reached=tuple(bool(err <= tol) for err in goal_err),
-        effectors=tuple(g.name for g in goal_list),
-        reach=np.array([g.reach for g in goal_list]),
+    return IKReport(
+        method=problem.method,
+        converged=history.reason == "converged",
+        reason=history.reason,
+        iterations=len(history.residuals) - 1,
+        residuals=np.array(history.residuals),
+        goal_residuals=state.err,
+        reached=tuple(bool(err <= tol) for err in state.err),
+        effectors=tuple(g.name for g in goals),
+        reach=np.array([g.reach for g in goals]),
         target_distance=distance,
-        step_sizes=np.array(steps),
-        at_limit=at_limit,
-        poses=None if poses is None else np.array(poses),
-        singular_escapes=tuple(escapes),
+        step_sizes=np.array(history.steps),
+        at_limit=tuple(skeleton.dof_names[k] for k in np.flatnonzero(pinned)),
+        poses=None if history.poses is None else np.array(history.poses),
+        singular_escapes=tuple(history.escapes),
     )
-    return theta, report
 
 
 def _limited_step(
@@ -730,53 +815,42 @@ def _limited_step(
     return d, float(np.abs(d).max(initial=0.0))
 
 
-def _line_search(
-    skeleton: Skeleton,
-    theta: np.ndarray,
-    active: np.ndarray,
-    d: np.ndarray,
-    lo: np.ndarray,
-    hi: np.ndarray,
-    goals: list[_Goal],
-    merit: float,
-) -> tuple | None:
-    """Halve ``d`` until the squared error falls below ``merit``; the new state, or None."""
-    th = theta[active]
+def _line_search(problem: _Problem, state: _State, d: np.ndarray) -> _State | None:
+    """Halve ``d`` until the squared error falls below the current one; the new state, or None."""
+    merit = state.e @ state.e
+    th = state.theta[problem.active]
     for _ in range(_HALVINGS):
-        trial = theta.copy()
-        trial[active] = np.clip(th + d, lo, hi)
-        Rt, pt = skeleton._world(trial)
-        et, errt = _evaluate(goals, Rt, pt)
-        if et @ et < merit:
-            return trial, Rt, pt, et, errt
+        theta = state.theta.copy()
+        theta[problem.active] = np.clip(th + d, problem.lo, problem.hi)
+        trial = _state(problem, theta)
+        if trial.e @ trial.e < merit:
+            return trial
         d = d * 0.5
     return None
 
 
-def _gradient(
-    skeleton: Skeleton,
-    theta: np.ndarray,
-    goals: list[_Goal],
-    active: np.ndarray,
-    pivots: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _gradient(problem: _Problem, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Jᵀe (minus the gradient of ½|e|² for position goals), with J and e, at ``theta``."""
-    Rw, pw = skeleton._world(theta)
-    e, _ = _evaluate(goals, Rw, pw)
-    J = _jacobian_rows(goals, pw, skeleton._dof_axes(theta, Rw)[active], pw[pivots])
-    return J.T @ e, J, e
+    state = _state(problem, theta)
+    pw = state.world[:, :3, 3]
+    J = _jacobian_rows(problem.goals, pw, _active_axes(problem, state), pw[problem.pivots])
+    return J.T @ state.e, J, state.e
 
 
-def _escape_singular(
-    skeleton: Skeleton,
-    theta: np.ndarray,
-    goals: list[_Goal],
-    active: np.ndarray,
-    pivots: np.ndarray,
-    lo: np.ndarray,
-    hi: np.ndarray,
-    e: np.ndarray,
-) -> tuple | None:
+def _hessian(problem: _Problem, theta: np.ndarray) -> np.ndarray:
+    """Hessian of ½|e|² over the active parameters, by central differences of Jᵀe."""
+    h = 1e-5
+    active = problem.active
+    H = np.empty((active.size, active.size))
+    for k, dof in enumerate(active):
+        up, down = theta.copy(), theta.copy()
+        up[dof] += h
+        down[dof] -= h
+        H[:, k] = -(_gradient(problem, up)[0] - _gradient(problem, down)[0]) / (up[dof] - down[dof])
+    return 0.5 * (H + H.T)
+
+
+def _escape_singular(problem: _Problem, state: _State) -> tuple[_State, float] | None:
     """Bend out of a singular pose where the error is orthogonal to every joint's motion.
 
     There Jᵀe = 0, so every Jacobian step (and every CCD turn) is zero: the pose is a
@@ -787,28 +861,19 @@ def _escape_singular(
     at most ``_BEND`` radians, halved until f falls. A minimum (a target beyond reach along
     the arm) has no such direction: None, and the solve reports "stalled".
     """
-    g, J, e = _gradient(skeleton, theta, goals, active, pivots)
+    g, J, e = _gradient(problem, state.theta)
     size = np.linalg.norm(J) * np.linalg.norm(e)
     if size == 0 or np.linalg.norm(g) > _FLAT * size:
         return None  # progress is blocked by limits or by the line search, not by a singularity
-    h = 1e-5
-    H = np.empty((active.size, active.size))
-    for k, dof in enumerate(active):
-        up, down = theta.copy(), theta.copy()
-        up[dof] += h
-        down[dof] -= h
-        H[:, k] = -(
-            _gradient(skeleton, up, goals, active, pivots)[0]
-            - _gradient(skeleton, down, goals, active, pivots)[0]
-        ) / (up[dof] - down[dof])
-    curvature, vectors = np.linalg.eigh(0.5 * (H + H.T))
+    curvature, vectors = np.linalg.eigh(_hessian(problem, state.theta))
     if curvature[0] >= -1e-6 * max(float(np.abs(curvature).max()), 1e-300):
         return None
     v = vectors[:, 0]
     v = v * (np.sign(v[np.argmax(np.abs(v))]) * _BEND / np.abs(v).max())
-    trial = _line_search(skeleton, theta, active, v, lo, hi, goals, e @ e)
+    trial = _line_search(problem, state, v)
     if trial is None:  # the limits block that side: try the mirror bend
-        trial = _line_search(skeleton, theta, active, -v, lo, hi, goals, e @ e)
+        trial = _line_search(problem, state, -v)
     if trial is None:
         return None
-    return (*trial, float(np.abs(trial[0][active] - theta[active]).max()))
+    active = problem.active
+    return trial, float(np.abs(trial.theta[active] - state.theta[active]).max())

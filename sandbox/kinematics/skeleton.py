@@ -17,9 +17,10 @@ Joint types and the pose vector (one flat array, ``skeleton.n_dof`` values, radi
 
 - ``"revolute"``: one angle about a unit ``axis`` of the joint's rest frame (right-hand rule).
 - ``"ball"``: three angles (a, b, c) applied as intrinsic x-y-z turns,
-  :math:`R = R_x(a) R_y(b) R_z(c)`. Each angle is then itself a turn about one axis, so the
-  Jacobian stays exact; like every Euler-angle set it has a gimbal lock at b = ±90°
-  (chapters/04_rotations.ipynb), where damped least squares keeps IK well behaved.
+  :math:`R = R_x(a) R_y(b) R_z(c)` (:func:`sandbox.rotations.matrix_from_euler` with order
+  "XYZ"). Each angle is then itself a turn about one axis, so the Jacobian stays exact; like
+  every Euler-angle set it has a gimbal lock at b = ±90° (chapters/04_rotations.ipynb),
+  where damped least squares keeps IK well behaved.
 - ``"fixed"``: no parameters: an end site such as a fingertip or a toe.
 
 Limits are closed intervals per parameter (a knee that bends one way is ``(0, 2.6)``).
@@ -41,21 +42,24 @@ import numpy as np
 import numpy.typing as npt
 
 from ..checks import as_finite_array, check_choice, check_flag, preview
-from ..rotations.conversions import matrix_from_quat, quat_from_matrix
+from ..rotations.conversions import matrix_from_quat
+from ..rotations.euler import matrix_from_euler
+from ..vectors import row_norms_scaled
 
 __all__ = [
     "JOINT_TYPES",
     "MAX_JOINTS",
     "MAX_OFFSET",
     "Skeleton",
+    "check_limits",
     "check_skeleton",
-    "rotvec_from_matrix",
 ]
 
 JOINT_TYPES = ("revolute", "ball", "fixed")
 _DOF_COUNT = {"revolute": 1, "ball": 3, "fixed": 0}
 MAX_JOINTS = 10_000
-"""Largest skeleton accepted; raise it (``sandbox.kinematics.skeleton.MAX_JOINTS = ...``) on purpose."""
+"""Largest skeleton accepted; raise it (``sandbox.kinematics.skeleton.MAX_JOINTS = ...``) on
+purpose."""
 MAX_OFFSET = 1e50
 """Largest offset coordinate accepted (in the skeleton's units).
 
@@ -67,14 +71,6 @@ double (about 1.8e308), so no step of FK, the Jacobian or IK can overflow to inf
 
 def _is_int(value: Any) -> bool:
     return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
-
-
-def _norms(a: np.ndarray) -> np.ndarray:
-    """Euclidean norms along the last axis without overflow or underflow of the squares."""
-    a = np.asarray(a, dtype=float)
-    if a.shape[-1] == 0:
-        return np.zeros(a.shape[:-1])
-    return np.hypot.reduce(a, axis=-1)
 
 
 def _sequence(name: str, value: Any) -> list:
@@ -105,7 +101,7 @@ def check_skeleton(name: str, value: Any) -> Skeleton:
     >>> check_skeleton("skeleton", 3.0)
     Traceback (most recent call last):
     ...
-    ValueError: `skeleton` must be a Skeleton (for example sandbox.kinematics.examples.planar_chain(2)); got float
+    ValueError: `skeleton` must be a Skeleton (for example ...planar_chain(2)); got float
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
@@ -115,63 +111,6 @@ def check_skeleton(name: str, value: Any) -> Skeleton:
             f"sandbox.kinematics.examples.planar_chain(2)); got {type(value).__name__}"
         )
     return value
-
-
-def _rot_x(a: np.ndarray) -> np.ndarray:
-    c, s, o, z = np.cos(a), np.sin(a), np.ones_like(a), np.zeros_like(a)
-    return np.stack([o, z, z, z, c, -s, z, s, c], axis=-1).reshape(a.shape + (3, 3))
-
-
-def _rot_y(a: np.ndarray) -> np.ndarray:
-    c, s, o, z = np.cos(a), np.sin(a), np.ones_like(a), np.zeros_like(a)
-    return np.stack([c, z, s, z, o, z, -s, z, c], axis=-1).reshape(a.shape + (3, 3))
-
-
-def _rot_z(a: np.ndarray) -> np.ndarray:
-    c, s, o, z = np.cos(a), np.sin(a), np.ones_like(a), np.zeros_like(a)
-    return np.stack([c, -s, z, s, c, z, z, z, o], axis=-1).reshape(a.shape + (3, 3))
-
-
-def _cross_matrix(axis: np.ndarray) -> np.ndarray:
-    x, y, z = axis[..., 0], axis[..., 1], axis[..., 2]
-    o = np.zeros_like(x)
-    return np.stack([o, -z, y, z, o, -x, -y, x, o], axis=-1).reshape(axis.shape[:-1] + (3, 3))
-
-
-def rotvec_from_matrix(R: npt.ArrayLike) -> np.ndarray:
-    """Rotation vector (angle times unit axis, angle in [0, π]) of rotation matrices (..., 3, 3).
-
-    Raises
-    ------
-    ValueError
-        A shape other than (..., 3, 3), NaN or infinity, or matrices that are not rotations.
-
-    Examples
-    --------
-    >>> np.round(rotvec_from_matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]]), 6) + 0.0
-    array([0.      , 0.      , 1.570796])
-
-    Taught in: chapters/06_skeletons_ik.ipynb
-    """
-    arr = as_finite_array("R", R)
-    if arr.ndim < 2 or arr.shape[-2:] != (3, 3):
-        raise ValueError(f"`R` must have shape (..., 3, 3); got shape {arr.shape}")
-    big = np.abs(arr).max(initial=0.0)
-    if big > 1.0 + 1e-6:  # no entry of a rotation matrix exceeds 1 (and squares stay finite)
-        raise ValueError(
-            f"`R` must hold rotation matrices (entries in [-1, 1]); got an entry of size {big:g}"
-        )
-    return _rotvec_from_matrix(arr)
-
-
-def _rotvec_from_matrix(R: np.ndarray) -> np.ndarray:
-    """:func:`rotvec_from_matrix` without the entry check, for rotations the kernels built."""
-    q = quat_from_matrix(R)  # s >= 0, robust near 180 degrees (Shepperd)
-    v = q[..., 1:]
-    sin_half = np.linalg.norm(v, axis=-1)
-    angle = 2.0 * np.arctan2(sin_half, q[..., 0])
-    scale = np.where(sin_half > 1e-12, angle / np.maximum(sin_half, 1e-300), 2.0)
-    return v * scale[..., None]
 
 
 class Skeleton:
@@ -223,8 +162,16 @@ class Skeleton:
     children : tuple of tuple of int
     depth : ndarray of int, shape (n,)
         Number of links between the root and each joint.
+    levels : tuple of (index, index) pairs
+        For each depth d = 1, 2, ...: the joints at that depth and their parents, each an
+        index into the joint axis (a slice when the joints are consecutive, as along a chain,
+        else an int array), so forward kinematics can walk the tree one level at a time.
     bones : ndarray of int, shape (n - 1, 2)
         (parent, child) index pairs, for drawing.
+
+    Methods :meth:`local_rotations` and :meth:`local_dof_axes` give each joint's own turn
+    and the axes of its parameters; :mod:`sandbox.kinematics.forward` chains them into world
+    transforms and Jacobians.
 
     Raises
     ------
@@ -237,7 +184,8 @@ class Skeleton:
     Examples
     --------
     >>> arm = Skeleton(["shoulder", "elbow", "hand"], [None, "shoulder", "elbow"],
-    ...                [[0, 0, 0], [1, 0, 0], [1, 0, 0]], joint_types=["revolute", "revolute", "fixed"])
+    ...                [[0, 0, 0], [1, 0, 0], [1, 0, 0]],
+    ...                joint_types=["revolute", "revolute", "fixed"])
     >>> arm.n_dof, arm.dof_names
     (2, ('shoulder', 'elbow'))
 
@@ -255,6 +203,35 @@ class Skeleton:
         limits: Mapping[str, Any] | npt.ArrayLike | None = None,
         degrees: bool = False,
     ) -> None:
+        self._set_names(names)
+        degrees = check_flag("degrees", degrees)
+        self._set_tree(parents)
+        self.offsets = self._check_offsets(offsets)
+        self.rest_rotations = self._check_rest_rotations(rest_rotations)
+        self.joint_types = self._check_joint_types(joint_types)
+        self.axes = self._resolve_axes(axes)
+        self._set_parameters()
+        self.lower, self.upper = self._resolve_limits(limits, degrees)
+        self._set_traversal()
+        self._precompute()
+        for arr in (
+            self.parents,
+            self.offsets,
+            self.rest_rotations,
+            self.axes,
+            self.lower,
+            self.upper,
+            self.dof_joint,
+            self.dof_start,
+            self.dof_count,
+            self.depth,
+            self.bones,
+        ):
+            arr.setflags(write=False)
+
+    # -- construction helpers -------------------------------------------------------------
+    def _set_names(self, names: Sequence[str]) -> None:
+        """``names``, ``n_joints`` and the name -> index table, checked."""
         names = tuple(_sequence("names", names)) if not isinstance(names, str) else (names,)
         n = len(names)
         if n == 0:
@@ -277,8 +254,10 @@ class Skeleton:
         self.names = names
         self._index = seen
         self.n_joints = n
-        degrees = check_flag("degrees", degrees)
 
+    def _set_tree(self, parents: Sequence[Any]) -> None:
+        """``parents`` and ``root``: exactly one root, no cycle."""
+        names = self.names
         self.parents = self._resolve_parents(parents)
         roots = np.flatnonzero(self.parents < 0)
         cycle = self._first_cycle()
@@ -298,72 +277,81 @@ class Skeleton:
             )
         self.root = int(roots[0])
 
-        self.offsets = as_finite_array("offsets", offsets, ndim=2, last_axis=3)
-        if self.offsets.shape[0] != n:
+    def _check_offsets(self, offsets: npt.ArrayLike) -> np.ndarray:
+        n = self.n_joints
+        arr = as_finite_array("offsets", offsets, ndim=2, last_axis=3)
+        if arr.shape[0] != n:
             raise ValueError(
-                f"`offsets` must have one row per joint, shape ({n}, 3); "
-                f"got shape {self.offsets.shape}"
+                f"`offsets` must have one row per joint, shape ({n}, 3); got shape {arr.shape}"
             )
-        if self.offsets.size and np.abs(self.offsets).max() > MAX_OFFSET:
-            i, k = (int(x) for x in np.argwhere(np.abs(self.offsets) > MAX_OFFSET)[0])
+        if arr.size and np.abs(arr).max() > MAX_OFFSET:
+            i, k = (int(x) for x in np.argwhere(np.abs(arr) > MAX_OFFSET)[0])
             raise ValueError(
                 f"`offsets` must have coordinates of at most {MAX_OFFSET:g} in size "
                 f"(world positions and IK's squared distances must stay finite); got "
-                f"{self.offsets[i, k]:g} at index ({i}, {k}); use larger units"
+                f"{arr[i, k]:g} at index ({i}, {k}); use larger units"
             )
-        if rest_rotations is None:
-            rest = np.tile([1.0, 0.0, 0.0, 0.0], (n, 1))
-        else:
-            rest = as_finite_array("rest_rotations", rest_rotations, ndim=2, last_axis=4)
-            if rest.shape[0] != n:
-                raise ValueError(
-                    f"`rest_rotations` must have one row per joint, shape ({n}, 4); "
-                    f"got shape {rest.shape}"
-                )
-            norm = _norms(rest)
-            if (norm < 1e-12).any():
-                i = int(np.argmax(norm < 1e-12))
-                raise ValueError(
-                    f"`rest_rotations` must be non-zero quaternions; got norm "
-                    f"{norm[i]:g} at index {i} ({names[i]!r})"
-                )
-            rest = rest / norm[:, None]
-        self.rest_rotations = rest
+        return arr
 
+    def _check_rest_rotations(self, rest_rotations: npt.ArrayLike | None) -> np.ndarray:
+        """Unit rest quaternions (n, 4), identity by default."""
+        n = self.n_joints
+        if rest_rotations is None:
+            return np.tile([1.0, 0.0, 0.0, 0.0], (n, 1))
+        rest = as_finite_array("rest_rotations", rest_rotations, ndim=2, last_axis=4)
+        if rest.shape[0] != n:
+            raise ValueError(
+                f"`rest_rotations` must have one row per joint, shape ({n}, 4); "
+                f"got shape {rest.shape}"
+            )
+        norm = row_norms_scaled(rest)
+        if (norm < 1e-12).any():
+            i = int(np.argmax(norm < 1e-12))
+            raise ValueError(
+                f"`rest_rotations` must be non-zero quaternions; got norm "
+                f"{norm[i]:g} at index {i} ({self.names[i]!r})"
+            )
+        return rest / norm[:, None]
+
+    def _check_joint_types(self, joint_types: str | Sequence[str] | None) -> tuple[str, ...]:
+        n = self.n_joints
         if joint_types is None:
             joint_types = "ball"
         if isinstance(joint_types, str):
             joint_types = [joint_types] * n
-        joint_types = tuple(_sequence("joint_types", joint_types))
-        if len(joint_types) != n:
+        types = tuple(_sequence("joint_types", joint_types))
+        if len(types) != n:
             raise ValueError(
-                f"`joint_types` must be one string or one per joint ({n}); got {len(joint_types)}"
+                f"`joint_types` must be one string or one per joint ({n}); got {len(types)}"
             )
-        for jt in joint_types:
+        for jt in types:
             if not isinstance(jt, str):
                 raise ValueError(
                     f"`joint_types` must be strings, one of {', '.join(map(repr, JOINT_TYPES))}; "
                     f"got {jt!r}"
                 )
             check_choice("joint_types", jt, JOINT_TYPES)
-        self.joint_types = joint_types
+        return types
 
-        self.axes = self._resolve_axes(axes)
-        counts = np.array([_DOF_COUNT[t] for t in joint_types], dtype=int)
+    def _set_parameters(self) -> None:
+        """The pose vector's layout: ``dof_start``, ``dof_count``, ``n_dof``, ``dof_joint``
+        and ``dof_names``."""
+        counts = np.array([_DOF_COUNT[t] for t in self.joint_types], dtype=int)
         self.dof_start = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(int)
         self.dof_count = counts
         self.n_dof = int(counts.sum())
-        self.dof_joint = np.repeat(np.arange(n), counts)
-        dof_names = []
-        for name, jt in zip(names, joint_types, strict=True):
+        self.dof_joint = np.repeat(np.arange(self.n_joints), counts)
+        dof_names: list[str] = []
+        for name, jt in zip(self.names, self.joint_types, strict=True):
             if jt == "revolute":
                 dof_names.append(name)
             elif jt == "ball":
                 dof_names += [f"{name}.x", f"{name}.y", f"{name}.z"]
         self.dof_names = tuple(dof_names)
-        self.lower, self.upper = self._resolve_limits(limits, degrees)
 
-        children: list[list[int]] = [[] for _ in range(n)]
+    def _set_traversal(self) -> None:
+        """``children``, the depth-first ``order``, ``depth``, ``levels`` and ``bones``."""
+        children: list[list[int]] = [[] for _ in range(self.n_joints)]
         for j, p in enumerate(self.parents):
             if p >= 0:
                 children[p].append(j)
@@ -374,28 +362,16 @@ class Skeleton:
             order.append(j)
             todo.extend(reversed(children[j]))
         self.order = tuple(order)
-        depth = np.zeros(n, dtype=int)
+        depth = np.zeros(self.n_joints, dtype=int)
         for j in order[1:]:
             depth[j] = depth[self.parents[j]] + 1
         self.depth = depth
+        self.levels = tuple(
+            (_as_index(joints), _as_index(self.parents[joints]))
+            for joints in (np.flatnonzero(depth == d) for d in range(1, int(depth.max()) + 1))
+        )
         self.bones = np.array([(self.parents[j], j) for j in order[1:]], dtype=int).reshape(-1, 2)
-        self._precompute()
-        for arr in (
-            self.parents,
-            self.offsets,
-            self.rest_rotations,
-            self.axes,
-            self.lower,
-            self.upper,
-            self.dof_joint,
-            self.dof_start,
-            self.dof_count,
-            self.depth,
-            self.bones,
-        ):
-            arr.setflags(write=False)
 
-    # -- construction helpers -------------------------------------------------------------
     def _resolve_parents(self, parents: Sequence[Any]) -> np.ndarray:
         n = len(self.names)
         parents = _sequence("parents", parents) if not isinstance(parents, str) else [parents]
@@ -435,7 +411,7 @@ class Skeleton:
         done = np.zeros(self.n_joints, dtype=bool)
         for start in range(self.n_joints):
             seen: dict[int, int] = {}
-            path = []
+            path: list[int] = []
             j = start
             while j >= 0 and not done[j]:
                 if j in seen:
@@ -453,7 +429,7 @@ class Skeleton:
             pass
         elif isinstance(axes, Mapping):
             for name, axis in axes.items():
-                j = self._lookup(name, "axes")
+                j = self.index(name, "axes")
                 out[j] = as_finite_array(f"axes[{name!r}]", axis, ndim=1, last_axis=3)
         else:
             arr = as_finite_array("axes", axes, ndim=2, last_axis=3)
@@ -463,7 +439,7 @@ class Skeleton:
                     f"mapping from names; got shape {arr.shape}"
                 )
             out[:] = arr
-        norm = _norms(out)
+        norm = row_norms_scaled(out)
         for j, jt in enumerate(self.joint_types):
             if jt == "revolute" and norm[j] < 1e-12:
                 raise ValueError(
@@ -479,13 +455,13 @@ class Skeleton:
             pass
         elif isinstance(limits, Mapping):
             for name, value in limits.items():
-                j = self._lookup(name, "limits")
+                j = self.index(name, "limits")
                 k = int(self.dof_count[j])
                 if k == 0:
                     raise ValueError(
                         f"`limits` names the fixed joint {name!r}, which has no parameters"
                     )
-                arr = _limit_array(f"limits[{name!r}]", value)
+                arr = check_limits(f"limits[{name!r}]", value)
                 if arr.shape == (2,):
                     arr = np.tile(arr, (k, 1))
                 if arr.shape != (k, 2):
@@ -496,7 +472,7 @@ class Skeleton:
                 start = self.dof_start[j]
                 box[start : start + k] = arr
         else:
-            arr = _limit_array("limits", limits)
+            arr = check_limits("limits", limits)
             if arr.shape != (m, 2):
                 raise ValueError(
                     f"`limits` must have shape (n_dof, 2) = ({m}, 2) or be a mapping "
@@ -515,53 +491,69 @@ class Skeleton:
         return box[:, 0].copy(), box[:, 1].copy()
 
     def _precompute(self) -> None:
-        n = self.n_joints
-        self._rest_R = matrix_from_quat(self.rest_rotations).reshape(n, 3, 3)
+        """Index tables of the joint kinds, the rest rotations as matrices, and the three
+        terms of every revolute joint's turn.
+
+        Rodrigues' formula (:func:`sandbox.rotations.matrix_from_axis_angle`) with the rest
+        rotation folded in once: R(rest) R(axis, θ) = A + sin θ B + (1 - cos θ) C with
+        A = R(rest), B = R(rest) K, C = R(rest) K², K the cross-product matrix of the axis,
+        so that forward kinematics, run at every IK iteration, evaluates a turn in three
+        multiply-adds.
+        """
         types = np.array(self.joint_types)
+        self._rest_R = matrix_from_quat(self.rest_rotations).reshape(self.n_joints, 3, 3)
         self._rev = np.flatnonzero(types == "revolute")
         self._ball = np.flatnonzero(types == "ball")
         self._rev_dof = self.dof_start[self._rev]
         self._ball_dof = self.dof_start[self._ball]
-        K = _cross_matrix(self.axes[self._rev])
+        x, y, z = self.axes[self._rev].T
+        o = np.zeros_like(x)
+        K = np.stack([o, -z, y, z, o, -x, -y, x, o], axis=-1).reshape(-1, 3, 3)
         rest = self._rest_R[self._rev]
-        # Rodrigues: R(axis, t) = I + sin t K + (1 - cos t) K^2, premultiplied by the rest turn.
-        self._rev_A, self._rev_B, self._rev_C = rest, rest @ K, rest @ K @ K
-        levels = [np.flatnonzero(self.depth == d) for d in range(1, int(self.depth.max()) + 1)]
-        self._levels = [(idx, self.parents[idx]) for idx in levels]
-        self._parent_list = self.parents.tolist()
-        self._template = _homogeneous(np.zeros((n, 3, 3)), self.offsets)
+        self._rev_terms = (rest, rest @ K, rest @ K @ K)
 
     # -- public helpers -------------------------------------------------------------------
-    def index(self, name: str | int) -> int:
-        """Index of a joint given by name (or an index, checked)."""
-        return self._lookup(name, "name")
+    def index(self, name: str | int, param: str = "name") -> int:
+        """Index of a joint given by name (or an index, checked).
 
-    def _lookup(self, value: Any, param: str) -> int:
-        """Index of the joint named (or indexed) by ``value``; errors name ``param``."""
-        if _is_int(value):
-            if not 0 <= value < self.n_joints:
+        Parameters
+        ----------
+        name : str or int
+            A joint name, or an index in [0, n_joints).
+        param : str
+            The parameter name the error message uses (``"effector"``, ``"goals[0].root"``
+            ...), so that a caller's message names the caller's parameter.
+
+        Raises
+        ------
+        ValueError
+            An unknown name, an index out of range, or neither a name nor an index.
+        """
+        if _is_int(name):
+            k = int(name)
+            if not 0 <= k < self.n_joints:
                 raise ValueError(
                     f"`{param}` must be a joint name or an index in "
-                    f"[0, {self.n_joints - 1}]; got {value}"
+                    f"[0, {self.n_joints - 1}]; got {k}"
                 )
-            return int(value)
-        if not isinstance(value, str) or value not in self._index:
+            return k
+        if not isinstance(name, str) or name not in self._index:
             known = ", ".join(repr(s) for s in self.names[:12])
             more = ", ..." if self.n_joints > 12 else ""
             what = (
                 "names an unknown joint"
-                if isinstance(value, str)
+                if isinstance(name, str)
                 else "must be a joint name or an index; got the unknown joint"
             )
-            raise ValueError(f"`{param}` {what} {value!r}; known joints: {known}{more}")
-        return self._index[value]
+            raise ValueError(f"`{param}` {what} {name!r}; known joints: {known}{more}")
+        return self._index[name]
 
-    def dofs(self, name: str | int) -> slice:
-        """Slice of the pose vector holding one joint's parameters (empty for a fixed joint)."""
-        return self._dofs(name, "name")
+    def dofs(self, name: str | int, param: str = "name") -> slice:
+        """Slice of the pose vector holding one joint's parameters (empty for a fixed joint).
 
-    def _dofs(self, name: Any, param: str) -> slice:
-        j = self._lookup(name, param)
+        ``param`` names the parameter in error messages, as in :meth:`index`.
+        """
+        j = self.index(name, param)
         start = int(self.dof_start[j])
         return slice(start, start + int(self.dof_count[j]))
 
@@ -601,7 +593,7 @@ class Skeleton:
                 f"`base` must be one pose of shape ({self.n_dof},); got shape {pose.shape}"
             )
         for name, value in values.items():
-            sl = self._dofs(name, "values")
+            sl = self.dofs(name, "values")
             if sl.stop == sl.start:
                 raise ValueError(f"joint {name!r} is fixed: it has no parameters to set")
             arr = as_finite_array(f"values[{name!r}]", value, ndim=(0, 1))
@@ -612,16 +604,20 @@ class Skeleton:
             pose[sl] = np.deg2rad(arr) if degrees else arr
         return pose
 
-    def chain(self, effector: str | int, root: str | int | None = None) -> np.ndarray:
+    def chain(
+        self,
+        effector: str | int,
+        root: str | int | None = None,
+        params: tuple[str, str] = ("effector", "root"),
+    ) -> np.ndarray:
         """Joint indices on the path from ``root`` (default: the skeleton's root) to ``effector``.
+
+        ``params`` are the parameter names the error messages use for the two joints.
 
         Raises ValueError unless ``root`` is ``effector`` or one of its ancestors.
         """
-        return self._chain(effector, root, ("effector", "root"))
-
-    def _chain(self, effector: Any, root: Any, params: tuple[str, str]) -> np.ndarray:
-        e = self._lookup(effector, params[0])
-        r = self.root if root is None else self._lookup(root, params[1])
+        e = self.index(effector, params[0])
+        r = self.root if root is None else self.index(root, params[1])
         path = [e]
         while path[-1] != r:
             p = int(self.parents[path[-1]])
@@ -634,16 +630,18 @@ class Skeleton:
             path.append(p)
         return np.array(path[::-1], dtype=int)
 
-    def chain_dofs(self, effector: str | int, root: str | int | None = None) -> np.ndarray:
+    def chain_dofs(
+        self,
+        effector: str | int,
+        root: str | int | None = None,
+        params: tuple[str, str] = ("effector", "root"),
+    ) -> np.ndarray:
         """Indices of the pose parameters that move ``effector`` on the chain from ``root``.
 
         The root joint's own parameters are included (its parent stays put); so are the
-        effector's, which turn it without moving its origin.
+        effector's, which turn it without moving its origin. ``params`` as in :meth:`chain`.
         """
-        return self._chain_dofs(effector, root, ("effector", "root"))
-
-    def _chain_dofs(self, effector: Any, root: Any, params: tuple[str, str]) -> np.ndarray:
-        joints = self._chain(effector, root, params)
+        joints = self.chain(effector, root, params)
         return np.concatenate(
             [np.arange(self.dof_start[j], self.dof_start[j] + self.dof_count[j]) for j in joints]
         ).astype(int)
@@ -651,7 +649,7 @@ class Skeleton:
     @property
     def link_lengths(self) -> np.ndarray:
         """Length of the link from each joint's parent to the joint, shape (n,); 0 for the root."""
-        lengths = _norms(self.offsets)
+        lengths = row_norms_scaled(self.offsets)
         lengths[self.root] = 0.0
         return lengths
 
@@ -659,7 +657,7 @@ class Skeleton:
         """A copy with new offsets (stretched links, or the root moved), all else the same."""
         return Skeleton(
             self.names,
-            self.parents,
+            self.parents.tolist(),
             offsets,
             self.rest_rotations,
             self.joint_types,
@@ -684,52 +682,109 @@ class Skeleton:
             f"{self.names[self.root]!r})"
         )
 
-    # -- kinematics kernels (no validation) -----------------------------------------------
-    def _local_rotations(self, theta: np.ndarray) -> np.ndarray:
-        """Local rotation rest_j @ R_j(theta_j) of every joint, shape (..., n, 3, 3)."""
+    # -- the joints' own motion ------------------------------------------------------------
+    def local_rotations(self, pose: npt.ArrayLike) -> np.ndarray:
+        """Rotation of every joint relative to its parent's frame, shape (..., n, 3, 3).
+
+        .. math::
+
+            R(\\text{rest}_j)\\; R_j(\\theta_j)
+
+        with :math:`R_j` the turn of the joint's parameters: about its axis for a revolute
+        joint (:func:`sandbox.rotations.matrix_from_axis_angle`), the intrinsic x-y-z Euler
+        angles for a ball joint (:func:`sandbox.rotations.matrix_from_euler`), none for a
+        fixed one. Forward kinematics (:mod:`sandbox.kinematics.forward`) adds the offsets.
+
+        Parameters
+        ----------
+        pose : array-like, shape (..., n_dof)
+            Joint parameters in radians (one pose or a batch).
+
+        Raises
+        ------
+        ValueError
+            A pose of the wrong length, NaN or infinity.
+        """
+        theta = self.check_pose(pose)
         batch = theta.shape[:-1]
         out = np.broadcast_to(self._rest_R, batch + self._rest_R.shape).copy()
         if self._rev.size:
-            t = theta[..., self._rev_dof]
-            s, c = np.sin(t)[..., None, None], (1.0 - np.cos(t))[..., None, None]
-            out[..., self._rev, :, :] = self._rev_A + s * self._rev_B + c * self._rev_C
+            t = theta[..., self._rev_dof, None, None]
+            A, B, C = self._rev_terms  # Rodrigues' formula, premultiplied by the rest turn
+            out[..., self._rev, :, :] = A + np.sin(t) * B + (1.0 - np.cos(t)) * C
         if self._ball.size:
-            a, b, c = (theta[..., self._ball_dof + k] for k in range(3))
-            out[..., self._ball, :, :] = self._rest_R[self._ball] @ (
-                _rot_x(a) @ _rot_y(b) @ _rot_z(c)
-            )
+            angles = theta[..., self._ball_dof[:, None] + np.arange(3)]
+            out[..., self._ball, :, :] = self._rest_R[self._ball] @ matrix_from_euler(angles, "XYZ")
         return out
 
-    def _world(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """World rotations (n, 3, 3) and origins (n, 3) of one pose (the fast kernel of IK)."""
-        L = self._template.copy()
-        L[:, :3, :3] = self._local_rotations(theta)
-        W = np.empty_like(L)
-        W[self.root] = L[self.root]
-        Wl, Ll, parents = list(W), list(L), self._parent_list
-        for j in self.order[1:]:
-            np.matmul(Wl[parents[j]], Ll[j], out=Wl[j])  # views: one small product per joint
-        return W[:, :3, :3], W[:, :3, 3]
+    def local_dof_axes(self, pose: npt.ArrayLike) -> np.ndarray:
+        """Axis of every parameter's turn in the frame of its joint, shape (..., n_dof, 3).
 
-    def _dof_axes(self, theta: np.ndarray, Rw: np.ndarray) -> np.ndarray:
-        """World axis of every parameter's turn, shape (n_dof, 3).
+        The frame is the joint's own, after its turn (the rotation part of its world
+        transform W_j maps these axes into the world: the axes of the Jacobian). A revolute
+        joint turns about its ``axis``. A ball joint with R = Rx(a) Ry(b) Rz(c) turns angle
+        a about (Ry Rz)ᵀ e_x, b about Rzᵀ e_y and c about e_z:
 
-        A revolute joint turns about R_world @ axis. For a ball joint with R = Rx(a) Ry(b) Rz(c)
-        the three axes are R_world (Ry Rz)^T e_x, R_world Rz^T e_y and R_world e_z.
+        .. math::
+
+            (\\cos b \\cos c,\\; -\\cos b \\sin c,\\; \\sin b), \\qquad
+            (\\sin c,\\; \\cos c,\\; 0), \\qquad (0, 0, 1)
+
+        (the columns of :func:`sandbox.rotations.euler_rates_jacobian` seen from the
+        turned frame).
+
+        Parameters
+        ----------
+        pose : array-like, shape (..., n_dof)
+            Joint parameters in radians.
+
+        Raises
+        ------
+        ValueError
+            A pose of the wrong length, NaN or infinity.
         """
-        local = np.empty((self.n_dof, 3))
-        local[self._rev_dof] = self.axes[self._rev]
+        theta = self.check_pose(pose)
+        local = np.empty(theta.shape[:-1] + (self.n_dof, 3))
+        local[..., self._rev_dof, :] = self.axes[self._rev]
         if self._ball.size:
-            b, c = theta[self._ball_dof + 1], theta[self._ball_dof + 2]
+            b, c = theta[..., self._ball_dof + 1], theta[..., self._ball_dof + 2]
             cb, sb, cc, sc = np.cos(b), np.sin(b), np.cos(c), np.sin(c)
-            local[self._ball_dof] = np.stack([cb * cc, -cb * sc, sb], axis=-1)
-            local[self._ball_dof + 1] = np.stack([sc, cc, np.zeros_like(c)], axis=-1)
-            local[self._ball_dof + 2] = [0.0, 0.0, 1.0]
-        return np.einsum("dij,dj->di", Rw[self.dof_joint], local)
+            local[..., self._ball_dof, :] = np.stack([cb * cc, -cb * sc, sb], axis=-1)
+            local[..., self._ball_dof + 1, :] = np.stack([sc, cc, np.zeros_like(c)], axis=-1)
+            local[..., self._ball_dof + 2, :] = [0.0, 0.0, 1.0]
+        return local
 
 
-def _limit_array(name: str, value: Any) -> np.ndarray:
-    """Limits as a float array: real numbers, ±inf allowed (no limit), NaN refused."""
+def _as_index(indices: np.ndarray) -> slice | np.ndarray:
+    """A slice for consecutive joint indices (numpy then takes a view, not a copy), else the
+    indices themselves (read-only)."""
+    if indices.size and bool(np.all(np.diff(indices) == 1)):
+        return slice(int(indices[0]), int(indices[-1]) + 1)
+    indices = np.array(indices)
+    indices.setflags(write=False)
+    return indices
+
+
+def check_limits(name: str, value: Any) -> np.ndarray:
+    """Joint limits as a float array: real (low, high) pairs, ±inf for no limit, NaN refused.
+
+    Only the kind of the entries is checked here; the shape (one pair per parameter, or one
+    pair for all) and low <= high are the caller's, who knows how many parameters there are.
+
+    Raises
+    ------
+    ValueError
+        Text, complex numbers, objects that are not numbers, or NaN; the message names
+        ``name``.
+
+    Examples
+    --------
+    >>> check_limits("limits", [(0, 2.6), (-np.inf, np.inf)])
+    array([[ 0. ,  2.6],
+           [-inf,  inf]])
+
+    Taught in: chapters/06_skeletons_ik.ipynb
+    """
     if isinstance(value, (str, bytes)):
         raise ValueError(f"`{name}` must be numeric (low, high) pairs; got {value!r}")
     try:
@@ -748,11 +803,3 @@ def _limit_array(name: str, value: Any) -> np.ndarray:
             f"`{name}` must not contain NaN (use ±inf for no limit); got {preview(arr)}"
         )
     return arr
-
-
-def _homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
-    out = np.zeros(R.shape[:-2] + (4, 4))
-    out[..., :3, :3] = R
-    out[..., :3, 3] = p
-    out[..., 3, 3] = 1.0
-    return out

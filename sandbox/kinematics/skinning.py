@@ -35,9 +35,11 @@ import numpy.typing as npt
 import scipy.sparse
 
 from ..checks import as_finite_array, check_flag, check_int, check_positive
+from ..principles.easing import smoothstep
+from ..vectors import row_norms_scaled
 from . import skeleton as _skeleton
 from .forward import forward_kinematics_vectorized
-from .skeleton import Skeleton, _norms, check_skeleton
+from .skeleton import Skeleton, check_skeleton
 
 __all__ = [
     "MAX_TUBE_VERTICES",
@@ -56,12 +58,8 @@ __all__ = [
 ]
 
 MAX_TUBE_VERTICES = 1_000_000
-"""Largest mesh :func:`tube_arm` builds; raise it (``sandbox.kinematics.skinning.MAX_TUBE_VERTICES``)."""
-
-
-def _smoothstep(x: np.ndarray) -> np.ndarray:
-    x = np.clip(x, 0.0, 1.0)
-    return x * x * (3.0 - 2.0 * x)
+"""Largest mesh :func:`tube_arm` builds; raise it
+(``sandbox.kinematics.skinning.MAX_TUBE_VERTICES``) on purpose."""
 
 
 def _check_transforms(name: str, T: npt.ArrayLike) -> np.ndarray:
@@ -417,14 +415,14 @@ def point_segment_distance(
         )
     with np.errstate(over="ignore", invalid="ignore"):
         ab = b - a
-        length = _norms(ab)  # no squares: huge and tiny coordinates stay finite
+        length = row_norms_scaled(ab)  # no squares: huge and tiny coordinates stay finite
         unit = ab / np.where(length > 0, length, 1.0)[:, None]
         ap = p[:, None, :] - a[None, :, :]
         # parameter of the closest point, t = (ap . u) / |ab|, clipped to the segment
         t = np.einsum("vmi,mi->vm", ap, unit) / np.where(length > 0, length, 1.0)
         t = np.clip(np.nan_to_num(t, nan=0.0), 0.0, 1.0)
         closest = a[None] + t[..., None] * ab[None]
-        out = _norms(p[:, None, :] - closest)
+        out = row_norms_scaled(p[:, None, :] - closest)
     if not np.isfinite(out).all():
         raise ValueError(
             "`points`, `starts` and `ends` must be closer together than about "
@@ -558,7 +556,7 @@ def distance_weights(
     normalize = check_flag("normalize", normalize)
     excess = D - D.min(axis=1, keepdims=True)
     with np.errstate(invalid="ignore", over="ignore"):  # inf / falloff: far beyond the zone
-        raw = (excess == 0).astype(float) if falloff == 0 else _smoothstep(1.0 - excess / falloff)
+        raw = (excess == 0).astype(float) if falloff == 0 else smoothstep(1.0 - excess / falloff)
     raw[~np.isfinite(D)] = 0.0
     K = min(int(max_influences), D.shape[1])
     order = np.ascontiguousarray(np.argsort(-raw, axis=1, kind="stable")[:, :K])
@@ -629,10 +627,10 @@ def corrective_bulge(
     radius = check_positive("radius", radius)
     strength = check_positive("strength", strength, strict=False)
     with np.errstate(over="ignore", invalid="ignore"):
-        r0 = _norms(v - c0)  # no squares: huge coordinates do not overflow
+        r0 = row_norms_scaled(v - c0)  # no squares: huge coordinates do not overflow
         offset = d - c
-        r = _norms(offset)
-        push = strength * _smoothstep(2.0 - 2.0 * (r0 / radius)) * np.maximum(r0 - r, 0.0)
+        r = row_norms_scaled(offset)
+        push = strength * smoothstep(2.0 - 2.0 * (r0 / radius)) * np.maximum(r0 - r, 0.0)
         push[r < 1e-12] = 0.0  # no direction to push along
         out = d + (push / np.where(r < 1e-12, 1.0, r))[:, None] * offset
     if not np.isfinite(out).all():
@@ -701,9 +699,9 @@ def tube_arm(
     Raises
     ------
     ValueError
-        Non-positive sizes, lengths above :data:`sandbox.kinematics.skeleton.MAX_OFFSET`, ``sides`` not
-        an integer >= 3, or a mesh above :data:`MAX_TUBE_VERTICES` (counted before anything
-        is allocated).
+        Non-positive sizes, lengths above :data:`sandbox.kinematics.skeleton.MAX_OFFSET`,
+        ``sides`` not an integer >= 3, or a mesh above :data:`MAX_TUBE_VERTICES` (counted
+        before anything is allocated).
 
     Examples
     --------
@@ -737,7 +735,18 @@ def tube_arm(
             "use a larger `spacing` or fewer `sides`, or raise "
             "sandbox.kinematics.skinning.MAX_TUBE_VERTICES on purpose"
         )
-    counts = rings.astype(int)
+    vertices, faces = _tube_mesh(L, rings.astype(int), radius, sides)
+    skeleton = _arm_skeleton(L)
+    rest_pose = skeleton.rest_pose()
+    rest_transforms = forward_kinematics_vectorized(skeleton, rest_pose)
+    return TubeArm(skeleton, vertices, faces, rest_pose, rest_transforms, vertices[:, 0].copy())
+
+
+def _tube_mesh(
+    L: np.ndarray, counts: np.ndarray, radius: float, sides: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (rings of ``sides`` around the x axis, ``counts`` rings per part, then the two
+    cap centres) and outward triangles of a capped tube over the parts of lengths ``L``."""
     starts = np.concatenate([[0.0], np.cumsum(L)[:-1]])
     x = np.concatenate(
         [
@@ -768,7 +777,12 @@ def tube_arm(
     )
     faces = np.vstack([side_faces, cap0, capN]).astype(np.int64)
 
-    skeleton = Skeleton(
+    return vertices, faces
+
+
+def _arm_skeleton(L: np.ndarray) -> Skeleton:
+    """Shoulder (ball), elbow (revolute about z, 0 to 150°), wrist (ball) and hand, along +x."""
+    return Skeleton(
         ["shoulder", "elbow", "wrist", "hand"],
         [None, "shoulder", "elbow", "wrist"],
         [[0.0, 0.0, 0.0], [L[0], 0.0, 0.0], [L[1], 0.0, 0.0], [L[2], 0.0, 0.0]],
@@ -779,6 +793,3 @@ def tube_arm(
             "wrist": [(-np.pi, np.pi), (-1.0, 1.0), (-1.0, 1.0)],
         },
     )
-    rest_pose = skeleton.rest_pose()
-    rest_transforms = forward_kinematics_vectorized(skeleton, rest_pose)
-    return TubeArm(skeleton, vertices, faces, rest_pose, rest_transforms, vertices[:, 0].copy())

@@ -5,10 +5,10 @@ Taught in: chapters/03_motion_control.ipynb.
 """
 
 from .arclength import (
-    arc_length,
+    METHODS,
     ArcLengthTable,
     ConvergenceWarning,
-    METHODS,
+    arc_length,
 )
 from .curves import (
     CircleArc,
@@ -16,17 +16,17 @@ from .curves import (
     Helix,
 )
 from .distance_time import (
+    PROFILES,
     ConstantAcceleration,
     ConstantSpeed,
     DistanceCurve,
     DistanceTime,
     EaseInOut,
+    IntegratedDistance,
+    Reparameterized,
     from_acceleration,
     from_velocity,
-    IntegratedDistance,
-    PROFILES,
     reparameterize,
-    Reparameterized,
 )
 
 __all__ = [

@@ -44,6 +44,7 @@ from ..checks import (
     check_positive,
 )
 from ..keyframing.interval_lookup import IntervalLookup, search_interval
+from ..vectors import BLOCK_BYTES, row_blocks
 
 __all__ = [
     "MAX_SAMPLES",
@@ -55,8 +56,14 @@ __all__ = [
 
 METHODS = ("quadrature", "chord")
 MAX_SAMPLES = 2_000_000
-"""Largest table size accepted; raise it (``sandbox.motion.arclength.MAX_SAMPLES = ...``) on purpose."""
-_BLOCK = 1 << 15  # intervals integrated per vectorised block, to bound memory
+"""Largest table size accepted; raise it (``sandbox.motion.arclength.MAX_SAMPLES = ...``) on
+purpose."""
+_BLOCK_BUDGET = 4 * BLOCK_BYTES
+"""Bytes of temporaries one block of quadrature intervals holds (about one core's L2 cache);
+see docs/design-notes/keyframing.md for why not less."""
+_NODE_BYTES = 8 * (2 + 4 * 3)
+"""Temporaries per quadrature node: the node, its speed, and about four float arrays the
+size of p'(u) for a 3-D curve (the derivative, the curve's own intermediates, the squares)."""
 _FINEST_EPSREL = 50 * np.finfo(float).eps  # quad refuses to aim any finer
 
 
@@ -141,8 +148,7 @@ def _integrate_speed(curve: Any, a: np.ndarray, b: np.ndarray, order: int) -> np
     """Gauss-Legendre estimate of the arc length over each [a_j, b_j], shape (m,)."""
     x, w = _gauss_legendre(order)
     out = np.empty(a.shape)
-    for start in range(0, a.shape[0], _BLOCK):
-        sl = slice(start, start + _BLOCK)
+    for sl in row_blocks(a.shape[0], order * _NODE_BYTES, _BLOCK_BUDGET):
         half = 0.5 * (b[sl] - a[sl])
         nodes = (0.5 * (b[sl] + a[sl]))[:, None] + half[:, None] * x
         out[sl] = half * (_speed(curve, nodes.ravel()).reshape(nodes.shape) @ w)
@@ -361,7 +367,7 @@ class ArcLengthTable:
         self.u_nodes, self.s_nodes = nodes, s_nodes
         self.length = float(s_nodes[-1])
         self._exact_nodes = s_nodes if self.method == "quadrature" else None
-        self._node_speed = None  # |p'(u_i)|, computed on the first Newton call
+        self._node_speed: np.ndarray | None = None  # |p'(u_i)|, on the first Newton call
         du, ds = np.diff(nodes), np.diff(s_nodes)
         self._ds_du = ds / du
         self._du_ds = np.divide(du, ds, out=np.zeros_like(du), where=ds > 0)
@@ -509,20 +515,7 @@ class ArcLengthTable:
         start = self.u_nodes[j]
         lo, hi = start.copy(), self.u_nodes[j + 1].copy()
         if quadratic:
-            if self._node_speed is None:
-                self._node_speed = _speed(self.curve, self.u_nodes)
-            h, ds, a = hi - lo, exact[j + 1] - exact[j], self._node_speed[j]
-            # The root x in [0, h] of a x + b x^2 = r with b = (ds - a h) / h^2, written in
-            # the fraction y = x / h of the interval so that no h^2 can over- or underflow:
-            # alpha y + (1 - alpha) y^2 = rho with alpha = a h / ds and rho = r / ds.
-            positive = ds > 0
-            safe = np.where(positive, ds, 1.0)
-            alpha = np.where(positive, a * h / safe, 1.0)
-            rho = np.where(positive, (s - exact[j]) / safe, 0.0)
-            # the discriminant is >= 0 for rho in [0, 1]
-            root = np.sqrt(np.maximum(alpha * alpha + 4 * (1 - alpha) * rho, 0.0))
-            y = np.divide(2 * rho, alpha + root, out=np.zeros_like(rho), where=alpha + root > 0)
-            guess = start + h * y
+            guess = self._quadratic_guess(s, j, exact)
         atol = tol * self.length
         # a value within tol of a node is that node (Newton is slow where the speed vanishes)
         guess = np.where(s - exact[j] <= atol, lo, np.where(exact[j + 1] - s <= atol, hi, guess))
@@ -549,3 +542,23 @@ class ArcLengthTable:
             u[active] = np.where(ok, step, 0.5 * (a_lo + a_hi))
             iterations[active] += 1
         return u, iterations, residual
+
+    def _quadratic_guess(self, s: np.ndarray, j: np.ndarray, exact: np.ndarray) -> np.ndarray:
+        """The inverse of s_j + a (u - u_j) + b (u - u_j)^2 on table interval j, with a the
+        speed at u_j and b matching the interval's length: exact where a curve starts or
+        stops at rest (see ``start`` in :meth:`u`)."""
+        if self._node_speed is None:
+            self._node_speed = _speed(self.curve, self.u_nodes)
+        lo, hi = self.u_nodes[j], self.u_nodes[j + 1]
+        h, ds, a = hi - lo, exact[j + 1] - exact[j], self._node_speed[j]
+        # The root x in [0, h] of a x + b x^2 = r with b = (ds - a h) / h^2, written in
+        # the fraction y = x / h of the interval so that no h^2 can over- or underflow:
+        # alpha y + (1 - alpha) y^2 = rho with alpha = a h / ds and rho = r / ds.
+        positive = ds > 0
+        safe = np.where(positive, ds, 1.0)
+        alpha = np.where(positive, a * h / safe, 1.0)
+        rho = np.where(positive, (s - exact[j]) / safe, 0.0)
+        # the discriminant is >= 0 for rho in [0, 1]
+        root = np.sqrt(np.maximum(alpha * alpha + 4 * (1 - alpha) * rho, 0.0))
+        y = np.divide(2 * rho, alpha + root, out=np.zeros_like(rho), where=alpha + root > 0)
+        return lo + h * y

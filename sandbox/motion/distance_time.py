@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -83,7 +83,9 @@ class DistanceTime:
     def derivative(self, t: npt.ArrayLike, order: int = 1) -> np.ndarray:
         """Speed ds/dt (order 1) or acceleration (order 2) at ``t``; 0 outside [start, end]."""
         t = as_finite_array("t", t)
-        order = check_choice("order", check_int("order", order), (1, 2))
+        order = check_int("order", order)
+        if order not in (1, 2):
+            raise ValueError(f"`order` must be one of 1, 2; got {order!r}")
         inside = (t >= self.start) & (t <= self.end)
         return np.where(inside, self._eval(np.clip(t, self.start, self.end), order), 0.0)
 
@@ -115,11 +117,6 @@ def _check_finite(names: str, *values: float) -> None:
             f"{names} are too large: the motion's distance, speed or acceleration "
             "overflows the floating-point range"
         )
-
-
-def _shown(value: object) -> object:
-    """A choice argument as check_choice can compare it (an array by its repr)."""
-    return value if isinstance(value, (str, int, float, type(None))) else repr(value)
 
 
 class ConstantAcceleration(DistanceTime):
@@ -268,7 +265,7 @@ class EaseInOut(DistanceTime):
                 "`accel_fraction` + `decel_fraction` must be <= 1; got "
                 f"{fa:g} + {fd:g} = {fa + fd:g}"
             )
-        self.profile = check_choice("profile", _shown(profile), PROFILES)
+        self.profile = check_choice("profile", profile, PROFILES)
         self.s0 = float(as_finite_array("s0", s0, ndim=0))
         self.accel_fraction, self.decel_fraction = fa, fd
         self.t_accel, self.t_decel = fa * self.duration, fd * self.duration
@@ -629,7 +626,7 @@ class Reparameterized:
                 f"lies outside the path [0, {length:.10g}] (beyond the curve's "
                 "length)"
             )
-        return t, self.table.u(np.clip(s, 0.0, length), newton=self.newton)
+        return t, cast(np.ndarray, self.table.u(np.clip(s, 0.0, length), newton=self.newton))
 
     def __call__(self, t: npt.ArrayLike) -> np.ndarray:
         t, u = self._u(t)
@@ -647,7 +644,8 @@ class Reparameterized:
         Where the path's speed |p'(u)| is exactly 0 its direction is undefined: a
         ``RuntimeWarning`` (stacklevel=2) is issued and zeros are returned there.
         """
-        if not callable(getattr(self.s_of_t, "derivative", None)):
+        speed = getattr(self.s_of_t, "derivative", None)
+        if not callable(speed):
             raise TypeError(
                 "`s_of_t` has no derivative(t); give a DistanceTime object or a "
                 "callable with a derivative method"
@@ -662,7 +660,7 @@ class Reparameterized:
                 RuntimeWarning,
                 stacklevel=2,
             )
-        ds = _real(self.s_of_t.derivative(t.ravel()), "s_of_t.derivative", u.shape)
+        ds = _real(speed(t.ravel()), "s_of_t.derivative", u.shape)
         scale = np.divide(ds, norm, out=np.zeros_like(norm), where=norm > 0)
         out = dp * (scale[:, None] if dp.ndim == 2 else scale)
         return out.reshape(t.shape + out.shape[1:])

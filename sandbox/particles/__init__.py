@@ -21,14 +21,17 @@ from .forces import (
     Gravity,
     Wind,
 )
-from .system import (
+from .scenes import (
     figure_17_29,
     fireworks,
     fountain,
+    smoke,
+    tunnelled_fraction,
+    tunnelling,
+)
+from .system import (
     ParticleClip,
     ParticleSystem,
-    smoke,
-    tunnelling_demo,
 )
 
 __all__ = [
@@ -48,6 +51,7 @@ __all__ = [
     "smoke",
     "SphereCollider",
     "SphereEmitter",
-    "tunnelling_demo",
+    "tunnelled_fraction",
+    "tunnelling",
     "Wind",
 ]

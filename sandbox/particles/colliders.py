@@ -14,8 +14,10 @@ position inside (``thickness`` = 2R). ``SphereCollider(continuous=True)`` tests 
 whole segment instead. A half-space has no far side: both bounds are infinite for a plane.
 
 Conventions: y up, seconds; unit normals point to the free side; restitution and friction
-in [0, 1]; coordinates and radii finite, of magnitude at most 1e100; the collision pass
-works on component-major blocks (3, m) of the particle system's storage, in place.
+in [0, 1]; coordinates and radii finite, of magnitude at most 1e100. The collision pass of a
+step, in place on blocks of the particle system's storage, is in the system's kernel
+(:mod:`sandbox.particles._kernel`); here are the colliders, their signed distances and the
+tunnelling bounds.
 
 References
 ----------
@@ -33,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from ..checks import check_flag
 from ..vectors import (
     bounded_in_range,
     bounded_positive,
@@ -45,19 +48,7 @@ from ..vectors import (
 __all__ = ["PlaneCollider", "SphereCollider"]
 
 
-def _bounce(V: np.ndarray, hit: np.ndarray, normal: np.ndarray, e: float, friction: float) -> None:
-    """Reflect the inward normal velocity of columns ``hit`` with restitution e; damp the rest.
-
-    V is (3, n); normal is (3, k) for the k hits.
-    """
-    vh = V[:, hit]
-    vn = np.einsum("ck,ck->k", vh, normal)
-    inward = vn < 0
-    tangential = vh - vn * normal
-    V[:, hit] = vh - (1.0 + e) * np.minimum(vn, 0.0) * normal - friction * tangential * inward
-
-
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class PlaneCollider:
     """A solid half-space behind a plane (the ground): particles bounce off its face.
 
@@ -67,21 +58,25 @@ class PlaneCollider:
     for it: ``thickness`` and ``max_step`` are infinite.
     """
 
-    point: npt.ArrayLike = (0.0, 0.0, 0.0)
-    normal: npt.ArrayLike = (0.0, 1.0, 0.0)
-    restitution: float = 0.5
-    friction: float = 0.0
+    point: np.ndarray
+    normal: np.ndarray
+    restitution: float
+    friction: float
 
     thickness = math.inf  # a half-space cannot be tunnelled through
     max_step = math.inf
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "point", check_vec3("point", self.point))
-        object.__setattr__(self, "normal", check_unit("normal", self.normal))
-        object.__setattr__(
-            self, "restitution", bounded_in_range("restitution", self.restitution, 0, 1)
-        )
-        object.__setattr__(self, "friction", bounded_in_range("friction", self.friction, 0, 1))
+    def __init__(
+        self,
+        point: npt.ArrayLike = (0.0, 0.0, 0.0),
+        normal: npt.ArrayLike = (0.0, 1.0, 0.0),
+        restitution: float = 0.5,
+        friction: float = 0.0,
+    ) -> None:
+        object.__setattr__(self, "point", check_vec3("point", point))
+        object.__setattr__(self, "normal", check_unit("normal", normal))
+        object.__setattr__(self, "restitution", bounded_in_range("restitution", restitution, 0, 1))
+        object.__setattr__(self, "friction", bounded_in_range("friction", friction, 0, 1))
 
     def signed_distance(self, p: npt.ArrayLike) -> np.ndarray:
         """Distance of points p (n, 3) from the plane, negative behind it; shape (n,).
@@ -93,58 +88,8 @@ class PlaneCollider:
         """
         return (check_points("p", p) - self.point) @ self.normal
 
-    def _collide(self, P, V, prev, alive, blk) -> int:
-        n, e = self.normal, self.restitution
-        offset = float(self.point @ n)
-        m = blk.m
-        axis = np.flatnonzero(n)
-        if axis.size == 1 and abs(n[axis[0]]) == 1.0:  # axis-aligned: read one row
-            a, s = int(axis[0]), float(n[axis[0]])
-            row, bound = P[a], P.dtype.type(s * offset)
-            # d = s row - offset < 0, in the storage precision; most blocks have no hit
-            if (row.min() >= bound) if s > 0 else (row.max() <= bound):
-                return 0
-            hit_mask = (np.less if s > 0 else np.greater)(row, bound, out=blk.mask[:m])
-            if alive is not None:
-                hit_mask &= alive
-            hit = np.flatnonzero(hit_mask)
-            if hit.size:
-                self._bounce_axis(P, V, hit, a, s, offset)
-            return hit.size
-        d = np.dot(n.astype(P.dtype), P, out=blk.scalar[:m])
-        d -= offset
-        hit_mask = np.less(d, 0.0, out=blk.mask[:m])
-        if alive is not None:
-            hit_mask &= alive
-        hit = np.flatnonzero(hit_mask)
-        if hit.size:
-            normal = n[:, None]
-            dh = d[hit]
-            P[:, hit] -= (1.0 + e) * dh * normal
-            below = n @ P[:, hit] - offset  # rounding can leave -1e-16
-            P[:, hit] -= np.minimum(below, 0.0) * normal
-            _bounce(V, hit, np.broadcast_to(normal, (3, hit.size)), e, self.friction)
-        return hit.size
 
-    def _bounce_axis(self, P, V, hit, a, s, offset) -> None:
-        """The general fix-up for a normal s e_a (s = ±1), on the rows it changes only."""
-        e = self.restitution
-        y = P[a, hit]
-        y -= (1.0 + e) * (y * s - P.dtype.type(offset)) * s  # mirror to -e d
-        y -= np.minimum(y * s - offset, 0.0) * s  # rounding can leave -1e-16
-        P[a, hit] = y
-        vy = V[a, hit]
-        vn = vy * s
-        V[a, hit] = vy - (1.0 + e) * np.minimum(vn, 0.0) * s
-        if self.friction:  # damp the tangential rows
-            inward = vn < 0
-            for b in range(3):
-                if b != a:
-                    vb = V[b, hit]
-                    V[b, hit] = vb - self.friction * vb * inward
-
-
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class SphereCollider:
     """A solid ball that particles bounce off.
 
@@ -159,22 +104,25 @@ class SphereCollider:
     tunnelling; it costs a few more array passes).
     """
 
-    center: npt.ArrayLike = (0.0, 0.0, 0.0)
-    radius: float = 1.0
-    restitution: float = 0.5
-    friction: float = 0.0
-    continuous: bool = False
+    center: np.ndarray
+    radius: float
+    restitution: float
+    friction: float
+    continuous: bool
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "center", check_vec3("center", self.center))
-        object.__setattr__(self, "radius", bounded_positive("radius", self.radius))
-        if not isinstance(self.continuous, (bool, np.bool_)):
-            raise ValueError(f"`continuous` must be True or False; got {self.continuous!r}")
-        object.__setattr__(self, "continuous", bool(self.continuous))
-        object.__setattr__(
-            self, "restitution", bounded_in_range("restitution", self.restitution, 0, 1)
-        )
-        object.__setattr__(self, "friction", bounded_in_range("friction", self.friction, 0, 1))
+    def __init__(
+        self,
+        center: npt.ArrayLike = (0.0, 0.0, 0.0),
+        radius: float = 1.0,
+        restitution: float = 0.5,
+        friction: float = 0.0,
+        continuous: bool = False,
+    ) -> None:
+        object.__setattr__(self, "center", check_vec3("center", center))
+        object.__setattr__(self, "radius", bounded_positive("radius", radius))
+        object.__setattr__(self, "continuous", check_flag("continuous", continuous))
+        object.__setattr__(self, "restitution", bounded_in_range("restitution", restitution, 0, 1))
+        object.__setattr__(self, "friction", bounded_in_range("friction", friction, 0, 1))
 
     @property
     def thickness(self) -> float:
@@ -202,58 +150,3 @@ class SphereCollider:
         [2.0]
         """
         return row_norms(check_points("p", p) - self.center) - self.radius
-
-    def _collide(self, P, V, prev, alive, blk) -> int:
-        c, R, e = self.center, self.radius, self.restitution
-        m = blk.m
-        rel, r2 = blk.vec[:, :m], blk.scalar[:m]
-        for k in range(3):
-            np.subtract(P[k], float(c[k]), out=rel[k])
-        np.einsum("cn,cn->n", rel, rel, out=r2)
-        mask = np.less(r2, R * R, out=blk.mask[:m])
-        if alive is not None:
-            mask &= alive
-        crossed = np.empty(0, np.intp)
-        if self.continuous:  # segments that entered from outside
-            crossed = self._crossed(P, V, prev, alive, blk)
-            mask[crossed] = False
-        inside = np.flatnonzero(mask)
-        if inside.size:
-            rel = P[:, inside] - c[:, None]
-            r = np.sqrt(np.einsum("ck,ck->k", rel, rel))
-            normal = np.divide(rel, r, out=np.zeros_like(rel), where=r > 1e-12)
-            normal[1, r <= 1e-12] = 1.0  # at the very centre any way out will do
-            P[:, inside] = c[:, None] + normal * (R + e * (R - r))
-            _bounce(V, inside, normal, e, self.friction)
-        return inside.size + crossed.size
-
-    def _crossed(self, P, V, prev, alive, blk) -> np.ndarray:
-        """Bounce the particles whose segment prev -> P entered the ball from outside."""
-        c, R, e = self.center, self.radius, self.restitution
-        m = blk.m
-        step, start = blk.vec2[:, :m], blk.vec[:, :m]
-        np.subtract(P, prev, out=step)  # d = p - prev
-        for k in range(3):
-            np.subtract(prev[k], float(c[k]), out=start[k])  # s = prev - c
-        a = np.einsum("cn,cn->n", step, step)
-        b = np.einsum("cn,cn->n", start, step)  # half of the usual b
-        cc = np.einsum("cn,cn->n", start, start) - R * R
-        disc = b * b - a * cc
-        candidates = (cc > 0) & (disc >= 0) & (b < 0) & (a > 0)
-        if alive is not None:
-            candidates &= alive
-        idx = np.flatnonzero(candidates)
-        if idx.size == 0:
-            return idx
-        tau = (-b[idx] - np.sqrt(disc[idx])) / a[idx]
-        hit = tau <= 1.0
-        idx, tau = idx[hit], tau[hit]
-        if idx.size:
-            seg = step[:, idx]
-            q = prev[:, idx] + tau * seg  # first contact
-            normal = (q - c[:, None]) / R
-            _bounce(V, idx, normal, e, self.friction)
-            rest = (1.0 - tau) * seg  # remaining travel, reflected
-            rn = np.einsum("ck,ck->k", rest, normal)
-            P[:, idx] = q + rest - (1.0 + e) * np.minimum(rn, 0.0) * normal
-        return idx

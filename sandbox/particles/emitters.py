@@ -28,20 +28,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from ..checks import check_int
+from ..checks import check_int, check_rng
 from ..vectors import (
     bounded_array,
     bounded_in_range,
     bounded_positive,
     bounded_real,
     check_points,
-    check_rng_arg,
     check_unit,
     check_vec3,
+    unit_rows,
 )
 
 __all__ = ["MAX_BURST", "BoxEmitter", "ConeEmitter", "Emitter", "PointEmitter", "SphereEmitter"]
@@ -57,9 +58,17 @@ mean and variance (the Poisson and negative binomial laws are normal to within 1
 and numpy's samplers refuse means near 1e19)."""
 
 
-def unit_rows(x: np.ndarray) -> np.ndarray:
-    norm = np.sqrt(np.einsum("ni,ni->n", x, x))[:, None]
-    return np.divide(x, norm, out=np.zeros_like(x), where=norm > 1e-12)
+def _color_keys(color: npt.ArrayLike) -> np.ndarray:
+    """RGB keys (k, 3), k >= 1, in [0, 1]."""
+    keys = bounded_array("color", color, ndim=2, last_axis=3)
+    if keys.shape[0] == 0:
+        raise ValueError("`color` must hold at least one RGB key; got shape (0, 3)")
+    bad = np.flatnonzero((keys < 0) | (keys > 1))
+    if bad.size:
+        raise ValueError(
+            f"`color` must lie in [0, 1]; got {keys.ravel()[bad[0]]:g} at index {int(bad[0])}"
+        )
+    return keys
 
 
 def _random_directions(rng: np.random.Generator, k: int) -> np.ndarray:
@@ -93,7 +102,7 @@ def _cone_directions(
 # --------------------------------------------------------------------------- emitters
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class Emitter:
     """What every emitter shares: how many are born, how long they live, how they look.
 
@@ -128,63 +137,71 @@ class Emitter:
         Share of the dying particle's velocity that an on-death burst inherits.
     """
 
-    rate: float = 0.0
-    variance: float | None = None
-    burst: int = 0
-    start: float = 0.0
-    stop: float = math.inf
-    lifetime: float = 2.0
-    lifetime_sd: float = 0.0
-    speed: float = 1.0
-    speed_sd: float = 0.0
-    velocity: npt.ArrayLike = (0.0, 0.0, 0.0)
-    color: npt.ArrayLike = ((1.0, 1.0, 1.0),)
-    size: npt.ArrayLike = (0.1,)
-    on_death: Emitter | None = None
-    inherit: float = 0.0
+    rate: float
+    variance: float | None
+    burst: int
+    start: float
+    stop: float
+    lifetime: float
+    lifetime_sd: float
+    speed: float
+    speed_sd: float
+    velocity: np.ndarray
+    color: np.ndarray
+    size: np.ndarray
+    on_death: Emitter | None
+    inherit: float
 
-    def __post_init__(self) -> None:
-        set_ = object.__setattr__
-        for name in ("rate", "lifetime_sd", "speed", "speed_sd", "inherit"):
-            set_(self, name, bounded_positive(name, getattr(self, name), strict=False))
-        set_(self, "lifetime", bounded_positive("lifetime", self.lifetime))
-        if self.variance is not None:
-            set_(self, "variance", bounded_positive("variance", self.variance, strict=False))
-        set_(
-            self,
-            "burst",
-            check_int(
-                "burst",
-                self.burst,
-                low=0,
-                high=MAX_BURST,
-                hint=" (raise sandbox.particles.emitters.MAX_BURST on purpose)",
-            ),
-        )
-        start = bounded_positive("start", self.start, strict=False)
-        stop = bounded_real("stop", self.stop, allow_inf=True)
+    def __init__(
+        self,
+        *,
+        rate: float = 0.0,
+        variance: float | None = None,
+        burst: int = 0,
+        start: float = 0.0,
+        stop: float = math.inf,
+        lifetime: float = 2.0,
+        lifetime_sd: float = 0.0,
+        speed: float = 1.0,
+        speed_sd: float = 0.0,
+        velocity: npt.ArrayLike = (0.0, 0.0, 0.0),
+        color: npt.ArrayLike = ((1.0, 1.0, 1.0),),
+        size: npt.ArrayLike = (0.1,),
+        on_death: Emitter | None = None,
+        inherit: float = 0.0,
+    ) -> None:
+        set_ = object.__setattr__  # a frozen dataclass: the fields are set once, here
+        for name, value in (
+            ("rate", rate),
+            ("lifetime_sd", lifetime_sd),
+            ("speed", speed),
+            ("speed_sd", speed_sd),
+            ("inherit", inherit),
+        ):
+            set_(self, name, bounded_positive(name, value, strict=False))
+        set_(self, "lifetime", bounded_positive("lifetime", lifetime))
+        if variance is not None:
+            variance = bounded_positive("variance", variance, strict=False)
+        set_(self, "variance", variance)
+        hint = " (raise sandbox.particles.emitters.MAX_BURST on purpose)"
+        set_(self, "burst", check_int("burst", burst, low=0, high=MAX_BURST, hint=hint))
+        start = bounded_positive("start", start, strict=False)
+        stop = bounded_real("stop", stop, allow_inf=True)
         if not stop > start:
             raise ValueError(f"`stop` must be later than `start` ({start:g}); got {stop:g}")
         set_(self, "start", start)
         set_(self, "stop", stop)
-        set_(self, "velocity", check_vec3("velocity", self.velocity))
-        color = bounded_array("color", self.color, ndim=2, last_axis=3)
-        if color.shape[0] == 0:
-            raise ValueError("`color` must hold at least one RGB key; got shape (0, 3)")
-        bad = np.flatnonzero((color < 0) | (color > 1))
-        if bad.size:
-            raise ValueError(
-                f"`color` must lie in [0, 1]; got {color.ravel()[bad[0]]:g} at index {int(bad[0])}"
-            )
-        set_(self, "color", color)
-        size = bounded_array("size", self.size, ndim=1)
+        set_(self, "velocity", check_vec3("velocity", velocity))
+        set_(self, "color", _color_keys(color))
+        size = bounded_array("size", size, ndim=1)
         if size.shape[0] == 0 or np.any(size < 0):
             raise ValueError(f"`size` must hold at least one non-negative key; got {size.tolist()}")
         set_(self, "size", size)
-        if self.on_death is not None and not isinstance(self.on_death, Emitter):
+        if on_death is not None and not isinstance(on_death, Emitter):
             raise ValueError(
-                f"`on_death` must be None or an Emitter; got {type(self.on_death).__name__}"
+                f"`on_death` must be None or an Emitter; got {type(on_death).__name__}"
             )
+        set_(self, "on_death", on_death)
 
     def count(self, rng: np.random.Generator | int, dt: float) -> int:
         """Number born in one step of dt from the rate (the burst is separate).
@@ -196,7 +213,7 @@ class Emitter:
         >>> PointEmitter(rate=0.0).count(0, 0.1), PointEmitter(rate=50.0).count(0, 0.1) >= 0
         (0, True)
         """
-        return self._count(check_rng_arg(rng), bounded_positive("dt", dt))
+        return self._count(check_rng("rng", rng), bounded_positive("dt", dt))
 
     def _count(self, rng: np.random.Generator, dt: float) -> int:
         mean = self.rate * dt
@@ -235,7 +252,7 @@ class Emitter:
         >>> p.shape, bool(np.allclose(np.linalg.norm(v, axis=1), 2.0)), life.tolist()
         ((4, 3), True, [2.0, 2.0, 2.0, 2.0])
         """
-        rng = check_rng_arg(rng)
+        rng = check_rng("rng", rng)
         k = check_int(
             "k",
             k,
@@ -273,55 +290,75 @@ class Emitter:
         return np.zeros((k, 3)), _random_directions(rng, k)
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class PointEmitter(Emitter):
-    """Births at one point, directions uniform over the sphere (a burst, a spark)."""
+    """Births at one point, directions uniform over the sphere (a burst, a spark).
 
-    position: npt.ArrayLike = (0.0, 0.0, 0.0)
+    ``position`` (array-like, shape (3,)) is the point; the other parameters are the
+    :class:`Emitter`'s, by keyword.
+    """
 
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        object.__setattr__(self, "position", check_vec3("position", self.position))
+    position: np.ndarray
+
+    def __init__(self, *, position: npt.ArrayLike = (0.0, 0.0, 0.0), **common: Any) -> None:
+        super().__init__(**common)
+        object.__setattr__(self, "position", check_vec3("position", position))
 
     def _origin(self) -> np.ndarray:
         return self.position
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class ConeEmitter(PointEmitter):
-    """A directional source: directions uniform in a cone of ``half_angle`` (rad) round
-    ``direction``."""
+    """A directional source: directions uniform in a cone of ``half_angle`` (rad, in [0, π])
+    round ``direction`` (array-like, shape (3,), non-zero; stored as a unit vector); the
+    other parameters are the :class:`PointEmitter`'s, by keyword."""
 
-    direction: npt.ArrayLike = (0.0, 1.0, 0.0)
-    half_angle: float = 0.2
+    direction: np.ndarray
+    half_angle: float
 
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        object.__setattr__(self, "direction", check_unit("direction", self.direction))
+    def __init__(
+        self,
+        *,
+        direction: npt.ArrayLike = (0.0, 1.0, 0.0),
+        half_angle: float = 0.2,
+        **common: Any,
+    ) -> None:
+        super().__init__(**common)
+        object.__setattr__(self, "direction", check_unit("direction", direction))
         object.__setattr__(
-            self, "half_angle", bounded_in_range("half_angle", self.half_angle, 0.0, np.pi)
+            self, "half_angle", bounded_in_range("half_angle", half_angle, 0.0, np.pi)
         )
 
     def _shape(self, rng: np.random.Generator, k: int) -> tuple[np.ndarray, np.ndarray]:
         return np.zeros((k, 3)), _cone_directions(rng, self.direction, self.half_angle, k)
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class SphereEmitter(Emitter):
     """Births uniform over a sphere's surface, moving out along the normal.
 
-    ``spread`` (rad) tilts each direction at random within a cone round the normal.
+    ``center`` (array-like, shape (3,)) and ``radius`` (> 0) place the sphere; ``spread``
+    (rad, in [0, π]) tilts each direction at random within a cone round the normal. The
+    other parameters are the :class:`Emitter`'s, by keyword.
     """
 
-    center: npt.ArrayLike = (0.0, 0.0, 0.0)
-    radius: float = 1.0
-    spread: float = 0.0
+    center: np.ndarray
+    radius: float
+    spread: float
 
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        object.__setattr__(self, "center", check_vec3("center", self.center))
-        object.__setattr__(self, "radius", bounded_positive("radius", self.radius))
-        object.__setattr__(self, "spread", bounded_in_range("spread", self.spread, 0.0, np.pi))
+    def __init__(
+        self,
+        *,
+        center: npt.ArrayLike = (0.0, 0.0, 0.0),
+        radius: float = 1.0,
+        spread: float = 0.0,
+        **common: Any,
+    ) -> None:
+        super().__init__(**common)
+        object.__setattr__(self, "center", check_vec3("center", center))
+        object.__setattr__(self, "radius", bounded_positive("radius", radius))
+        object.__setattr__(self, "spread", bounded_in_range("spread", spread, 0.0, np.pi))
 
     def _origin(self) -> np.ndarray:
         return self.center
@@ -332,25 +369,36 @@ class SphereEmitter(Emitter):
         return self.radius * normal, direction
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class BoxEmitter(Emitter):
     """Births uniform over an axis-aligned box's surface (faces chosen by area), moving out
-    along the face normal (tilted at random within ``spread``)."""
+    along the face normal (tilted at random within ``spread``, rad).
 
-    center: npt.ArrayLike = (0.0, 0.0, 0.0)
-    half_extents: npt.ArrayLike = (0.5, 0.5, 0.5)
-    spread: float = 0.0
+    ``center`` and ``half_extents`` (array-like, shape (3,); at least two extents positive)
+    place the box; the other parameters are the :class:`Emitter`'s, by keyword.
+    """
 
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        object.__setattr__(self, "center", check_vec3("center", self.center))
-        h = check_vec3("half_extents", self.half_extents)
+    center: np.ndarray
+    half_extents: np.ndarray
+    spread: float
+
+    def __init__(
+        self,
+        *,
+        center: npt.ArrayLike = (0.0, 0.0, 0.0),
+        half_extents: npt.ArrayLike = (0.5, 0.5, 0.5),
+        spread: float = 0.0,
+        **common: Any,
+    ) -> None:
+        super().__init__(**common)
+        object.__setattr__(self, "center", check_vec3("center", center))
+        h = check_vec3("half_extents", half_extents)
         if np.any(h < 0) or np.count_nonzero(h) < 2:
             raise ValueError(
                 f"`half_extents` must be non-negative with at least two positive; got {h.tolist()}"
             )
         object.__setattr__(self, "half_extents", h)
-        object.__setattr__(self, "spread", bounded_in_range("spread", self.spread, 0.0, np.pi))
+        object.__setattr__(self, "spread", bounded_in_range("spread", spread, 0.0, np.pi))
 
     def _origin(self) -> np.ndarray:
         return self.center

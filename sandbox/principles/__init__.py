@@ -4,27 +4,35 @@ a bouncing ball, follow-through with a spring chain, anticipation and exaggerati
 Taught in: chapters/01_principles.ipynb.
 """
 
-from .easing import (
-    cubic_bezier,
-    CubicBezierEasing,
-    ease,
-    ease_derivative,
-    Easing,
-    EASINGS,
-    smoothstep,
+from .anticipation import (
+    ThreePhaseMotion,
+    three_phase_motion,
 )
-from .principles import (
+from .bounce import (
     BallTrajectory,
     bouncing_ball,
-    deformation_matrix,
+)
+from .easing import (
+    EASINGS,
+    CubicBezierEasing,
+    Easing,
+    cubic_bezier,
+    ease,
+    ease_derivative,
+    smoothstep,
+)
+from .exaggeration import (
     exaggerate,
-    quat_aligning_y,
+)
+from .follow_through import (
+    StabilityWarning,
     spring_chain,
     spring_chain_max_dt,
+)
+from .squash_and_stretch import (
+    deformation_matrix,
+    quat_aligning_y,
     squash_stretch,
-    StabilityWarning,
-    three_phase_motion,
-    ThreePhaseMotion,
 )
 
 __all__ = [

@@ -9,19 +9,24 @@ Taught in: chapters/04_rotations.ipynb.
 
 from .conversions import (
     check_rotation_matrix,
+    matrix_from_axis_angle,
     matrix_from_quat,
     matrix_lerp,
     quat_from_matrix,
+    quat_look_at,
+    rotvec_from_matrix,
 )
 from .euler import (
-    euler_from_matrix,
-    euler_from_quat,
     EULER_ORDERS,
-    euler_rates_jacobian,
     GIMBAL_LOCK_TOL,
     GimbalLockWarning,
+    euler_from_matrix,
+    euler_from_quat,
+    euler_rates_jacobian,
+    matrix_from_angle,
     matrix_from_euler,
     quat_from_euler,
+    unwrap_euler,
 )
 from .interpolation import (
     align_keys,
@@ -31,8 +36,10 @@ from .interpolation import (
     quat_squad,
     quat_squad_segment,
     squad_control_points,
+    squad_controls,
 )
 from .quaternion import (
+    ZERO_NORM,
     axis_angle_from_quat,
     check_quat,
     quat_angle_between,
@@ -49,11 +56,10 @@ from .quaternion import (
     quat_normalize,
     quat_rotate,
     random_quat,
-    ZERO_NORM,
 )
 from .quaternion_track import (
-    EXTRAPOLATIONS,
-    INTERPOLATIONS,
+    QUATERNION_EXTRAPOLATIONS,
+    QUATERNION_INTERPOLATIONS,
     QuaternionKeys,
     QuaternionTrack,
 )
@@ -67,10 +73,10 @@ __all__ = [
     "euler_from_quat",
     "EULER_ORDERS",
     "euler_rates_jacobian",
-    "EXTRAPOLATIONS",
     "GIMBAL_LOCK_TOL",
     "GimbalLockWarning",
-    "INTERPOLATIONS",
+    "matrix_from_angle",
+    "matrix_from_axis_angle",
     "matrix_from_euler",
     "matrix_from_quat",
     "matrix_lerp",
@@ -86,6 +92,7 @@ __all__ = [
     "quat_identity",
     "quat_inverse",
     "quat_log",
+    "quat_look_at",
     "quat_multiply",
     "quat_nlerp",
     "quat_norm",
@@ -94,9 +101,14 @@ __all__ = [
     "quat_slerp",
     "quat_squad",
     "quat_squad_segment",
+    "QUATERNION_EXTRAPOLATIONS",
+    "QUATERNION_INTERPOLATIONS",
     "QuaternionKeys",
     "QuaternionTrack",
     "random_quat",
+    "rotvec_from_matrix",
     "squad_control_points",
+    "squad_controls",
+    "unwrap_euler",
     "ZERO_NORM",
 ]

@@ -1,8 +1,10 @@
-"""Rotation matrices and their conversions to and from quaternions; element-wise matrix
-blending, the naive interpolation that fails.
+"""Rotation matrices and their conversions to and from quaternions and rotation vectors; a
+camera's look-at rotation; element-wise matrix blending, the naive interpolation that fails.
 
 A rotation matrix is orthonormal with determinant +1 (a reflection has -1). Euler and
-fixed angles are in :mod:`sandbox.rotations.euler`.
+fixed angles, and the turns about one coordinate axis, are in :mod:`sandbox.rotations.euler`.
+Large batches of :func:`matrix_from_quat` run on the blocked kernel of
+:mod:`sandbox.rotations._fast`, which gives the same numbers.
 
 Conventions: active rotations of column vectors (p' = R p), right-handed axes;
 quaternions [s, x, y, z] scalar first.
@@ -15,13 +17,20 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ..checks import as_finite_array, check_int, check_positive
-from .quaternion import ZERO_NORM, check_quat
+from ..checks import as_finite_array, check_broadcast, check_flag, check_int, check_positive
+from ..vectors import row_norms_scaled
+from . import _fast
+from .quaternion import ZERO_NORM, axis_angle_from_quat, check_quat
 
-__all__ = ["check_rotation_matrix", "matrix_from_quat", "matrix_lerp", "quat_from_matrix"]
-
-_BLOCK = 8192  # quaternions per block in matrix_from_quat: temporaries stay in cache
-_FEW = 256  # fewer quaternions than this take the checked path (less overhead per call)
+__all__ = [
+    "check_rotation_matrix",
+    "matrix_from_axis_angle",
+    "matrix_from_quat",
+    "matrix_lerp",
+    "quat_from_matrix",
+    "quat_look_at",
+    "rotvec_from_matrix",
+]
 
 
 def check_rotation_matrix(
@@ -127,84 +136,78 @@ def matrix_from_quat(q: npt.ArrayLike) -> np.ndarray:
 
     Taught in: chapters/04_rotations.ipynb
     """
-    fast = _matrix_from_quat_fast(q)
+    fast = _fast.matrix_from_quat(q)  # many quaternions: the same numbers, blocked
     if fast is not None:
         return fast
-    # Bad input, or norms so large that their squares overflow: the checked path.
-    unit = check_quat("q", q, normalize=True)
-    s, x, y, z = np.ascontiguousarray(np.moveaxis(unit, -1, 0))  # contiguous: 2x faster
-    x2, y2, z2 = 2 * x, 2 * y, 2 * z
-    xx, yy, zz, xy, xz, yz = x * x2, y * y2, z * z2, x * y2, x * z2, y * z2
-    sx, sy, sz = s * x2, s * y2, s * z2
-    out = np.empty((3, 3) + unit.shape[:-1])
-    out[0, 0], out[0, 1], out[0, 2] = 1 - (yy + zz), xy - sz, xz + sy
-    out[1, 0], out[1, 1], out[1, 2] = xy + sz, 1 - (xx + zz), yz - sx
-    out[2, 0], out[2, 1], out[2, 2] = xz - sy, yz + sx, 1 - (xx + yy)
-    return np.ascontiguousarray(np.moveaxis(out, (0, 1), (-2, -1)))
+    s, x, y, z = np.moveaxis(check_quat("q", q, normalize=True), -1, 0)
+    xx, yy, zz, xy, xz, yz = x * x, y * y, z * z, x * y, x * z, y * z
+    sx, sy, sz = s * x, s * y, s * z
+    R = np.empty(np.shape(s) + (3, 3))
+    R[..., 0, 0], R[..., 0, 1], R[..., 0, 2] = 1 - 2 * (yy + zz), 2 * (xy - sz), 2 * (xz + sy)
+    R[..., 1, 0], R[..., 1, 1], R[..., 1, 2] = 2 * (xy + sz), 1 - 2 * (xx + zz), 2 * (yz - sx)
+    R[..., 2, 0], R[..., 2, 1], R[..., 2, 2] = 2 * (xz - sy), 2 * (yz + sx), 1 - 2 * (xx + yy)
+    return R
 
 
-def _matrix_from_quat_fast(q: npt.ArrayLike) -> np.ndarray | None:
-    """:func:`matrix_from_quat` of valid input in blocks, or None to take the checked path.
+def matrix_from_axis_angle(
+    axis: npt.ArrayLike, angle: npt.ArrayLike, degrees: bool = False
+) -> np.ndarray:
+    """Rotation matrix of the turn by ``angle`` about ``axis`` (right-hand rule), by Rodrigues.
 
-    numpy is slow on short last axes, so each block of :data:`_BLOCK` quaternions is
-    transposed to shape (4, block), the nine entries are computed as contiguous rows of a
-    (9, block) buffer allocated once, and one transposed copy writes them into the
-    (..., 3, 3) result. The normalisation is folded into the factor k = 2 / |q|^2 (the
-    formula above with 2 replaced by k), so q is neither copied whole nor normalised. A
-    NaN or infinity makes |q|^2 NaN or infinite, so the min and max of |q|^2 per block
-    validate the input at no extra pass.
+    .. math::
+
+        R = I + \\sin\\phi\\, K + (1 - \\cos\\phi)\\, K^2, \\qquad
+        K = \\begin{bmatrix} 0 & -n_z & n_y \\\\ n_z & 0 & -n_x \\\\ -n_y & n_x & 0
+        \\end{bmatrix}, \\qquad \\mathbf{n} = \\text{axis} / |\\text{axis}|
+
+    (K p = n × p): the same matrix as ``matrix_from_quat(quat_from_axis_angle(axis, angle))``,
+    without the quaternion.
+
+    Parameters
+    ----------
+    axis : array-like, shape (..., 3)
+        Rotation axes (normalised here; must be non-zero).
+    angle : array-like, shape (...)
+        Angles, broadcast against axis's leading axes; radians unless ``degrees``.
+    degrees : bool
+        Read ``angle`` in degrees.
+
+    Returns
+    -------
+    ndarray, shape broadcast(axis[..., 0], angle) + (3, 3)
+
+    Raises
+    ------
+    ValueError
+        A zero axis, wrong shapes, shapes that do not broadcast, NaN or infinity.
+
+    References
+    ----------
+    Rodrigues, O. (1840). Des lois géométriques qui régissent les déplacements d'un système
+    solide dans l'espace. J. Math. Pures Appl. 5, 380-440.
+
+    Examples
+    --------
+    >>> np.round(matrix_from_axis_angle([0, 0, 2], 90, degrees=True), 12) + 0.0
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+
+    Taught in: chapters/06_skeletons_ik.ipynb
     """
-    try:
-        arr = np.asarray(q)
-    except (TypeError, ValueError):
-        return None
-    if arr.dtype.kind not in "fiu":  # complex, text, objects: the checked path explains
-        return None
-    arr = arr.astype(float, copy=False)
-    if arr.shape[-1:] != (4,) or arr.size < 4 * _FEW:
-        return None  # bad input, or a few quaternions: the checked path has less overhead
-    flat = arr.reshape(-1, 4)
-    count = flat.shape[0]
-    out = np.empty((count, 3, 3))
-    entries = out.reshape(count, 9)
-    rows = min(_BLOCK, count)
-    q_buf, r_buf, p_buf, k_buf = (
-        np.empty((4, rows)),
-        np.empty((9, rows)),
-        np.empty((8, rows)),
-        np.empty(rows),
-    )
-    smallest = ZERO_NORM**2
-    for i in range(0, count, _BLOCK):
-        j = min(i + _BLOCK, count)
-        m = j - i
-        qt, r, k = q_buf[:, :m], r_buf[:, :m], k_buf[:m]
-        np.copyto(qt, flat[i:j].T)
-        np.einsum("ij,ij->j", qt, qt, out=k)
-        if not (k.min() >= smallest and k.max() <= 1e300):  # False for NaN too
-            return None
-        np.divide(2.0, k, out=k)
-        s, x, y, z = qt
-        xk, yk, zk, xx, yy, zz, a, b = p_buf[:, :m]
-        np.multiply(x, k, out=xk)
-        np.multiply(y, k, out=yk)
-        np.multiply(z, k, out=zk)
-        np.multiply(x, xk, out=xx)
-        np.multiply(y, yk, out=yy)
-        np.multiply(z, zk, out=zz)
-        np.subtract(1.0, yy, out=r[0])
-        r[0] -= zz
-        np.subtract(1.0, xx, out=r[4])
-        r[4] -= zz
-        np.subtract(1.0, xx, out=r[8])
-        r[8] -= yy
-        for p, f, g, e, e_t in ((x, yk, zk, 1, 3), (x, zk, yk, 6, 2), (y, zk, xk, 5, 7)):
-            np.multiply(p, f, out=a)
-            np.multiply(s, g, out=b)
-            np.subtract(a, b, out=r[e])  # e.g. R01 = k(xy - sz) and R10 = k(xy + sz)
-            np.add(a, b, out=r[e_t])
-        np.copyto(entries[i:j], r.T)
-    return out.reshape(arr.shape[:-1] + (3, 3))
+    n = as_finite_array("axis", axis, last_axis=3)
+    length = row_norms_scaled(n)
+    if (length < ZERO_NORM).any():
+        raise ValueError(f"`axis` must be a non-zero vector; got norm {float(length.min()):g}")
+    phi = as_finite_array("angle", angle)
+    check_broadcast(axis=n.shape[:-1], angle=phi.shape)
+    if check_flag("degrees", degrees):
+        phi = np.deg2rad(phi)
+    x, y, z = np.moveaxis(n / length[..., None], -1, 0)
+    o = np.zeros_like(x)
+    K = np.stack([o, -z, y, z, o, -x, -y, x, o], axis=-1).reshape(x.shape + (3, 3))
+    sin, versine = np.sin(phi)[..., None, None], (1.0 - np.cos(phi))[..., None, None]
+    return np.eye(3) + sin * K + versine * (K @ K)
 
 
 def quat_from_matrix(R: npt.ArrayLike, tol: float = 1e-6) -> np.ndarray:
@@ -272,6 +275,143 @@ def quat_from_matrix(R: npt.ArrayLike, tol: float = 1e-6) -> np.ndarray:
     q = np.take_along_axis(candidates, pick[..., None, None], axis=-2)[..., 0, :]
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     return np.where(q[..., :1] < 0, -q, q) + 0.0
+
+
+def rotvec_from_matrix(R: npt.ArrayLike, tol: float = 1e-6) -> np.ndarray:
+    """Rotation vector φ n (the angle φ in [0, π] times the unit axis n) of rotation matrices.
+
+    Read off the quaternion of R (:func:`quat_from_matrix`, Shepperd's method, accurate
+    near half turns) by :func:`sandbox.rotations.axis_angle_from_quat`:
+
+    .. math::
+
+        q = [s; \\mathbf{v}], \\qquad
+        \\phi = 2\\,\\mathrm{atan2}(|\\mathbf{v}|, s), \\qquad
+        \\mathbf{n} = \\mathbf{v} / |\\mathbf{v}|
+
+    so that R is the turn by |φ n| about φ n / |φ n| (right-hand rule); the identity gives
+    the zero vector. At φ = π both n and -n are right; the one with s >= 0 is returned.
+
+    Parameters
+    ----------
+    R : array-like, shape (..., 3, 3)
+        Rotation matrices acting on column vectors.
+    tol : float
+        Largest accepted entry of |R^T R - I|, finite and >= 0.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Radians times unit axes.
+
+    Raises
+    ------
+    ValueError
+        Wrong shape, NaN or infinity, columns not orthonormal, a reflection (det = -1), or
+        a negative or non-finite ``tol``.
+
+    Examples
+    --------
+    >>> np.round(rotvec_from_matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]]), 6) + 0.0
+    array([0.      , 0.      , 1.570796])
+
+    Taught in: chapters/06_skeletons_ik.ipynb
+    """
+    axis, angle = axis_angle_from_quat(quat_from_matrix(R, tol))
+    return axis * angle[..., None]
+
+
+def _coordinate_axis_across(back: np.ndarray) -> np.ndarray:
+    """Unit vectors across ``back`` (..., 3): the coordinate axis least along it (the first
+    of ties), made perpendicular to it."""
+    e = np.eye(3)[np.argmin(np.abs(back), axis=-1)]
+    across = e - np.sum(e * back, axis=-1, keepdims=True) * back
+    return across / row_norms_scaled(across)[..., None]
+
+
+def quat_look_at(
+    eye: npt.ArrayLike, target: npt.ArrayLike, up: npt.ArrayLike = (0.0, 1.0, 0.0)
+) -> np.ndarray:
+    """Orientation of a camera at ``eye`` looking at ``target``, its top towards ``up``.
+
+    The camera convention of three.js (and OpenGL): a camera looks down its local -z axis,
+    with local +y up on the screen and +x to the right; the scene is y-up. The camera's
+    rotation has its local axes, seen in the world, as columns:
+
+    .. math::
+
+        \\mathbf{b} = \\frac{\\text{eye} - \\text{target}}{|\\text{eye} - \\text{target}|},
+        \\quad
+        \\mathbf{r} = \\frac{\\text{up} \\times \\mathbf{b}}{|\\text{up} \\times \\mathbf{b}|},
+        \\quad
+        \\mathbf{u} = \\mathbf{b} \\times \\mathbf{r}, \\qquad
+        R = [\\mathbf{r}\\; \\mathbf{u}\\; \\mathbf{b}]
+
+    so R maps -z onto the viewing direction and the camera does not roll: its x axis stays
+    perpendicular to ``up``. Looking straight along ``up`` (from above or below), up × b
+    vanishes; then r is the coordinate axis least along b (x for a camera straight above
+    the target), made perpendicular to b.
+
+    Parameters
+    ----------
+    eye : array-like, shape (..., 3)
+        Camera positions (scene units).
+    target : array-like, shape (..., 3)
+        Points looked at; broadcast against ``eye``.
+    up : array-like, shape (..., 3)
+        The world's up direction (any non-zero length); y by default, as in three.js.
+
+    Returns
+    -------
+    ndarray, shape broadcast(eye, target, up)[:-1] + (4,)
+        Unit quaternions [s, x, y, z] with s >= 0 (three.js stores (x, y, z, w): convert
+        with ``widgets.base.convert``).
+
+    Raises
+    ------
+    ValueError
+        Wrong shapes, NaN or infinity, shapes that do not broadcast, ``target`` equal to
+        ``eye``, or a zero ``up``.
+
+    References
+    ----------
+    three.js, ``Matrix4.lookAt`` and ``Object3D.lookAt`` (cameras look down their -z).
+
+    Examples
+    --------
+    >>> np.round(quat_look_at([0, 0, 5], [0, 0, 0]), 12) + 0.0   # already looking down -z
+    array([1., 0., 0., 0.])
+    >>> np.round(quat_look_at([5, 0, 0], [0, 0, 0]), 6) + 0.0    # a quarter turn about y
+    array([0.707107, 0.      , 0.707107, 0.      ])
+
+    Taught in: chapters/04_rotations.ipynb
+    """
+    p = as_finite_array("eye", eye, last_axis=3)
+    o = as_finite_array("target", target, last_axis=3)
+    u = as_finite_array("up", up, last_axis=3)
+    check_broadcast(eye=p.shape[:-1], target=o.shape[:-1], up=u.shape[:-1])
+    back = p - o
+    distance = row_norms_scaled(back)
+    if (distance <= 0).any():
+        raise ValueError(
+            "`target` must differ from `eye` (the camera needs a direction); got both at "
+            f"{o.tolist()}"
+        )
+    length = row_norms_scaled(u)
+    if (length < ZERO_NORM).any():
+        raise ValueError(f"`up` must be a non-zero vector; got {u.tolist()}")
+    back = back / distance[..., None]
+    back, u = np.broadcast_arrays(back, u / length[..., None])
+    right = np.cross(u, back)
+    size = row_norms_scaled(right)
+    along_up = size < 1e-12
+    right = np.where(
+        along_up[..., None],
+        _coordinate_axis_across(back),
+        right / np.where(along_up, 1.0, size)[..., None],
+    )
+    frame = np.stack([right, np.cross(back, right), back], axis=-1)
+    return quat_from_matrix(frame)
 
 
 def matrix_lerp(R0: npt.ArrayLike, R1: npt.ArrayLike, t: npt.ArrayLike) -> np.ndarray:

@@ -1,5 +1,6 @@
-"""Euler and fixed angles: the 12 axis orders, conversions to and from matrices and
-quaternions, gimbal lock, and the map from angle rates to angular velocity.
+"""Euler and fixed angles: turns about one coordinate axis, the 12 axis orders, conversions
+to and from matrices and quaternions, gimbal lock, the map from angle rates to angular
+velocity, and unwrapping keyed angles.
 
 Euler angles turn about the axes of a frame that moves with the object ("intrinsic",
 rotating axes); fixed angles turn about the axes of the world ("extrinsic"). Both come
@@ -40,8 +41,10 @@ __all__ = [
     "euler_from_matrix",
     "euler_from_quat",
     "euler_rates_jacobian",
+    "matrix_from_angle",
     "matrix_from_euler",
     "quat_from_euler",
+    "unwrap_euler",
 ]
 
 #: The 12 axis orders: 6 Tait-Bryan, then 6 proper Euler.
@@ -60,7 +63,8 @@ class GimbalLockWarning(UserWarning):
 def _check_order(order: str) -> tuple[int, int, int]:
     """Axis indices (0, 1, 2 for X, Y, Z) of a valid order."""
     if isinstance(order, str) and order in EULER_ORDERS:
-        return tuple("XYZ".index(c) for c in order)
+        i, j, k = ("XYZ".index(c) for c in order)
+        return i, j, k
     if isinstance(order, str) and order.upper() in EULER_ORDERS:
         raise ValueError(
             f"`order` must be upper case, like {order.upper()!r}; got {order!r} "
@@ -83,6 +87,56 @@ def _elementary(axis: int, angle: np.ndarray) -> np.ndarray:
     out[..., axis, axis] = 1.0
     out[..., j, j], out[..., j, k], out[..., k, j], out[..., k, k] = c, -s, s, c
     return out
+
+
+def matrix_from_angle(axis: str, angle: npt.ArrayLike, degrees: bool = False) -> np.ndarray:
+    """Rotation matrix of the turn by ``angle`` about the coordinate axis X, Y or Z.
+
+    The three elementary turns every Euler-angle set is made of (right-hand rule):
+
+    .. math::
+
+        R_x(\\theta) = \\begin{bmatrix} 1 & 0 & 0 \\\\ 0 & c & -s \\\\ 0 & s & c \\end{bmatrix},
+        \\quad
+        R_y(\\theta) = \\begin{bmatrix} c & 0 & s \\\\ 0 & 1 & 0 \\\\ -s & 0 & c \\end{bmatrix},
+        \\quad
+        R_z(\\theta) = \\begin{bmatrix} c & -s & 0 \\\\ s & c & 0 \\\\ 0 & 0 & 1 \\end{bmatrix}
+
+    with c = cos θ and s = sin θ.
+
+    Parameters
+    ----------
+    axis : {"X", "Y", "Z"}
+        The coordinate axis, upper case as in :data:`EULER_ORDERS`.
+    angle : array-like, shape (...)
+        Angles, radians unless ``degrees``.
+    degrees : bool
+        Read ``angle`` in degrees.
+
+    Returns
+    -------
+    ndarray, shape angle.shape + (3, 3)
+
+    Raises
+    ------
+    ValueError
+        An axis other than "X", "Y" or "Z", NaN or infinity.
+
+    Examples
+    --------
+    >>> np.round(matrix_from_angle("Z", 90, degrees=True) @ [1.0, 0.0, 0.0], 12) + 0.0
+    array([0., 1., 0.])
+
+    Taught in: chapters/04_rotations.ipynb
+    """
+    if not isinstance(axis, str) or axis not in ("X", "Y", "Z"):
+        upper = isinstance(axis, str) and axis.upper() in ("X", "Y", "Z")
+        hint = f" (upper case, like {axis.upper()!r})" if upper else ""
+        raise ValueError(f"`axis` must be one of 'X', 'Y', 'Z'{hint}; got {axis!r}")
+    theta = as_finite_array("angle", angle)
+    if check_flag("degrees", degrees):
+        theta = np.deg2rad(theta)
+    return _elementary("XYZ".index(axis), theta)
 
 
 def _turns(angles: npt.ArrayLike, order: str, degrees: bool):
@@ -408,3 +462,41 @@ def euler_rates_jacobian(
         last_two = mats[2] @ mats[1]
         cols = [(last_two @ e[0][..., None])[..., 0], (mats[2] @ e[1][..., None])[..., 0], e[2]]
     return np.stack(cols, axis=-1)
+
+
+def unwrap_euler(angles: npt.ArrayLike, degrees: bool = False) -> np.ndarray:
+    """Keyed Euler or fixed angles made continuous: no angle jumps by more than half a turn.
+
+    Angles read back from orientations (:func:`euler_from_quat`) lie in (-π, π], so a turn
+    that passes ±180° jumps by almost 2π between two keys, and interpolating the numbers
+    would spin the object the long way round. Each angle is shifted by whole turns, key
+    after key, until it differs from the previous key's by at most π (numpy's ``unwrap``
+    on every column), as an animator keys them; every key keeps its orientation.
+
+    Parameters
+    ----------
+    angles : array-like, shape (n, 3)
+        (θ1, θ2, θ3) of n consecutive keys, radians unless ``degrees``.
+    degrees : bool
+        Read and return degrees (whole turns of 360).
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+
+    Raises
+    ------
+    ValueError
+        A wrong shape, NaN or infinity.
+
+    Examples
+    --------
+    >>> unwrap_euler([[170.0, 0.0, -90.0], [-170.0, 10.0, 90.0]], degrees=True)
+    array([[170.,   0., -90.],
+           [190.,  10.,  90.]])
+
+    Taught in: chapters/04_rotations.ipynb
+    """
+    arr = as_finite_array("angles", angles, ndim=2, last_axis=3)
+    period = 360.0 if check_flag("degrees", degrees) else 2 * np.pi
+    return np.unwrap(arr, axis=0, period=period)

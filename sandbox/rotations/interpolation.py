@@ -8,7 +8,9 @@ spherical Bezier curve; *squad* is Shoemake's cheaper spline through many keys, 
 (C1) at every key. q and -q are the same rotation, so before interpolating each key is
 replaced by whichever of q, -q is nearer its predecessor: the "shortest path".
 
-Keyframed orientations (a track evaluated at times) are in :mod:`sandbox.rotations.quaternion_track`.
+Keyframed orientations (a track evaluated at times) are in
+:mod:`sandbox.rotations.quaternion_track`. Large batches of :func:`quat_slerp` run on the
+blocked kernel of :mod:`sandbox.rotations._fast`, which gives the same numbers.
 
 Conventions: quaternions (..., 4) scalar first [s, x, y, z]; ``t`` is the blend
 parameter in [0, 1] of two-key functions; ``u`` is a curve parameter.
@@ -22,7 +24,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ..checks import as_finite_array, check_broadcast, check_flag, check_in_range
-from .quaternion import ZERO_NORM, check_quat, quat_conjugate, quat_exp, quat_log, quat_multiply
+from . import _fast
+from .quaternion import check_quat, quat_conjugate, quat_exp, quat_log, quat_multiply
 
 __all__ = [
     "align_keys",
@@ -32,13 +35,8 @@ __all__ = [
     "quat_squad",
     "quat_squad_segment",
     "squad_control_points",
+    "squad_controls",
 ]
-
-_BLOCK = 8192  # rows per block in quat_slerp's fast path: its temporaries stay in cache
-_FEW = 256  # fewer quaternions than this take the checked path (less overhead per call)
-_HUGE_NORM2 = 1e150  # squared norms above this take the checked path (products would overflow)
-_UNIT_TOL = 2.0**-48  # squared norms this close to 1 are taken as unit by quat_slerp's fast path
-_FAR_BLEND = 1e300  # blends beyond this take the checked path (t θ may overflow there)
 
 
 def _check_pair(q0: npt.ArrayLike, q1: npt.ArrayLike, shortest: object, t: npt.ArrayLike):
@@ -63,24 +61,28 @@ def _check_pair(q0: npt.ArrayLike, q1: npt.ArrayLike, shortest: object, t: npt.A
     return a, b, u, cos, 1.0
 
 
-def _slerp_weights(cos: np.ndarray, u: np.ndarray):
-    """sin((1-u)θ)/sin θ and sin(uθ)/sin θ with θ = arccos(cos) (θ = 0 gives 1 - u, u).
+def _slerp_weights(cos: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The weights sin((1-u)θ)/sin θ and sin(uθ)/sin θ of slerp, with θ = arccos(cos).
 
-    Uses sin((1-u)θ) = sin θ cos(uθ) - cos θ sin(uθ): three transcendentals, not four.
-    The ratios stay accurate as θ -> 0; only θ = 0 itself needs its limit, and there a
+    As θ -> 0 they tend to 1 - u and u, and only θ = 0 itself needs that limit; there a
     blend far outside [0, 1] gives (1, 0): the keys coincide, and 1 - u and u would cancel.
     """
     cos = np.clip(cos, -1.0, 1.0)
-    with np.errstate(over="ignore"):
-        sin, angle = np.sqrt((1.0 - cos) * (1.0 + cos)), u * np.arccos(cos)  # sin = sin(arccos)
-    if not np.isfinite(angle).all():
+    theta = np.arccos(cos)
+    sin = np.sqrt((1.0 - cos) * (1.0 + cos))  # sin θ, exactly 0 for cos θ = ±1
+    with np.errstate(over="ignore", invalid="ignore"):
+        after = u * theta
+        before = theta - after  # (1 - u) θ
+    if not np.isfinite(after).all():
         raise ValueError(
             "`t` is too far outside [0, 1]: the angle t θ of the blend overflows "
             "the floating-point range"
         )
     zero = sin == 0
-    w1 = np.where(zero, np.where(np.abs(u) <= 1, u, 0.0), np.sin(angle) / np.where(zero, 1.0, sin))
-    return np.cos(angle) - cos * w1, w1
+    safe = np.where(zero, 1.0, sin)
+    w1 = np.where(zero, np.where(np.abs(u) <= 1, u, 0.0), np.sin(after) / safe)
+    w0 = np.where(zero, 1.0 - w1, np.sin(before) / safe)
+    return w0, w1
 
 
 def quat_slerp(
@@ -128,135 +130,12 @@ def quat_slerp(
 
     Taught in: chapters/04_rotations.ipynb
     """
-    fast = _slerp_fast(q0, q1, t, shortest)
+    fast = _fast.slerp(q0, q1, t, shortest)  # many quaternions: the same numbers, blocked
     if fast is not None:
         return fast
-    # Anything unusual (bad input, zero or huge norms, q1 = -q0 without shortest): the
-    # checked path, which raises the message or handles the edge case.
     a, b, u, cos, sign = _check_pair(q0, q1, shortest, t)
     w0, w1 = _slerp_weights(cos, u)
-    out = w0[..., None] * a
-    out += (sign * w1)[..., None] * b  # "+=": one large temporary fewer
-    return out
-
-
-def _as_float_array(x) -> np.ndarray | None:
-    """``x`` as a float array, without a copy when it is one already; None if not numeric."""
-    try:
-        arr = np.asarray(x)
-    except (TypeError, ValueError):
-        return None
-    if arr.dtype.kind not in "fiu":  # complex, text, objects: the checked path explains
-        return None
-    return arr.astype(float, copy=False)
-
-
-def _slerp_fast(q0, q1, t, shortest: bool) -> np.ndarray | None:
-    """Slerp of valid input in blocks of :data:`_BLOCK` rows, or None to take the checked path.
-
-    Same weights as :func:`_slerp_weights`, rearranged for speed; numpy is slow on short
-    last axes, so each block is transposed to shape (4, block) and every step is an
-    operation on a contiguous row of ``block`` numbers, written into buffers allocated once:
-
-    - the normalisation is folded into the weights (w0 / |q0| and w1 / |q1|), and skipped
-      when every squared norm in the block is within :data:`_UNIT_TOL` of 1, where it
-      would change no component by more than about 2e-15;
-    - the shortest-path flip is folded into w1 as the sign of q0 . q1;
-    - sin(uθ) and cos(uθ) come from one tangent, τ = tan(uθ/2): sin = 2τ/(1 + τ²) and
-      cos = 2/(1 + τ²) - 1 (numpy's tan is several times faster than its sin and cos,
-      and the half-angle forms are well conditioned for every angle).
-
-    Validation costs no extra pass: a NaN or infinity in a quaternion makes its squared
-    norm NaN or infinite, so the min and max of the squared norms in each block catch it
-    together with zero quaternions (as ``Track._locate`` checks ``t`` by its min and max).
-    """
-    if not isinstance(shortest, (bool, np.bool_)):
-        return None
-    a, b, u = _as_float_array(q0), _as_float_array(q1), _as_float_array(t)
-    if a is None or b is None or u is None or a.shape[-1:] != (4,) or b.shape[-1:] != (4,):
-        return None
-    if max(a.size, b.size, 4 * u.size) < 4 * _FEW:
-        return None  # a few quaternions: the checked path has less overhead
-    try:
-        lead = np.broadcast_shapes(a.shape[:-1], b.shape[:-1], u.shape)
-    except ValueError:
-        return None
-    count = int(np.prod(lead, dtype=np.int64))
-    if count == 0 or not (-_FAR_BLEND <= u.min() and u.max() <= _FAR_BLEND):  # NaN too
-        return None
-    a = np.broadcast_to(a, lead + (4,)).reshape(-1, 4)  # views unless broadcasting copies
-    b = np.broadcast_to(b, lead + (4,)).reshape(-1, 4)
-    u = np.broadcast_to(u, lead).reshape(-1)
-    out = np.empty((count, 4))
-    rows = min(_BLOCK, count)
-    qa_buf, qb_buf, mix_buf = np.empty((4, rows)), np.empty((4, rows)), np.empty((4, rows))
-    work = np.empty((8, rows))
-    smallest = ZERO_NORM**2
-    for i in range(0, count, _BLOCK):
-        j = min(i + _BLOCK, count)
-        m = j - i
-        qa, qb, mix, h = qa_buf[:, :m], qb_buf[:, :m], mix_buf[:, :m], u[i:j]
-        na, nb, dot, cos, sin, angle, g, w1 = work[:, :m]
-        np.copyto(qa, a[i:j].T)
-        np.copyto(qb, b[i:j].T)
-        np.einsum("ij,ij->j", qa, qa, out=na)
-        np.einsum("ij,ij->j", qb, qb, out=nb)
-        low, high = min(na.min(), nb.min()), max(na.max(), nb.max())
-        if not (low >= smallest and high <= _HUGE_NORM2):  # False for NaN too
-            return None
-        np.einsum("ij,ij->j", qa, qb, out=dot)
-        unit = 1.0 - _UNIT_TOL <= low and high <= 1.0 + _UNIT_TOL
-        if unit:
-            cos = dot  # dot is not needed after the sign below
-            if shortest:  # nb := the sign (+-1) applied to q1 (einsum's sums are never -0.0)
-                np.copysign(1.0, dot, out=nb)
-        else:
-            np.sqrt(na, out=na)  # |q0|
-            np.sqrt(nb, out=nb)  # |q1|
-            np.multiply(na, nb, out=cos)
-            np.divide(dot, cos, out=cos)
-            if shortest:  # nb := |q1| carrying the sign applied to q1
-                np.copysign(nb, dot, out=nb)
-        if shortest:
-            np.abs(cos, out=cos)
-            np.minimum(cos, 1.0, out=cos)
-        else:
-            if cos.min() < -1 + 1e-12:
-                return None  # q1 = -q0: the checked path explains
-            np.clip(cos, -1.0, 1.0, out=cos)
-        np.subtract(1.0, cos, out=sin)
-        np.add(1.0, cos, out=g)
-        sin *= g
-        np.sqrt(sin, out=sin)  # sin θ = sqrt((1 - cos θ)(1 + cos θ))
-        np.arccos(cos, out=angle)
-        np.multiply(h, 0.5, out=g)
-        angle *= g
-        np.tan(angle, out=angle)  # τ = tan(uθ/2)
-        np.multiply(angle, angle, out=g)
-        g += 1.0
-        np.divide(2.0, g, out=g)  # 2 / (1 + τ²)
-        np.multiply(angle, g, out=w1)  # sin(uθ)
-        g -= 1.0  # cos(uθ)
-        if sin.min() > 0:
-            w1 /= sin
-        else:  # θ = 0 somewhere: the limit of sin(uθ)/sin θ is u (0 far outside [0, 1])
-            zero = sin == 0
-            w1[...] = np.where(
-                zero, np.where(np.abs(h) <= 1, h, 0.0), w1 / np.where(zero, 1.0, sin)
-            )
-        np.multiply(cos, w1, out=cos)
-        g -= cos  # w0 = cos(uθ) - cos θ sin(uθ)/sin θ = sin((1-u)θ)/sin θ
-        if unit:
-            if shortest:
-                w1 *= nb
-        else:
-            g /= na
-            w1 /= nb
-        np.multiply(qa, g, out=mix)
-        qb *= w1
-        mix += qb
-        np.copyto(out[i:j], mix.T)
-    return out.reshape(lead + (4,))
+    return w0[..., None] * a + (sign * w1)[..., None] * b
 
 
 def quat_nlerp(
@@ -402,23 +281,76 @@ def quat_de_casteljau(
     return level[..., 0, :]
 
 
-def _squad_controls(keys: np.ndarray, dt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Incoming and outgoing inner control points of squad for aligned keys and spacings dt.
+def squad_controls(Q: npt.ArrayLike, dt: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Incoming and outgoing inner control points of squad for keys ``dt`` seconds apart.
 
-    With :math:`L^\\pm_k = \\log(q_k^{-1} q_{k\\pm1})`, tangent
-    :math:`\\omega_k = (L^+_k - L^-_k) / (\\Delta_{k-1} + \\Delta_k)` per second, the
-    outgoing point :math:`q_k \\exp((\\omega_k \\Delta_k - L^+_k)/2)` and the incoming
-    :math:`q_k \\exp(-(\\omega_k \\Delta_{k-1} + L^-_k)/2)` make the curve C1 in time; for
-    equal spacings both reduce to Shoemake's :math:`q_k \\exp(-(L^+_k + L^-_k)/4)`.
-    The end keys are their own control points.
+    With :math:`L^\\pm_k = \\log(q_k^{-1} q_{k\\pm1})` and the tangent
+    :math:`\\omega_k = (L^+_k - L^-_k) / (\\Delta_{k-1} + \\Delta_k)` per second,
+
+    .. math::
+
+        a^{out}_k = q_k \\exp\\big((\\omega_k \\Delta_k - L^+_k)/2\\big), \\qquad
+        a^{in}_k = q_k \\exp\\big(-(\\omega_k \\Delta_{k-1} + L^-_k)/2\\big)
+
+    make the squad curve C1 in time at every key: the segment from key k to key k + 1
+    uses :math:`a^{out}_k` and :math:`a^{in}_{k+1}`. For equal spacings both reduce to
+    Shoemake's :math:`q_k \\exp(-(L^+_k + L^-_k)/4)` (:func:`squad_control_points`). The
+    end keys are their own control points. Keys are aligned first (:func:`align_keys`).
+    (The two exponents are in fact equal, :math:`-(\\Delta_k L^-_k + \\Delta_{k-1} L^+_k) /
+    (2(\\Delta_{k-1} + \\Delta_k))`; both points are returned so that each segment reads
+    the control point of its own end.)
+
+    Parameters
+    ----------
+    Q : array-like, shape (n, 4)
+        Non-zero key quaternions [s, x, y, z], n >= 2.
+    dt : array-like, shape (n - 1,)
+        Time from each key to the next (seconds), positive.
+
+    Returns
+    -------
+    incoming, outgoing : ndarray, shape (n, 4)
+        Unit quaternions [s, x, y, z].
+
+    Raises
+    ------
+    ValueError
+        Fewer than 2 keys, zero quaternions, wrong shapes, NaN or infinity, spacings that
+        are not positive.
+
+    References
+    ----------
+    Shoemake, K. (1987). Quaternion calculus and fast animation. SIGGRAPH '87 course
+    notes 10, 101-121.
+
+    Examples
+    --------
+    >>> Q = [[1, 0, 0, 0], [0.8, 0.6, 0, 0], [0.8, 0, 0.6, 0]]
+    >>> incoming, outgoing = squad_controls(Q, [1.0, 1.0])
+    >>> bool(np.allclose(outgoing, squad_control_points(Q)))
+    True
+
+    Taught in: chapters/04_rotations.ipynb
     """
+    keys = align_keys(Q)
+    n = keys.shape[0]
+    if n < 2:
+        raise ValueError(f"`Q` must hold at least 2 keys; got {n}")
+    spacing = as_finite_array("dt", dt, ndim=1)
+    if spacing.shape != (n - 1,):
+        raise ValueError(
+            f"`dt` must have one spacing per pair of keys, shape ({n - 1},); got {spacing.shape}"
+        )
+    if (spacing <= 0).any():
+        k = int(np.argmax(spacing <= 0))
+        raise ValueError(f"`dt` must be positive; got {spacing[k]:g} at index {k}")
     incoming, outgoing = keys.copy(), keys.copy()
-    if keys.shape[0] > 2:
+    if n > 2:
         mid, inverse = keys[1:-1], quat_conjugate(keys[1:-1])
         ahead = quat_log(quat_multiply(inverse, keys[2:]))
         behind = quat_log(quat_multiply(inverse, keys[:-2]))
         ahead[..., 0] = behind[..., 0] = 0.0  # ln|q| of a unit quaternion: rounding only
-        before, after = dt[:-1, None], dt[1:, None]
+        before, after = spacing[:-1, None], spacing[1:, None]
         omega = (ahead - behind) / (before + after)
         outgoing[1:-1] = quat_multiply(mid, quat_exp((omega * after - ahead) / 2))
         incoming[1:-1] = quat_multiply(mid, quat_exp(-(omega * before + behind) / 2))
@@ -434,8 +366,8 @@ def squad_control_points(Q: npt.ArrayLike) -> np.ndarray:
         + \\log(q_k^{-1} q_{k-1})}{4}\\right)
 
     with s_0 = q_0 and s_{n-1} = q_{n-1}. Keys are aligned first (:func:`align_keys`).
-    With these, squad's curve is C1 at every key (equal time steps assumed; the
-    track :class:`QuaternionTrack` adjusts them for unequal steps).
+    With these, squad's curve is C1 at every key (equal time steps assumed;
+    :func:`squad_controls` adjusts them for unequal steps).
 
     Parameters
     ----------
@@ -465,9 +397,7 @@ def squad_control_points(Q: npt.ArrayLike) -> np.ndarray:
     Taught in: chapters/04_rotations.ipynb
     """
     keys = align_keys(Q)
-    if keys.shape[0] < 2:
-        raise ValueError(f"`Q` must hold at least 2 keys; got {keys.shape[0]}")
-    return _squad_controls(keys, np.ones(keys.shape[0] - 1))[1]
+    return squad_controls(keys, np.ones(max(keys.shape[0] - 1, 0)))[1]
 
 
 def quat_squad_segment(

@@ -1,9 +1,11 @@
 """A keyframed orientation: unit quaternions at key times, played back by slerp, squad,
 nlerp or steps, with its derivative and angular velocity at any time.
 
-It plugs into the keyframing chapter's machinery (:class:`sandbox.keyframing.track.KeyedSpan`:
-the same ``track(t)``, ``track.derivative(t)``, ``track.keys`` and ``sample`` as
-:class:`sandbox.keyframing.track.Track`), so an orientation is keyed like any other parameter.
+It is a :class:`sandbox.keyframing.keyed_curve.KeyedCurve`, like
+:class:`sandbox.keyframing.track.Track`: the same key-time checks, span, ``sample``, segment
+lookup, ``track(t)`` and ``track.derivative(t)``; only the interpolant between two keys is
+its own. So an orientation is keyed like any other parameter, and an
+:class:`sandbox.keyframing.keysets.Animation` holds it beside position tracks.
 
 Conventions: quaternions scalar first [s, x, y, z]; ``t`` time in seconds; angular
 velocities rad/s in the world frame.
@@ -18,15 +20,23 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from ..checks import as_finite_array, check_choice, check_strictly_increasing
-from ..keyframing.track import KeyedSpan
-from .interpolation import _squad_controls, align_keys
+from ..checks import check_choice
+from ..keyframing.keyed_curve import Interpolant, KeyedCurve, SegmentTimes, check_key_times
+from .interpolation import align_keys
+from .interpolation import squad_controls as _squad_controls
 from .quaternion import check_quat, quat_conjugate, quat_multiply
 
-__all__ = ["EXTRAPOLATIONS", "INTERPOLATIONS", "QuaternionKeys", "QuaternionTrack"]
+__all__ = [
+    "QUATERNION_EXTRAPOLATIONS",
+    "QUATERNION_INTERPOLATIONS",
+    "QuaternionKeys",
+    "QuaternionTrack",
+]
 
-INTERPOLATIONS = ("slerp", "squad", "nlerp", "step")
-EXTRAPOLATIONS = ("clamp",)
+QUATERNION_INTERPOLATIONS = ("slerp", "squad", "nlerp", "step")
+"""How a :class:`QuaternionTrack` fills the segments between its keys."""
+QUATERNION_EXTRAPOLATIONS = ("clamp",)
+"""What a :class:`QuaternionTrack` does outside its keys (hold the end orientations)."""
 
 _SMALL_ANGLE = 1e-4  # below this 4D arc angle (rad) the slerp derivative uses its series
 
@@ -54,22 +64,11 @@ def _slerp_and_derivative(a, da, b, db, w, dw):
     return f, df
 
 
-def _shown(value: object) -> object:
-    """A choice argument as check_choice can compare it (an array by its repr)."""
-    return value if isinstance(value, (str, int, float, type(None))) else repr(value)
-
-
 def _check_spacing(times: np.ndarray) -> None:
-    """Refuse key times whose spans overflow, or so close that dq/dt would (|dq/dt| is at
-    most a few times pi over the key spacing)."""
+    """Refuse key times so close that dq/dt would overflow (|dq/dt| is at most a few times
+    pi over the key spacing)."""
     with np.errstate(over="ignore", divide="ignore"):
-        span = times[-1] - times[0]
         rate = 16.0 / np.diff(times)
-    if not np.isfinite(span):
-        raise ValueError(
-            f"`times` must span a finite duration; got {times[0]:g} to "
-            f"{times[-1]:g} s, whose difference overflows"
-        )
     if not np.isfinite(rate).all():
         k = int(np.argmax(~np.isfinite(rate)))
         raise ValueError(
@@ -85,13 +84,15 @@ class QuaternionKeys(NamedTuple):
     Q: np.ndarray
 
 
-class QuaternionTrack(KeyedSpan):
+class QuaternionTrack(KeyedCurve):
     """A keyframed orientation: unit quaternions at key times, evaluated at any time.
 
-    The quaternion counterpart of :class:`sandbox.keyframing.track.Track` (same calling
-    pattern: ``track(t)``, ``track.derivative(t)``, ``track.keys``). Keys are aligned
-    for the shortest path first (:func:`align_keys`), so neighbouring keys are never
-    more than 180° of rotation apart along the curve.
+    The quaternion counterpart of :class:`sandbox.keyframing.track.Track`: both are
+    :class:`~sandbox.keyframing.keyed_curve.KeyedCurve` objects (same calling pattern:
+    ``track(t)``, ``track.derivative(t)``, ``track.keys``, ``track.sample(fps)``) and differ
+    only in their interpolant. Keys are aligned for the shortest path first
+    (:func:`align_keys`), so neighbouring keys are never more than 180° of rotation apart
+    along the curve.
 
     Parameters
     ----------
@@ -100,11 +101,19 @@ class QuaternionTrack(KeyedSpan):
     Q : array-like, shape (n, 4)
         Key orientations [s, x, y, z] (normalised here; any non-zero norm).
     interpolation : {"slerp", "squad", "nlerp", "step"}
-        Between keys: constant angular speed along the arc; Shoemake's squad, C1 in time
-        at each key (its control points are adjusted for unequal key spacing); 4D lerp
-        projected back (uneven speed); or hold the previous key.
+        One of :data:`QUATERNION_INTERPOLATIONS`. Between keys: constant angular speed
+        along the arc; Shoemake's squad, C1 in time at each key (its control points are
+        adjusted for unequal key spacing); 4D lerp projected back (uneven speed); or hold
+        the previous key.
     extrapolation : {"clamp"}
         Outside [t_0, t_{n-1}] hold the end keys (angular velocity zero).
+
+    Raises
+    ------
+    ValueError
+        Bad key times (see :func:`~sandbox.keyframing.keyed_curve.check_key_times`), keys so
+        close that the angular velocity overflows, a zero or non-finite quaternion, Q not
+        of shape (n, 4), or an unknown option.
 
     Examples
     --------
@@ -117,6 +126,8 @@ class QuaternionTrack(KeyedSpan):
     Taught in: chapters/04_rotations.ipynb
     """
 
+    interpolation: str
+
     def __init__(
         self,
         times: npt.ArrayLike,
@@ -124,26 +135,24 @@ class QuaternionTrack(KeyedSpan):
         interpolation: str = "slerp",
         extrapolation: str = "clamp",
     ) -> None:
-        times = as_finite_array("times", times, ndim=1)
         keys = check_quat("Q", Q, normalize=True)
-
         if keys.ndim != 2:
             raise ValueError(f"`Q` must have shape (n, 4); got shape {keys.shape}")
-        if times.shape[0] < 2:
-            raise ValueError(f"`times` must hold at least 2 keys; got {times.shape[0]}")
-        if keys.shape[0] != times.shape[0]:
-            raise ValueError(
-                f"`Q` must have one quaternion per key time ({times.shape[0]}); got {keys.shape[0]}"
-            )
-        with np.errstate(over="ignore"):  # a difference of huge times is +inf: still increasing
-            check_strictly_increasing("times", times)
+        times = check_key_times(times, keys.shape[0], "Q", "one quaternion")
         _check_spacing(times)
-        self.interpolation = check_choice("interpolation", _shown(interpolation), INTERPOLATIONS)
-        self.extrapolation = check_choice("extrapolation", _shown(extrapolation), EXTRAPOLATIONS)
+        interpolation = check_choice("interpolation", interpolation, QUATERNION_INTERPOLATIONS)
+        extrapolation = check_choice("extrapolation", extrapolation, QUATERNION_EXTRAPOLATIONS)
+        aligned = align_keys(keys)
+        interpolant: _QuaternionInterpolant
+        if interpolation == "squad":
+            interpolant = _SquadInterpolant(times, aligned)
+        else:
+            kinds = {"slerp": _SlerpInterpolant, "nlerp": _NlerpInterpolant}
+            interpolant = kinds.get(interpolation, _StepInterpolant)(times, aligned)
+        self.interpolation = interpolation
         self._keys = QuaternionKeys(times, keys)
-        self._aligned = align_keys(keys)
-        if self.interpolation == "squad":
-            self._incoming, self._outgoing = _squad_controls(self._aligned, np.diff(times))
+        self._aligned = aligned
+        super().__init__(times, interpolant, extrapolation)
 
     @property
     def keys(self) -> QuaternionKeys:
@@ -162,41 +171,9 @@ class QuaternionTrack(KeyedSpan):
             f"extrapolation={self.extrapolation!r})"
         )
 
-    def _evaluate(self, t: npt.ArrayLike):
-        """(q, dq/dt, scalar) at times t; t a scalar or shape (m,)."""
-        t = as_finite_array("t", t, ndim=(0, 1))
-        scalar = t.ndim == 0
-        t = np.atleast_1d(t)
-        times, keys = self._keys.times, self._aligned
-        local = np.clip(t, times[0], times[-1])
-        k = np.clip(np.searchsorted(times, local, side="right") - 1, 0, times.shape[0] - 2)
-        h = times[k + 1] - times[k]
-        x = ((local - times[k]) / h)[:, None]
-        q0, q1, zero = keys[k], keys[k + 1], np.zeros((k.shape[0], 4))
-        if self.interpolation == "step":
-            q = np.where(local[:, None] >= times[-1], keys[-1], q0)
-            dq = zero
-        elif self.interpolation == "nlerp":
-            p = (1 - x) * q0 + x * q1
-            norm = np.linalg.norm(p, axis=-1, keepdims=True)
-            q = p / norm
-            dp = q1 - q0
-            dq = (dp - q * np.sum(q * dp, axis=-1, keepdims=True)) / norm
-        elif self.interpolation == "slerp":
-            q, dq = _slerp_and_derivative(q0, zero, q1, zero, x[:, 0], 1.0)
-        else:  # squad
-            a0, a1 = self._outgoing[k], self._incoming[k + 1]
-            chord, dchord = _slerp_and_derivative(q0, zero, q1, zero, x[:, 0], 1.0)
-            inner, dinner = _slerp_and_derivative(a0, zero, a1, zero, x[:, 0], 1.0)
-            w, dw = 2 * x[:, 0] * (1 - x[:, 0]), 2 - 4 * x[:, 0]
-            q, dq = _slerp_and_derivative(chord, dchord, inner, dinner, w, dw)
-        dq = np.where(((t < times[0]) | (t > times[-1]))[:, None], 0.0, dq / h[:, None])
-        return q, dq, scalar
-
     def __call__(self, t: npt.ArrayLike) -> np.ndarray:
         """Unit quaternion at time(s) t: scalar -> shape (4,); (m,) -> (m, 4)."""
-        q, _, scalar = self._evaluate(t)
-        return q[0] if scalar else q
+        return super().__call__(t)
 
     def derivative(self, t: npt.ArrayLike) -> np.ndarray:
         """dq/dt (per second) at time(s) t, shaped like :meth:`__call__`.
@@ -204,8 +181,7 @@ class QuaternionTrack(KeyedSpan):
         At a key the value from the right is returned, except at the last key; clamped
         extrapolation has zero derivative outside the keys.
         """
-        _, dq, scalar = self._evaluate(t)
-        return dq[0] if scalar else dq
+        return super().derivative(t)
 
     def angular_velocity(self, t: npt.ArrayLike) -> np.ndarray:
         """Angular velocity ω (rad/s, world frame) at time(s) t: scalar -> (3,); (m,) -> (m, 3).
@@ -217,6 +193,81 @@ class QuaternionTrack(KeyedSpan):
         Its norm is the angular speed: constant within a segment for "slerp", uneven
         for "nlerp", zero for "step".
         """
-        q, dq, scalar = self._evaluate(t)
-        omega = 2.0 * quat_multiply(dq, quat_conjugate(q))[:, 1:]
-        return omega[0] if scalar else omega
+        return self._in_blocks(self._angular_velocity, t)
+
+    def _angular_velocity(self, t: np.ndarray) -> np.ndarray:
+        at = self._locate(t)
+        q, dq = self._interpolant.value_and_derivative(at)
+        dq = self._extrapolated_slopes(at, dq)
+        return 2.0 * quat_multiply(dq, quat_conjugate(q))[:, 1:]
+
+
+# -- the interpolants: what a QuaternionTrack does between two keys ---------------------------
+class _QuaternionInterpolant(Interpolant):
+    """Between aligned unit-quaternion keys: q and dq/dt together, from the fraction
+    x = (t - t_k) / (t_{k+1} - t_k) of the segment and dq/dx."""
+
+    row_bytes = 8 * 4 * 12  # the keys, the value, its derivative and the slerp weights
+
+    def __init__(self, times: np.ndarray, keys: np.ndarray) -> None:
+        self.times, self.keys = times, keys
+        self.spans = np.diff(times)
+
+    def value_and_derivative(self, at: SegmentTimes) -> tuple[np.ndarray, np.ndarray]:
+        h = self.spans[at.segment]
+        q, dq_dx = self.on_segment(at, at.offset / h)
+        return q, dq_dx / h[:, None]
+
+    def on_segment(self, at: SegmentTimes, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """q and dq/dx at the fractions ``x`` (m,) of the segments ``at.segment``."""
+        raise NotImplementedError
+
+
+class _StepInterpolant(_QuaternionInterpolant):
+    """Hold each key until the next one (the last key from the last key time on)."""
+
+    def on_segment(self, at: SegmentTimes, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        q = np.take(self.keys, at.segment + (at.local >= self.times[-1]), axis=0)
+        return q, np.zeros_like(q)
+
+
+class _NlerpInterpolant(_QuaternionInterpolant):
+    """The 4D straight line between the keys, projected back onto the unit sphere."""
+
+    def on_segment(self, at: SegmentTimes, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        q0, q1 = self.keys[at.segment], self.keys[at.segment + 1]
+        x = x[:, None]
+        p = (1 - x) * q0 + x * q1
+        norm = np.linalg.norm(p, axis=-1, keepdims=True)
+        q = p / norm
+        dp = q1 - q0
+        return q, (dp - q * np.sum(q * dp, axis=-1, keepdims=True)) / norm
+
+
+class _SlerpInterpolant(_QuaternionInterpolant):
+    """The great arc between the keys at constant angular speed."""
+
+    def on_segment(self, at: SegmentTimes, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        q0, q1 = self.keys[at.segment], self.keys[at.segment + 1]
+        zero = np.zeros_like(q0)
+        return _slerp_and_derivative(q0, zero, q1, zero, x, 1.0)
+
+
+class _SquadInterpolant(_QuaternionInterpolant):
+    """Shoemake's squad with inner control points adjusted for unequal key spacing."""
+
+    row_bytes = 3 * _QuaternionInterpolant.row_bytes  # three slerps
+
+    def __init__(self, times: np.ndarray, keys: np.ndarray) -> None:
+        super().__init__(times, keys)
+        self.incoming, self.outgoing = _squad_controls(keys, self.spans)
+
+    def on_segment(self, at: SegmentTimes, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        k = at.segment
+        q0, q1 = self.keys[k], self.keys[k + 1]
+        a0, a1 = self.outgoing[k], self.incoming[k + 1]
+        zero = np.zeros_like(q0)
+        chord, dchord = _slerp_and_derivative(q0, zero, q1, zero, x, 1.0)
+        inner, dinner = _slerp_and_derivative(a0, zero, a1, zero, x, 1.0)
+        w, dw = 2 * x * (1 - x), 2 - 4 * x
+        return _slerp_and_derivative(chord, dchord, inner, dinner, w, dw)

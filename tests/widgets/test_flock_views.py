@@ -5,7 +5,7 @@ messages."""
 import numpy as np
 import pytest
 
-from sandbox.flocking import obstacle_course, turnback_scene
+from sandbox.flocking import obstacle_course, turnback
 from sandbox.rotations import quat_rotate
 from widgets.base.convert import threejs_quat_from_quat
 from widgets.flock_views import (
@@ -45,18 +45,18 @@ def test_cone_geometry_binds_five_vertices_to_each_bone():
 
 
 def test_bone_tracks_pose_the_cones_along_the_velocity():
-    clip = obstacle_course(20, 1).run(6, 1 / 30, forward=FORWARD, body_up=BODY_UP)
+    clip = obstacle_course(1, 20).run(6, 1 / 30, forward=FORWARD, body_up=BODY_UP)
     mesh, bones = skinned_flock("f", 20)
     assert len(mesh.skeleton.bones) == 20 and mesh.material.skinning
     tracks = flock_tracks(bones, clip)
     for i in (0, 7, 19):
         t, p = tracks[bones[i]]["position"]
-        np.testing.assert_array_equal(p, clip.position[:, i])
-        np.testing.assert_array_equal(tracks[bones[i]]["quaternion"][1], clip.quaternion[:, i])
-    posed = _posed_vertices(mesh.geometry, clip.position[-1], clip.quaternion[-1])
+        np.testing.assert_array_equal(p, clip.positions[:, i])
+        np.testing.assert_array_equal(tracks[bones[i]]["quaternion"][1], clip.quaternions[:, i])
+    posed = _posed_vertices(mesh.geometry, clip.positions[-1], clip.quaternions[-1])
     cones = posed.reshape(20, 5, 3)
     axis = cones[:, 0] - cones[:, 1:].mean(axis=1)
-    v = clip.velocity[-1]
+    v = clip.velocities[-1]
     cos = np.sum(axis * v, axis=1) / np.linalg.norm(axis, axis=1) / np.linalg.norm(v, axis=1)
     assert cos.min() > 0.999
     with pytest.raises(ValueError, match="one bone per boid"):
@@ -65,21 +65,21 @@ def test_bone_tracks_pose_the_cones_along_the_velocity():
 
 @pytest.fixture(scope="module")
 def lab():
-    return FlockLab(n=40, steps=30, dt=1 / 30, record_every=2, seed=2)
+    return FlockLab(2, n=40, steps=30, dt=1 / 30, record_every=2)
 
 
 def test_lab_ships_the_cores_clip(lab):
-    expected = obstacle_course(40, 2, "allocate", **lab.overrides()).run(
+    expected = obstacle_course(2, 40, "allocate", **lab.overrides()).run(
         30, 1 / 30, 2, forward=FORWARD, body_up=BODY_UP)
-    np.testing.assert_array_equal(lab.clip.position, expected.position)  # same seed, same run
+    np.testing.assert_array_equal(lab.clip.positions, expected.positions)  # same seed, same run
     by_name = {track.name: track for track in lab.player.tracks}
     assert len(by_name) == 2 * 40 and len(lab.bones) == 40
     for i in (0, 17, 39):
         bone = lab.bones[i].name
         np.testing.assert_allclose(by_name[f"{bone}.position"].values,
-                                   expected.position[:, i], atol=1e-5)
+                                   expected.positions[:, i], atol=1e-5)
         np.testing.assert_allclose(by_name[f"{bone}.quaternion"].values,
-                                   threejs_quat_from_quat(expected.quaternion[:, i]), atol=1e-6)
+                                   threejs_quat_from_quat(expected.quaternions[:, i]), atol=1e-6)
         np.testing.assert_allclose(by_name[f"{bone}.position"].times, expected.t, atol=1e-6)
     assert lab.message.widget.value == "" and "40 boids" in lab.summary.value
     assert lab.progress.value == 30
@@ -90,14 +90,14 @@ def test_lab_recompute_follows_the_controls(lab):
     lab.sliders["cohesion"].value = 2.0
     lab.count.value = 60
     lab.recompute()
-    assert lab.clip.position.shape == (16, 60, 3)
+    assert lab.clip.positions.shape == (16, 60, 3)
     assert lab.cones.geometry.attributes["position"].array.shape == (300, 3)
     # a new flock size brings bones with new names (the browser caches bindings by name)
     names = [b.name for b in lab.bones]
     assert len(set(names)) == 60 and all(n in lab.viewer for n in names)
     assert {t.name.rsplit(".", 1)[0] for t in lab.player.tracks} == set(names)
-    expected = obstacle_course(60, 2, "average", **lab.overrides()).run(30, 1 / 30, 2)
-    np.testing.assert_array_equal(lab.clip.position, expected.position)
+    expected = obstacle_course(2, 60, "average", **lab.overrides()).run(30, 1 / 30, 2)
+    np.testing.assert_array_equal(lab.clip.positions, expected.positions)
 
 
 def test_extreme_budget_shows_a_warning_and_keeps_playing(lab):
@@ -111,21 +111,21 @@ def test_extreme_budget_shows_a_warning_and_keeps_playing(lab):
 
 
 def test_turnback_comparison_shows_the_cancellation():
-    view = TurnbackComparison(steps=60, n_followers=6)
+    view = TurnbackComparison(0, steps=60, n_followers=6)
     by_name = {track.name: track for track in view.player.tracks}
     for combine in ("average", "allocate"):
-        expected = turnback_scene(combine, 6, 0).run(60, 1 / 30, forward=FORWARD, body_up=BODY_UP)
-        np.testing.assert_array_equal(view.clips[combine].position, expected.position)
+        expected = turnback(0, combine, 6).run(60, 1 / 30, forward=FORWARD, body_up=BODY_UP)
+        np.testing.assert_array_equal(view.clips[combine].positions, expected.positions)
         shipped = by_name[f"turnback-{combine}-3.position"].values  # follower 3, side by side
-        want = expected.position[:, 3] + np.array(view.OFFSETS[combine])
+        want = expected.positions[:, 3] + np.array(view.OFFSETS[combine])
         np.testing.assert_allclose(shipped, want, atol=1e-5)
     # allocation: the followers turn west after the leader; averaging: they keep drifting east
-    vx = {k: c.velocity[-1, 1:, 0].mean() for k, c in view.clips.items()}
+    vx = {k: c.velocities[-1, 1:, 0].mean() for k, c in view.clips.items()}
     assert vx["allocate"] < 0 < vx["average"]
 
 
 def test_figures_draw_each_clip_and_each_urge():
-    flock = obstacle_course(15, 0)
+    flock = obstacle_course(0, 15)
     clip = flock.run(5, 1 / 30)
     fig = flock_metrics_figure({"a": clip, "b": clip})
     assert len(fig.axes[0].lines) == 2 and len(fig.axes[1].lines) == 4
@@ -135,3 +135,14 @@ def test_figures_draw_each_clip_and_each_urge():
     assert titles == list(desired)
     with pytest.raises(ValueError, match="at least one urge"):
         urges_figure(flock.positions, {})
+
+
+def test_the_views_take_a_seed_or_a_generator_and_refuse_anything_else():
+    with pytest.raises(ValueError, match="`rng` must be a numpy Generator"):
+        FlockLab(-1, n=10, steps=2)
+    with pytest.raises(ValueError, match="`rng` must be a numpy Generator"):
+        TurnbackComparison("0", steps=2, n_followers=2)
+    # a Generator gives both runs of the comparison one start
+    view = TurnbackComparison(np.random.default_rng(3), steps=2, n_followers=4)
+    np.testing.assert_array_equal(view.clips["average"].positions[0],
+                                  view.clips["allocate"].positions[0])

@@ -90,3 +90,14 @@ def test_interpolation_menu_rebuilds_and_disables_tcb(editor):
 def test_rejects_a_non_track():
     with pytest.raises(ValueError, match="`track` must be a sandbox.keyframing.track.Track; got list"):
         KeyEditor([1, 2])
+
+
+def test_a_track_with_hand_set_tangents_is_edited_as_tcb_keys():
+    times, values = [0.0, 1.0, 2.0], [0.0, 1.0, 0.0]
+    hand = Track.from_tangents(times, values, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    assert hand.ends is None
+    editor = KeyEditor(hand, throttle=0.0)
+    assert editor.interpolation.value == "tcb" and editor.ends.value == "natural"
+    editor.move_key(1, value=2.0)
+    np.testing.assert_allclose(editor.track(np.linspace(0, 2, 9)),
+                               Track(times, [0.0, 2.0, 0.0])(np.linspace(0, 2, 9)))

@@ -1,16 +1,15 @@
-"""Views of chapter 03 headless: what they show is the core's output, refused controls are
-explained, and the timings they contrast really differ.
-
-Also covers widgets.distance_time_views.
+"""widgets.motion_views headless: what the views of chapter 03 show is the core's output,
+refused controls are explained, and the timings they contrast really differ. (The timing
+picker and the distance-time lab have their own test file.)
 """
 
 import numpy as np
 import pytest
+from clip_views import F32, shipped
 
 from sandbox.motion import ArcLengthTable
 from sandbox.keyframing import Track
-from sandbox.motion import ConstantSpeed, DistanceCurve, EaseInOut, from_velocity, reparameterize
-from widgets.distance_time_views import KINDS, DistanceTimeLab, TimingPicker, distance_time_figure
+from sandbox.motion import ConstantSpeed, EaseInOut, reparameterize
 from widgets.motion_views import (
     DEFAULT_PATH_KEYS,
     DEFAULT_PATH_TIMES,
@@ -22,14 +21,6 @@ from widgets.motion_views import (
     chapter_motions,
     keys_only_figure,
 )
-
-F32 = dict(rtol=1e-6, atol=1e-6)
-
-
-def shipped(view, obj, prop="position"):
-    track = next(tr for tr in view.player.tracks if tr.name == f"{obj.name}.{prop}")
-    return np.asarray(track.times, dtype=float), np.asarray(track.values, dtype=float)
-
 
 @pytest.fixture(scope="module")
 def path():
@@ -69,79 +60,6 @@ def test_table_and_accuracy_figures_build(path):
     fig = arc_length_accuracy_figure(path, 0.0, 10.0, sizes=(4, 16, 64),
                                      breakpoints=path.keys.times)
     assert len(fig.axes[1].lines) == 3
-
-
-# -- the timing picker and the distance-time lab ---------------------------------------------
-@pytest.mark.parametrize("label", list(KINDS))
-def test_each_kind_covers_the_distance_in_the_duration(label):
-    picker = TimingPicker(20.0, 10.0, label)
-    assert picker.message.text == ""
-    np.testing.assert_allclose(picker.motion([0.0, 10.0]), [0.0, 20.0], atol=1e-9)
-    t = np.linspace(0.0, 10.0, 201)
-    assert np.all(np.diff(picker.motion(t)) >= -1e-12)
-
-
-def test_picker_objects_are_the_core_objects():
-    picker = TimingPicker(20.0, 10.0, "ease in / ease out")
-    t = np.linspace(0, 10, 51)
-    np.testing.assert_allclose(picker.motion(t), EaseInOut(20.0, 10.0, 0.3, 0.3)(t))
-    picker.profile.value = "sine"
-    sine = EaseInOut(20.0, 10.0, 0.3, 0.3, profile="sine")
-    np.testing.assert_allclose(picker.motion(t), sine(t))
-    picker.kind.value = "edited s(t) keys"
-    np.testing.assert_allclose(picker.motion(t), DistanceCurve([0, 2.5, 5, 7.5, 10],
-                                                               [0, 2.4, 9.0, 16.0, 20.0])(t))
-    picker.kind.value = "velocity keys v(t), integrated"
-    times, v, panel = picker.key_marks
-    assert panel == 1
-    np.testing.assert_allclose(picker.motion(t), from_velocity(v, times)(t))
-    visible = [n for n, s in picker.sliders.items() if s.layout.display != "none"]
-    assert visible == [f"v{i}" for i in range(5)]
-
-
-def test_refused_combinations_explain_and_keep_the_previous_motion():
-    picker = TimingPicker(20.0, 10.0, "ease in / ease out")
-    kept = picker.motion
-    picker.sliders["accel_fraction"].value = 0.9
-    assert "must be <= 1" in picker.message.text and picker.motion is kept
-    picker.sliders["accel_fraction"].value = 0.5
-    assert picker.message.text == "" and picker.motion is not kept
-    picker.kind.value = "edited s(t) keys"
-    picker.sliders["s1"].value = 0.9
-    assert "non-decreasing" in picker.message.text
-    picker.kind.value = "acceleration keys a(t), integrated twice"
-    picker.sliders["a0"].value = -1.0
-    assert "negative velocity" in picker.message.text
-    picker.kind.value = "velocity keys v(t), integrated"
-    for i in range(5):
-        picker.sliders[f"v{i}"].value = 0.0
-    assert "never moves forward" in picker.message.text
-
-
-def test_every_slider_end_is_accepted_or_explained():
-    picker = TimingPicker(5.0, 4.0)
-    for label in KINDS:
-        picker.kind.value = label
-        for slider in picker.sliders.values():
-            start = slider.value
-            for value in (slider.min, slider.max, start):
-                slider.value = value  # never raises
-                assert picker.motion is not None
-
-
-def test_lab_plots_the_picked_motion():
-    lab = DistanceTimeLab()
-    c = lab.curves()
-    motion = lab.picker.motion
-    np.testing.assert_allclose(lab._lines[0].get_ydata(), motion(c["t"]))
-    np.testing.assert_allclose(lab._lines[1].get_ydata(), motion.derivative(c["t"]))
-    np.testing.assert_allclose(lab._lines[2].get_ydata(), motion.derivative(c["t"], 2))
-    before = lab.plot.widget.value
-    lab.picker.kind.value = "constant acceleration"
-    assert lab.plot.widget.value != before
-    np.testing.assert_allclose(lab._lines[1].get_ydata()[[0, -1]], [0.0, 4.0], atol=1e-12)
-    assert "s(T) = <b>20.000</b>" in lab.readout.value
-    assert len(distance_time_figure({"a": ConstantSpeed(1.0, 2.0)}).axes) == 3
 
 
 # -- Figure 17.7 -----------------------------------------------------------------------------

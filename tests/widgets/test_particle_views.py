@@ -4,7 +4,7 @@ emitter sliders rebuild through the core, and extreme settings become messages."
 import numpy as np
 import pytest
 
-from sandbox.particles import fountain, tunnelling_demo
+from sandbox.particles import fountain, tunnelled_fraction
 from widgets.base.flipbook import PARKED
 from widgets.particle_views import (
     SCENES,
@@ -18,13 +18,13 @@ from widgets.particle_views import (
 
 @pytest.fixture(scope="module")
 def lab():
-    return ParticleLab("fountain", capacity=3000, steps=20, dt=1 / 30, seed=4)
+    return ParticleLab(4, "fountain", capacity=3000, steps=20, dt=1 / 30)
 
 
 def test_flipbook_frames_are_the_cores_live_particles(lab):
     expected = scale_emitters(fountain(4, capacity=16), capacity=3000, rng=4).run(
-        20, 1 / 30, fields=("position", "alive", "color"))
-    np.testing.assert_array_equal(lab.clip.position, expected.position)  # same seed, same run
+        20, 1 / 30, fields=("positions", "alive", "colors"))
+    np.testing.assert_array_equal(lab.clip.positions, expected.positions)  # same seed, same run
     assert len(lab.frames) == 21
     assert not expected.alive[0].any()  # nothing born yet at t = 0: one parked point
     np.testing.assert_array_equal(lab.frames[0].geometry.attributes["position"].array, [PARKED])
@@ -32,10 +32,10 @@ def test_flipbook_frames_are_the_cores_live_particles(lab):
         alive = expected.alive[k]
         shipped = lab.frames[k].geometry.attributes["position"].array
         assert shipped.dtype == np.float32 and shipped.shape == (alive.sum(), 3)
-        np.testing.assert_array_equal(shipped, expected.position[k][alive])
+        np.testing.assert_array_equal(shipped, expected.positions[k][alive])
         colours = lab.frames[k].geometry.attributes["color"].array
         assert colours.dtype == np.uint8
-        np.testing.assert_allclose(colours / 255, expected.color[k][alive], atol=0.5 / 255)
+        np.testing.assert_allclose(colours / 255, expected.colors[k][alive], atol=0.5 / 255)
     names = {track.name for track in lab.player.tracks}
     assert names == {f"{frame.name}.position" for frame in lab.frames}
     assert lab.player.interpolation == "step"
@@ -44,7 +44,7 @@ def test_flipbook_frames_are_the_cores_live_particles(lab):
 
 
 def test_frame_geometries_oracle_on_a_tiny_clip():
-    clip = fountain(0, capacity=60, rate=100.0).run(3, 0.1, fields=("position", "alive", "color"))
+    clip = fountain(0, capacity=60, rate=100.0).run(3, 0.1, fields=("positions", "alive", "colors"))
     assert 0 < clip.alive[-1].sum() < 60
     clip.alive[0] = False  # an empty frame holds one parked point
     geometries = frame_geometries(clip)
@@ -55,14 +55,14 @@ def test_frame_geometries_oracle_on_a_tiny_clip():
         rows = [i for i in range(60) if clip.alive[k, i]]  # slow and obvious
         assert pos.shape == (len(rows), 3)
         for row, i in enumerate(rows):
-            np.testing.assert_array_equal(pos[row], clip.position[k, i].astype(np.float32))
-            assert np.all(np.abs(col[row] / 255 - clip.color[k, i]) <= 0.5 / 255 + 1e-9)
+            np.testing.assert_array_equal(pos[row], clip.positions[k, i].astype(np.float32))
+            assert np.all(np.abs(col[row] / 255 - clip.colors[k, i]) <= 0.5 / 255 + 1e-9)
     np.testing.assert_array_equal(color_buffer(np.array([[-1.0, 0.5, 2.0]])), [[0, 128, 255]])
 
 
 def test_sliders_scale_the_top_level_emitters_only():
     base = SCENES["fireworks"]["build"](0, capacity=16)
-    scaled = scale_emitters(base, rate=2.0, speed=0.5, lifetime=3.0, capacity=99)
+    scaled = scale_emitters(base, 0, rate=2.0, speed=0.5, lifetime=3.0, capacity=99)
     for a, b in zip(base.emitters, scaled.emitters):
         assert b.rate == 2 * a.rate and b.speed == 0.5 * a.speed and b.lifetime == 3 * a.lifetime
         assert b.on_death is a.on_death  # sparks keep their own parameters
@@ -102,11 +102,24 @@ def test_extreme_settings_show_messages(lab):
 
 
 def test_tunnelling_demo_view_matches_the_core_and_warns():
-    view = TunnellingDemo()
-    assert view.discrete == [tunnelling_demo(d) for d in view.DTS]
+    view = TunnellingDemo(0)
+    assert view.discrete == [tunnelled_fraction(0, d) for d in view.DTS]
     assert max(view.continuous) == 0.0 and view.discrete[-1] > 0.3
     assert "tunnel" in view.message.widget.value  # 1/30 s: 40 x 1/30 > 0.5
     view.dt.value = 1 / 120  # a step of 0.33 < 2R but > R: a caught particle can be past the centre
     assert "radius" in view.message.widget.value and view.discrete[3] > 0
     view.dt.value = 1 / 960
     assert view.message.widget.value == "" and "<b>0%</b> pass" in view.readout.value
+
+
+def test_the_views_take_a_seed_or_a_generator_and_refuse_anything_else():
+    with pytest.raises(ValueError, match="`rng` must be a numpy Generator"):
+        ParticleLab(None, "fountain", capacity=600, steps=2)
+    with pytest.raises(ValueError, match="`rng` must be a numpy Generator"):
+        TunnellingDemo(1.5)
+    with pytest.raises(ValueError, match="`rng` must be a numpy Generator"):
+        scale_emitters(fountain(0, capacity=16), -2)
+    lab = ParticleLab(np.random.default_rng(0), "fountain", capacity=600, steps=6)
+    first = lab.clip.positions
+    lab.recompute()  # a Generator draws new births on each Recompute
+    assert lab.message.widget.value == "" and not np.array_equal(first, lab.clip.positions)

@@ -1,22 +1,19 @@
-"""Views of chapter 01 headless: what they ship is the core's output, every slider extreme is
-accepted or explained in the message line, and the contrasts they teach are really there.
-
-Also covers widgets.easing_views, widgets.inbetween_views and widgets.base.view_parts.
+"""widgets.principles_views headless: what the views of chapter 01 ship is the core's output,
+every slider extreme is accepted or explained in the message line, and the contrasts they
+teach are really there. (The easing and in-between views have their own test files.)
 """
 
-import ipywidgets as ipw
 import numpy as np
 import pytest
+from clip_views import F32, as_scalar_first, shipped, sweep_extremes
 
-from sandbox.principles import cubic_bezier, ease, EASINGS
+from sandbox.principles import ease
 from sandbox.motion import ConstantAcceleration
 from sandbox.principles import (
     bouncing_ball, deformation_matrix, exaggerate, spring_chain, spring_chain_max_dt,
     squash_stretch, three_phase_motion,
 )
-from sandbox.rotations import quat_angle_between, quat_rotate
-from widgets.easing_views import BEZIER, EasingChooser, easing_curves, easing_figure
-from widgets.inbetween_views import ArcsView, PoseToPoseView
+from sandbox.rotations import quat_angle_between, quat_from_axis_angle, quat_rotate
 from widgets.principles_views import (
     AnticipationView,
     FollowThroughView,
@@ -24,50 +21,6 @@ from widgets.principles_views import (
     TimingView,
     playback_stretch_rotations,
 )
-from widgets.base.view_parts import figure_png
-
-F32 = dict(rtol=1e-6, atol=1e-6)  # tracks travel as float32
-
-
-def shipped(view, obj, prop):
-    """(times, values) of the track ``obj.prop`` as sent to three.js (quaternions x, y, z, w)."""
-    name = f"{obj.name}.{prop}"
-    track = next(tr for tr in view.player.tracks if tr.name == name)
-    return np.asarray(track.times, dtype=float), np.asarray(track.values, dtype=float)
-
-
-def as_scalar_first(Q_threejs):
-    return np.concatenate([Q_threejs[:, 3:], Q_threejs[:, :3]], axis=1)
-
-
-def sliders_of(view):
-    found = []
-    for value in vars(view).values():
-        if isinstance(value, ipw.FloatSlider):
-            found.append(value)
-        elif isinstance(value, dict):
-            found += [v for v in value.values() if isinstance(v, ipw.FloatSlider)]
-    return found
-
-
-def sweep_extremes(view):
-    """Set every slider to its ends, one at a time and all together: nothing may raise, and
-    whatever the message says, the scene keeps a valid clip."""
-    sliders = sliders_of(view)
-    assert sliders, f"{type(view).__name__} has no sliders"
-    start = [s.value for s in sliders]
-    for slider, value in zip(sliders, start):
-        for end in (slider.min, slider.max, value):
-            slider.value = end
-            assert view.state["duration"] > 0 and view.player.tracks
-    for end in ("min", "max"):
-        for slider in sliders:
-            slider.value = getattr(slider, end)
-        assert view.state["duration"] > 0
-    for slider, value in zip(sliders, start):
-        slider.value = value
-    return view.message.text
-
 
 # -- timing ------------------------------------------------------------------------------------
 def test_timing_heads_turn_with_the_core_easing_and_the_slider_duration():
@@ -192,9 +145,8 @@ def test_spring_hair_is_the_core_chain_and_rigid_hair_keeps_its_shape():
     state = view.state
     substeps = round(1 / 60 / state["sim_dt"])
     t_sim = np.arange((state["t"].size - 1) * substeps + 1) * state["sim_dt"]
-    from widgets.principles_views import _yaw
-    lead = FollowThroughView.CENTRES["spring"] + quat_rotate(_yaw(view._yaw(t_sim)),
-                                                             FollowThroughView.ANCHOR)
+    turn = quat_from_axis_angle([0.0, 1.0, 0.0], view._head_angle(t_sim))
+    lead = FollowThroughView.CENTRES["spring"] + quat_rotate(turn, FollowThroughView.ANCHOR)
     chain = spring_chain(lead, state["sim_dt"], n_masses=FollowThroughView.MASSES,
                          rest_length=FollowThroughView.REST,
                          stiffness=80.0, damping=0.1, mass=FollowThroughView.MASS,
@@ -227,65 +179,6 @@ def test_hair_is_stable_at_every_stiffness():
     assert view.state["sim_dt"] <= 0.5 * limit
 
 
-# -- easing ------------------------------------------------------------------------------------
-def test_easing_chooser_ships_the_core_easing():
-    view = EasingChooser(easing="cubic_in_out")
-    _, p = shipped(view, view.balls["eased"], "position")
-    t, x = view.state["t"], view.state["x"]["eased"]
-    np.testing.assert_allclose(p[:, 0], x, **F32)
-    going = t <= EasingChooser.HOLD + EasingChooser.MOVE
-    x_going = (t[going] - EasingChooser.HOLD) / EasingChooser.MOVE
-    expected = EasingChooser.X0 + 3.4 * ease("cubic_in_out", x_going)
-    np.testing.assert_allclose(x[going], expected, rtol=1e-12)
-    curves = easing_curves("cubic_in_out")
-    np.testing.assert_allclose(view._f_line.get_ydata(), curves["f"])
-    assert "starts at rest: <b>yes</b>" in view.rest_readout.value
-
-
-def test_bezier_sliders_drive_a_custom_ease_and_infinite_speed_is_explained():
-    view = EasingChooser()
-    assert all(s.disabled for s in view.bezier.values())
-    view.choice.value = BEZIER
-    assert not any(s.disabled for s in view.bezier.values())
-    np.testing.assert_allclose(view.state["curves"]["f"],
-                               cubic_bezier(0.42, 0.0, 0.58, 1.0)(np.linspace(0, 1, 201)))
-    view.bezier["x1"].value, view.bezier["y1"].value = 0.0, 0.8
-    assert view.message.level == "warning" and "infinite" in view.message.text
-    assert "top speed: <b>infinite" in view.rest_readout.value
-    view.bezier["x1"].value = 0.3
-    assert view.message.text == ""
-    assert sweep_extremes(view) in ("", view.message.text)
-
-
-def test_easing_figure_has_a_panel_per_easing():
-    fig = easing_figure()
-    assert sum(ax.get_visible() for ax in fig.axes) == len(EASINGS) + 1
-    assert figure_png(fig)[:4] == b"\x89PNG"
-
-
-# -- arcs and pose to pose ---------------------------------------------------------------------
-def test_arc_and_straight_share_the_timing_and_differ_in_the_path():
-    view = ArcsView(dip=0.4)
-    p = view.state["p"]
-    middle = np.argmin(np.abs(p["straight"][:, 0]))
-    assert p["arc"][middle, 1] < ArcsView.ROWS["arc"] - 0.3  # the arc dips
-    np.testing.assert_allclose(p["straight"][:, 1], ArcsView.ROWS["straight"])
-    view.dip.value = 0.0
-    p = view.state["p"]
-    np.testing.assert_allclose(p["arc"][:, [0, 2]], p["straight"][:, [0, 2]], atol=1e-9)
-    assert sweep_extremes(view) == ""
-
-
-def test_pose_to_pose_hits_every_pose_and_straight_ahead_does_not():
-    view = PoseToPoseView()
-    assert view.state["misses"]["pose"].max() < 1e-12
-    assert view.state["misses"]["straight"].max() > 0.1
-    _, p = shipped(view, view.balls["pose"], "position")
-    np.testing.assert_allclose(p[view.state["key_frames"]], PoseToPoseView.POSES, **F32)
-    assert "pose to pose <b>0.000</b>" in view.readout.value
-    assert sweep_extremes(view) == ""
-
-
 def test_a_refused_update_keeps_the_clip_and_explains(monkeypatch):
     view = SquashStretchView()
     tracks = view.player.tracks
@@ -299,7 +192,7 @@ def test_a_refused_update_keeps_the_clip_and_explains(monkeypatch):
 
 
 @pytest.mark.parametrize("cls", [TimingView, SquashStretchView, AnticipationView,
-                                 FollowThroughView, EasingChooser, ArcsView, PoseToPoseView])
+                                 FollowThroughView])
 def test_every_view_starts_clean_with_one_player(cls):
     view = cls()
     assert view.message.text == ""

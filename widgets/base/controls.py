@@ -19,12 +19,12 @@ def slider(
     low: float,
     high: float,
     step: float,
+    css_class: str | None = None,
     *,
     readout_format: str | None = None,
     width: str = "380px",
     label_width: str = "initial",
     continuous: bool = True,
-    css_class: str | None = None,
 ) -> ipw.FloatSlider | ipw.IntSlider:
     """A slider over [low, high], an IntSlider when every number given is an integer.
 
@@ -38,10 +38,10 @@ def slider(
         Format of the readout; default ``"d"`` for integers, ``".2f"`` otherwise.
     width, label_width : str
         CSS widths of the whole slider and of its label.
-    continuous : bool
-        Whether the value updates while dragging (the default) or on release.
     css_class : str, optional
         A class added to the slider, for the browser tests to find it.
+    continuous : bool
+        Whether the value updates while dragging (the default) or on release.
 
     Raises
     ------

@@ -38,12 +38,12 @@ from .convert import float32_array, threejs_quat_from_quat
 from .messages import MessageLine
 from .viewer import Viewer3D, check_object_name
 
-__all__ = ["INTERPOLATIONS", "PROPERTIES", "ClipPlayer", "keyframe_tracks", "play_clip"]
+__all__ = ["CLIP_INTERPOLATIONS", "PROPERTIES", "ClipPlayer", "keyframe_tracks", "play_clip"]
 
 #: Animatable properties and the length of one sample.
 PROPERTIES = {"position": 3, "scale": 3, "quaternion": 4, "opacity": 1}
 #: Interpolation names and the three.js modes they map to.
-INTERPOLATIONS = {"linear": "InterpolateLinear", "step": "InterpolateDiscrete"}
+CLIP_INTERPOLATIONS = {"linear": "InterpolateLinear", "step": "InterpolateDiscrete"}
 _UNIT_TOLERANCE = 1e-3
 
 Tracks = Mapping[Any, Mapping[str, tuple[npt.ArrayLike, npt.ArrayLike]]]
@@ -118,7 +118,7 @@ def keyframe_tracks(
     """
     if not isinstance(viewer, Viewer3D):
         raise ValueError(f"`viewer` must be a widgets.base.viewer.Viewer3D; got {type(viewer).__name__}")
-    mode = INTERPOLATIONS[check_choice("interpolation", interpolation, tuple(INTERPOLATIONS))]
+    mode = CLIP_INTERPOLATIONS[check_choice("interpolation", interpolation, tuple(CLIP_INTERPOLATIONS))]
     if not isinstance(tracks, Mapping) or not tracks:
         raise ValueError(
             "`tracks` must be a non-empty mapping {object or name: {property: (times, values)}}; "
@@ -236,7 +236,7 @@ class ClipPlayer:
         if not isinstance(viewer, Viewer3D):
             raise ValueError(f"`viewer` must be a widgets.base.viewer.Viewer3D; got {type(viewer).__name__}")
         self._time_step = None if time_step is None else check_positive("time_step", time_step)
-        self.interpolation = check_choice("interpolation", interpolation, tuple(INTERPOLATIONS))
+        self.interpolation = check_choice("interpolation", interpolation, tuple(CLIP_INTERPOLATIONS))
         self.viewer = viewer
         self.mixer = p3.AnimationMixer(rootObject=viewer.scene)
         self.play_button = ipw.Button(description="Play", icon="play", tooltip="Play the clip",

@@ -29,7 +29,7 @@ from .viewer import Viewer3D, label_sprite, points_geometry
 from .style import BLUE, NEAR_BLACK, SKIN, TERRACOTTA
 
 __all__ = [
-    "ClipView", "FigureImage", "caption", "colored_mesh", "figure_png", "float_slider",
+    "ClipView", "FigureImage", "caption", "colored_mesh", "figure_png",
     "head_group", "label_sprite", "points_object", "polyline_object", "sample_times",
     "set_points",
 ]
@@ -66,19 +66,6 @@ class FigureImage:
     def refresh(self) -> None:
         """Send the figure as it is now."""
         self.widget.value = figure_png(self.figure)
-
-
-def float_slider(description: str, value: float, low: float, high: float, step: float,
-                 css_class: str | None = None, readout_format: str = ".2f",
-                 width: str = "380px") -> ipw.FloatSlider:
-    """A FloatSlider bounded to [low, high] (the values the core accepts), updating live."""
-    slider = ipw.FloatSlider(value=value, min=low, max=high, step=step, description=description,
-                             continuous_update=True, readout_format=readout_format,
-                             style={"description_width": "initial"},
-                             layout=ipw.Layout(width=width))
-    if css_class:
-        slider.add_class(css_class)
-    return slider
 
 
 def points_object(name: str, p: npt.ArrayLike, color: str = NEAR_BLACK,

@@ -15,16 +15,17 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 import numpy.typing as npt
 import pythreejs as p3
-from scipy.spatial.transform import Rotation
 
 from sandbox.checks import as_finite_array, check_choice, check_in_range, check_positive
+from sandbox.rotations import quat_look_at
 
 from .convert import float32_array, threejs_quat_tuple, vector_tuple
+from .style import MID_GRAY, NEAR_BLACK, PAPER, SAFFRON, SILVER, STEEL_BLUE, VERMILION, WHITE
 
 __all__ = ["MESH_KINDS", "Viewer3D", "label_sprite", "make_mesh", "points_geometry", "show_scene"]
 
 MESH_KINDS = ("sphere", "box", "arrow")
-_DEFAULT_COLOURS = {"sphere": "#e4572e", "box": "#2e86ab", "arrow": "#f3a712"}
+_DEFAULT_COLOURS = {"sphere": VERMILION, "box": STEEL_BLUE, "arrow": SAFFRON}
 # Characters three.js' PropertyBinding reserves in track names ("ball.position").
 _RESERVED = re.compile(r"[\[\]\.:/]")
 _HELPER_PREFIX = "viewer-"
@@ -41,26 +42,6 @@ def check_object_name(name: object) -> str:
             f"got {name!r} with {bad.group()!r}"
         )
     return name
-
-
-def _look_at_quat(eye: Sequence[float], target: Sequence[float]) -> tuple[float, ...]:
-    """three.js quaternion (x, y, z, w) turning a camera at ``eye`` to face ``target``, y up.
-
-    Same frame as three.js' ``Matrix4.lookAt``: the camera looks down its local -z.
-    This is the kernel's copy of the camera's orientation; in the browser OrbitControls
-    sets it too (see ``Viewer3D.__init__``).
-    """
-    back = np.subtract(eye, target, dtype=float)
-    back /= np.linalg.norm(back)
-    right = np.cross([0.0, 1.0, 0.0], back)
-    if np.linalg.norm(right) < 1e-9:  # straight above or below: nudge like three.js does
-        back = back + np.array([0.0, 0.0, 1e-4])
-        back /= np.linalg.norm(back)
-        right = np.cross([0.0, 1.0, 0.0], back)
-    right /= np.linalg.norm(right)
-    up = np.cross(back, right)
-    q = Rotation.from_matrix(np.column_stack([right, up, back])).as_quat(scalar_first=True)
-    return threejs_quat_tuple(q)
 
 
 class Viewer3D:
@@ -122,7 +103,7 @@ class Viewer3D:
         grid_size: float = 6.0,
         grid_divisions: int = 12,
         axes_size: float = 1.0,
-        background: str = "#f7f7f7",
+        background: str = PAPER,
         antialias: bool = True,
     ) -> None:
         width = int(check_positive("width", width))
@@ -140,7 +121,9 @@ class Viewer3D:
 
         self.camera = p3.PerspectiveCamera(
             fov=fov, aspect=width / height, near=0.05, far=500.0, position=cam, up=(0, 1, 0),
-            quaternion=_look_at_quat(cam, look),
+            # the kernel's copy of the camera's orientation (three.js' lookAt convention:
+            # cameras look down their local -z); in the browser OrbitControls sets it too
+            quaternion=threejs_quat_tuple(quat_look_at(cam, look)),
         )
         self.controls = p3.OrbitControls(controlling=self.camera, target=look)
         if any(look):
@@ -149,17 +132,17 @@ class Viewer3D:
             # update() makes the first view and the orbit agree (best effort: a message).
             self.controls.exec_three_obj_method("update")
         helpers: list[p3.Object3D] = [
-            p3.AmbientLight(color="#ffffff", intensity=0.55, name=_HELPER_PREFIX + "ambient"),
+            p3.AmbientLight(color=WHITE, intensity=0.55, name=_HELPER_PREFIX + "ambient"),
             p3.DirectionalLight(
-                color="#ffffff", intensity=0.75, position=(4.0, 8.0, 5.0),
+                color=WHITE, intensity=0.75, position=(4.0, 8.0, 5.0),
                 name=_HELPER_PREFIX + "sun",
             ),
         ]
         if grid_size > 0:
             helpers.append(
                 p3.GridHelper(
-                    size=grid_size, divisions=grid_divisions, colorCenterLine="#888888",
-                    colorGrid="#c8c8c8", name=_HELPER_PREFIX + "grid",
+                    size=grid_size, divisions=grid_divisions, colorCenterLine=MID_GRAY,
+                    colorGrid=SILVER, name=_HELPER_PREFIX + "grid",
                     # a hair below y = 0, so the axes on the floor win the depth test
                     position=(0.0, -0.004, 0.0),
                 )
@@ -414,7 +397,7 @@ def points_geometry(p: npt.ArrayLike) -> p3.BufferGeometry:
         "position": p3.BufferAttribute(float32_array("p", p, ndim=2, last_axis=3))})
 
 
-def label_sprite(name: str, text: str, position: npt.ArrayLike, color: str = "#222222",
+def label_sprite(name: str, text: str, position: npt.ArrayLike, color: str = NEAR_BLACK,
                  height: float = 0.18) -> p3.Sprite:
     """A text label that always faces the camera (a sprite with a canvas-drawn texture)."""
     texture = p3.TextTexture(string=text, color=color, size=64, squareTexture=False)

@@ -12,21 +12,44 @@ import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
+from memory_use import peak_bytes, refusal_peak
 from scipy.spatial import cKDTree
 
-from memory_use import peak_bytes, refusal_peak
-
+from sandbox.flocking import (
+    Flock,
+    FlockParams,
+    LeaderGoal,
+    MigrationGoal,
+    Neighbours,
+    PathGoal,
+    PlaneObstacle,
+    SphereObstacle,
+    alignment_velocity,
+    allocate_acceleration,
+    allocation_fractions,
+    average_urges,
+    avoidance_velocity,
+    clamp_norm,
+    clamp_speed,
+    cohesion_velocity,
+    external_acceleration,
+    external_velocity,
+    find_neighbours,
+    leader_velocity,
+    migration_velocity,
+    nearest_neighbour_distances,
+    obstacle_course,
+    path_velocity,
+    quat_from_heading,
+    random_flock,
+    separation_velocity,
+    spread,
+    turnback,
+    wander_velocity,
+)
 from sandbox.flocking import flock as B
 from sandbox.flocking import neighbours as neighbour_search
 from sandbox.vectors import row_norms
-from sandbox.flocking import (
-    alignment_velocity, allocate_acceleration, allocation_fractions, average_urges,
-    avoidance_velocity, clamp_norm, clamp_speed, cohesion_velocity, external_acceleration,
-    external_velocity, find_neighbours, Flock, FlockParams, leader_velocity, LeaderGoal,
-    migration_velocity, MigrationGoal, nearest_neighbour_distances, Neighbours, obstacle_course,
-    order_parameter, path_velocity, PathGoal, PlaneObstacle, quat_from_heading, random_flock,
-    separation_velocity, SphereObstacle, spread, turnback_scene, wander_velocity,
-)
 
 RNG = np.random.default_rng(7)
 P = RNG.uniform(-2, 2, (6, 3))
@@ -55,9 +78,9 @@ def _refusal_peak_message(fn):
 # --------------------------------------------------------------------------- resource guards
 
 @pytest.mark.parametrize("make, name", [
-    (lambda: random_flock(10**10, 0), "n"),
-    (lambda: obstacle_course(10**10, 0), "n"),
-    (lambda: turnback_scene(n_followers=10**10), "n_followers"),
+    (lambda: random_flock(0, 10**10), "n"),
+    (lambda: obstacle_course(0, 10**10), "n"),
+    (lambda: turnback(0, n_followers=10**10), "n_followers"),
 ])
 def test_flock_sizes_are_refused_before_anything_is_allocated(make, name):
     peak, message = _refusal_peak_message(make)
@@ -117,7 +140,7 @@ def test_the_grid_bound_holds_when_cells_are_merged_or_points_coincide(radius):
 
 
 def test_a_run_is_bounded_in_steps_and_boid_steps_before_the_first_step(monkeypatch):
-    flock = random_flock(50, 0)
+    flock = random_flock(0, 50)
     refused(lambda: flock.run(B.MAX_STEPS + 1, 0.01, record_every=10**9), "steps")
     monkeypatch.setattr(B, "MAX_BOID_STEPS", 50 * 100)
     message = refused(lambda: flock.run(101, 0.01, record_every=10**9), "steps")
@@ -177,10 +200,10 @@ COMPLEX_CASES = [
     (lambda z: FlockParams(fov=z), "fov"),
     (lambda z: FlockParams(min_speed=z), "min_speed"),
     (lambda z: FlockParams(weights={"cohesion": z}), "weights['cohesion']"),
-    (lambda z: random_flock(5, 0, jitter=z), "jitter"),
-    (lambda z: random_flock(5, 0).step(z), "dt"),
-    (lambda z: random_flock(5, 0).run(2, 0.1, bank=z), "bank"),
-    (lambda z: random_flock(5, 0).quaternions(bank=z), "bank"),
+    (lambda z: random_flock(0, 5, jitter=z), "jitter"),
+    (lambda z: random_flock(0, 5).step(z), "dt"),
+    (lambda z: random_flock(0, 5).run(2, 0.1, bank=z), "bank"),
+    (lambda z: random_flock(0, 5).quaternions(bank=z), "bank"),
 ]
 
 
@@ -219,7 +242,7 @@ def test_clamp_speed_is_exact_at_every_scale(components, power):
 
 
 def test_a_step_that_would_carry_boids_off_every_scale_is_refused():
-    flock = random_flock(5, 0, FlockParams(max_speed=1e100, cruise_speed=1e99), jitter=0.0)
+    flock = random_flock(0, 5, FlockParams(max_speed=1e100, cruise_speed=1e99), jitter=0.0)
     refused(lambda: flock.step(1e100), "dt")
     assert flock.t == 0.0 and np.all(np.isfinite(flock.positions))
 
@@ -286,7 +309,7 @@ def test_neighbours_built_by_hand_are_checked():
     (lambda: FlockParams(obstacles=(1.0,)), "obstacles[0]"),
     (lambda: FlockParams(path=(0, 0, 0)), "path"),
     (lambda: Flock(P, V, 3.0, 0), "params"),
-    (lambda: random_flock(5, 0, params={"radius": 2.0}), "params"),
+    (lambda: random_flock(0, 5, params={"radius": 2.0}), "params"),
     (lambda: avoidance_velocity(P, V, 2.0, 1.0, 1.0, 1.0), "obstacles"),
     (lambda: avoidance_velocity(P, V, ["wall"], 1.0, 1.0, 1.0), "obstacles[0]"),
     (lambda: path_velocity(P, V, [[0, 0, 0], [1, 0, 0]], 1.0), "path"),
@@ -320,11 +343,11 @@ def test_objects_of_the_wrong_kind_are_refused_by_name(make, name):
     (lambda: find_neighbours(P, 3.0, max_neighbours=2.0), "max_neighbours"),
     (lambda: find_neighbours(P.astype(bool), 3.0), "p"),
     (lambda: separation_velocity(P[:2], V, nb(), 1.0, 1.0), "p"),
-    (lambda: random_flock(2.0, 0), "n"),
-    (lambda: random_flock(True, 0), "n"),
-    (lambda: random_flock(5, 0, heading=(0, 0, 0)), "heading"),
-    (lambda: turnback_scene(n_followers=-1), "n_followers"),
-    (lambda: turnback_scene(n_followers=3.0), "n_followers"),
+    (lambda: random_flock(0, 2.0), "n"),
+    (lambda: random_flock(0, True), "n"),
+    (lambda: random_flock(0, 5, heading=(0, 0, 0)), "heading"),
+    (lambda: turnback(0, n_followers=-1), "n_followers"),
+    (lambda: turnback(0, n_followers=3.0), "n_followers"),
     (lambda: FlockParams(max_neighbours=2.0), "max_neighbours"),
     (lambda: FlockParams(fov=True), "fov"),
     (lambda: LeaderGoal(1.0), "index"),
@@ -337,9 +360,9 @@ def test_numbers_and_shapes_are_checked_at_the_entry(make, name):
 
 
 @pytest.mark.parametrize("make", [
-    lambda seed: random_flock(5, seed),
-    lambda seed: obstacle_course(5, seed),
-    lambda seed: turnback_scene(rng=seed),
+    lambda seed: random_flock(seed, 5),
+    lambda seed: obstacle_course(seed, 5),
+    lambda seed: turnback(seed),
     lambda seed: Flock(P, V, FlockParams(), seed),
     lambda seed: wander_velocity(V, seed, 1.0),
 ])
@@ -354,7 +377,7 @@ def test_seeds_must_be_non_negative_integers_or_generators(make, seed):
     (lambda: allocate_acceleration(np.full((2, 6, 3), np.nan), 1.0), "requests"),
     (lambda: FlockParams(max_speed=0.1), "min_speed"),
     (lambda: Flock(P, V, FlockParams(), 0).run(2, 0.1, bank=np.nan), "bank"),
-    (lambda: random_flock(5, 0).quaternions(gravity=-1.0), "gravity"),
+    (lambda: random_flock(0, 5).quaternions(gravity=-1.0), "gravity"),
     (lambda: external_velocity(V, 0.1, mass=0.0), "mass"),
     (lambda: Flock(np.zeros((B.MAX_BOIDS + 1, 3)), np.zeros((B.MAX_BOIDS + 1, 3)),
                    FlockParams(), 0), "positions"),

@@ -2,10 +2,12 @@
 
 import numpy as np
 import pytest
+from quaternions import assert_quat_close
 
 from sandbox.keyframing import Track
 from sandbox.keyframing import Animation, delete_key, insert_key, move_key, nearest_key
 from sandbox.keyframing.keysets import MIN_KEY_GAP
+from sandbox.rotations import QuaternionTrack, quat_from_axis_angle
 
 
 @pytest.fixture
@@ -72,10 +74,27 @@ def test_animation_tracks_keep_their_own_key_times():
     np.testing.assert_array_equal(anim.key_times()["color"], [0.5, 3.0])
 
 
+def test_animation_holds_a_quaternion_track_beside_position_tracks():
+    position = Track([0.0, 1.0, 3.0], np.arange(9.0).reshape(3, 3), "catmull-rom")
+    turn = QuaternionTrack([0.5, 2.0, 4.0], quat_from_axis_angle([0, 1, 0], [0.0, 90.0, 180.0],
+                                                                 degrees=True), "squad")
+    anim = Animation({"position": position, "turn": turn})
+    assert (anim.start, anim.end) == (0.0, 4.0)
+    times, sampled = anim.sample(fps=10)
+    assert sampled["turn"].shape == (41, 4) and sampled["position"].shape == (41, 3)
+    assert_quat_close(sampled["turn"], turn(times))
+    assert_quat_close(sampled["turn"][times <= 0.5], turn.keys.Q[0])  # held before its first key
+    np.testing.assert_array_equal(anim.key_times()["turn"], [0.5, 2.0, 4.0])
+    at_two = anim(2.0)
+    assert_quat_close(at_two["turn"], quat_from_axis_angle([0, 1, 0], 90.0, degrees=True))
+    np.testing.assert_allclose(at_two["position"], position(2.0))
+
+
 def test_animation_errors():
     with pytest.raises(ValueError, match="`tracks` must be a non-empty mapping"):
         Animation({})
-    with pytest.raises(ValueError, match=r"`tracks\['x'\]` must be a Track; got list"):
+    with pytest.raises(ValueError, match=r"`tracks\['x'\]` must be a Track, a QuaternionTrack "
+                                         r"or another KeyedCurve; got list"):
         Animation({"x": [1, 2]})
     with pytest.raises(ValueError, match="`fps` must be a finite positive number"):
         Animation({"x": Track([0, 1], [0, 1])}).sample(fps=-1)

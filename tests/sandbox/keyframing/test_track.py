@@ -6,7 +6,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.interpolate import CubicHermiteSpline
 
-from sandbox.keyframing import printed_tcb_tangents, tcb_tangents, Track
+from sandbox.keyframing import keyed_curve, printed_tcb_tangents, tcb_tangents, Track
+from sandbox.vectors import row_blocks
 
 
 def random_keys(rng, n=6, d=None, uniform=False):
@@ -68,26 +69,33 @@ def test_matches_slow_oracle_on_random_keys():
 def test_long_evaluations_in_blocks_equal_one_pass(d, extrapolation):
     """More samples than a block: the blocked evaluation equals short calls (one pass each)
     bit for bit, and the oracle on interior segments; the error names the global index."""
-    import sandbox.keyframing.track as keyframes
-
     rng = np.random.default_rng(7)
     times, values = random_keys(rng, n=9, d=d)
     tension, continuity, bias = random_tcb(rng, 9)
     track = Track(times, values, tension=tension, continuity=continuity, bias=bias,
                   extrapolation=extrapolation)
-    m = 2 * keyframes._BLOCK + 123
+    block = first_block(track, 10**6)
+    m = 2 * block + 123
     samples = rng.uniform(times[0] - 1.0, times[-1] + 1.0, m)
     blocked = track(samples)
     assert blocked.shape == (m,) + (() if d is None else (d,))
     pieces = np.concatenate([track(samples[i:i + 1000]) for i in range(0, m, 1000)])
     np.testing.assert_array_equal(blocked, pieces)
+    np.testing.assert_array_equal(track.derivative(samples),
+                                  np.concatenate([track.derivative(samples[i:i + 1000])
+                                                  for i in range(0, m, 1000)]))
     inner = np.flatnonzero((samples > times[1]) & (samples < times[-2]))[-20:]
-    assert inner.min() > keyframes._BLOCK  # checked in a later block
+    assert inner.min() > block  # checked in a later block
     expected = [oracle_value(times, values, samples[i], tension, continuity, bias) for i in inner]
     np.testing.assert_allclose(blocked[inner], expected, rtol=1e-12, atol=1e-12)
-    samples[keyframes._BLOCK + 5] = np.inf
-    with pytest.raises(ValueError, match=rf"`t` must be finite; got inf at index {keyframes._BLOCK + 5}"):
+    samples[block + 5] = np.inf
+    with pytest.raises(ValueError, match=rf"`t` must be finite; got inf at index {block + 5}"):
         track(samples)
+
+
+def first_block(curve, m):
+    """Samples in the first block of a long evaluation of ``curve``."""
+    return next(row_blocks(m, curve._interpolant.row_bytes, keyed_curve._BLOCK_BUDGET)).stop
 
 
 # -- (a) reference values -------------------------------------------------------------

@@ -17,11 +17,11 @@ from hypothesis import strategies as st
 import sandbox.kinematics.skeleton as skeleton_module
 from sandbox.kinematics import Goal, METHODS, solve, two_link_ik
 from sandbox.kinematics import (
-    finite_difference_jacobian, forward_kinematics, forward_kinematics_vectorized, jacobian,
-    joint_positions, local_transforms, MIN_STEP,
+    dof_axes, finite_difference_jacobian, forward_kinematics, forward_kinematics_vectorized,
+    jacobian, joint_positions, local_transforms, MIN_STEP,
 )
 from sandbox.kinematics.forward import MAX_STEP
-from sandbox.kinematics import check_skeleton, rotvec_from_matrix, Skeleton
+from sandbox.kinematics import check_limits, check_skeleton, Skeleton
 from sandbox.kinematics.skeleton import MAX_JOINTS, MAX_OFFSET
 from sandbox.kinematics import planar_chain, serial_chain
 from sandbox.kinematics import (
@@ -156,7 +156,9 @@ COMPLEX_CASES = [
     (lambda v: ARM.make_pose({"j0": v}), "values['j0']"),
     (lambda v: forward_kinematics(ARM, [v, 0.0]), "pose"),
     (lambda v: finite_difference_jacobian(ARM, [0.1, 0.1], "tip", h=v * 1e-6), "h"),
-    (lambda v: rotvec_from_matrix(np.eye(3) * v), "R"),
+    (lambda v: check_limits("limits", [(-v, v)]), "limits"),
+    (lambda v: ARM.local_rotations([v, 0.0]), "pose"),
+    (lambda v: dof_axes(ARM, [v, 0.0]), "pose"),
     (lambda v: two_link_ik([1.0, 1.0], v, 1.0), "l1"),
     (lambda v: two_link_ik([v, 1.0], 1.0, 1.0), "target"),
     (lambda v: solve_arm(tol=v * 1e-4), "tol"),
@@ -302,15 +304,6 @@ def test_float_indices_out_of_range_are_refused_before_the_cast():
             rigid_skin([[0.0, 1.0, 0.0]], [bad], EYE2, MOVED)
 
 
-def test_rotvec_from_matrix_refuses_huge_entries_and_non_rotations():
-    with pytest.raises(ValueError, match="`R` must hold rotation matrices"):
-        rotvec_from_matrix(np.eye(3) * 1e300)
-    with pytest.raises(ValueError, match=r"`R` must have shape \(\.\.\., 3, 3\)"):
-        rotvec_from_matrix(np.eye(4))
-    with pytest.raises(ValueError, match="`R` must be finite"):
-        rotvec_from_matrix(np.full((3, 3), np.nan))
-
-
 # -- objects of the wrong kind are refused at the public entry ---------------------------------
 
 SKELETON_ENTRIES = [
@@ -318,6 +311,7 @@ SKELETON_ENTRIES = [
     (forward_kinematics, ([0.0, 0.0],)),
     (forward_kinematics_vectorized, ([0.0, 0.0],)),
     (joint_positions, ([0.0, 0.0],)),
+    (dof_axes, ([0.0, 0.0],)),
     (jacobian, ([0.0, 0.0], "tip")),
     (finite_difference_jacobian, ([0.0, 0.0], "tip")),
     (solve, ([0.0, 0.0], {"tip": [1.0, 1.0, 0.0]})),
@@ -350,6 +344,8 @@ def test_check_skeleton_passes_a_skeleton_through():
     (lambda: forward_kinematics(ARM, [0.0, 0.0], trace="yes"), "trace"),
     (lambda: jacobian(ARM, [0.0, 0.0], "tip", orientation=1), "orientation"),
     (lambda: finite_difference_jacobian(ARM, np.zeros((2, 2)), "tip"), "pose"),
+    (lambda: dof_axes(ARM, [0.0, 0.0], world=np.zeros((2, 4, 4))), "world"),
+    (lambda: ARM.local_dof_axes(np.zeros(3)), "pose"),
     (lambda: solve_arm(record="yes"), "record"),
     (lambda: solve_arm(goals={3: [1.0, 1.0, 0.0]}), "goals"),
     (lambda: serial_chain([1.0], axes=None), "axes"),
@@ -375,6 +371,8 @@ def test_wrong_kinds_and_shapes_are_named(call, param):
     (lambda bad: ARM.chain(bad), "effector"),
     (lambda bad: ARM.chain("tip", bad), "root"),
     (lambda bad: ARM.chain_dofs(bad), "effector"),
+    (lambda bad: ARM.index(bad, "goals[2].root"), "goals[2].root"),
+    (lambda bad: ARM.chain(bad, params=("hand", "shoulder")), "hand"),
     (lambda bad: ARM.make_pose({bad: 0.1}), "values"),
     (lambda bad: jacobian(ARM, [0.0, 0.0], bad), "effector"),
     (lambda bad: jacobian(ARM, [0.0, 0.0], "tip", root=bad), "root"),

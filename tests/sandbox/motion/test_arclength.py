@@ -352,3 +352,17 @@ def test_curve_protocol_errors():
 
     with pytest.raises(ValueError, match=r"`curve.derivative` must be finite; .* at u = 0.5"):
         ArcLengthTable(Blows(), samples=5)
+
+
+def test_quadrature_in_blocks_equals_one_block(monkeypatch):
+    """The table's quadrature goes in blocks of bounded temporaries: the same lengths whether
+    each block holds one interval or all of them (to rounding: the weighted sums of a block
+    are one matrix product, whose summation order may depend on its size)."""
+    from sandbox.motion import arclength
+
+    whole = ArcLengthTable(Wiggle(), 0.0, 2.0, 500)
+    monkeypatch.setattr(arclength, "_BLOCK_BUDGET", 1)  # one interval a block
+    pieces = ArcLengthTable(Wiggle(), 0.0, 2.0, 500)
+    np.testing.assert_allclose(pieces.s_nodes, whole.s_nodes, rtol=1e-14, atol=0)
+    s = np.linspace(0.0, min(whole.length, pieces.length), 101)
+    np.testing.assert_allclose(pieces.u(s, newton=True), whole.u(s, newton=True), rtol=1e-13)

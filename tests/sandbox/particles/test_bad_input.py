@@ -12,15 +12,29 @@ import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
-
 from memory_use import peak_bytes
 
-from sandbox.particles import system as P
 from sandbox.particles import (
-    Attractor, BoxEmitter, ConeEmitter, Drag, Emitter, figure_17_29, fireworks, fountain, Gravity,
-    ParticleSystem, PlaneCollider, PointEmitter, smoke, SphereCollider, SphereEmitter,
-    tunnelling_demo, Wind,
+    Attractor,
+    BoxEmitter,
+    ConeEmitter,
+    Drag,
+    Emitter,
+    Gravity,
+    ParticleSystem,
+    PlaneCollider,
+    PointEmitter,
+    SphereCollider,
+    SphereEmitter,
+    Wind,
+    figure_17_29,
+    fireworks,
+    fountain,
+    smoke,
+    tunnelled_fraction,
 )
+from sandbox.particles import emitters as E
+from sandbox.particles import system as P
 
 X = np.random.default_rng(5).uniform(-2, 2, (6, 3))
 V = np.zeros((6, 3))
@@ -40,8 +54,8 @@ def system(**kw):
 
 # --------------------------------------------------------------------------- resource guards
 
-def test_a_tiny_dt_in_the_tunnelling_demo_is_refused_instead_of_looping():
-    message = refused(lambda: tunnelling_demo(1e-9), "dt")
+def test_a_tiny_dt_in_the_tunnelling_experiment_is_refused_instead_of_looping():
+    message = refused(lambda: tunnelled_fraction(0, 1e-9), "dt")
     assert "MAX_STEPS" in message and "300,000,000" in message
 
 
@@ -53,8 +67,8 @@ def test_a_run_is_bounded_in_steps_and_slot_steps_before_the_first_step(monkeypa
     assert "slot-steps" in message and "MAX_SLOT_STEPS" in message
     assert ps.t == 0.0 and ps.born == 0
     monkeypatch.setattr(P, "MAX_SLOT_STEPS", 400 * 50)
-    refused(lambda: tunnelling_demo(1 / 300, n=400), "dt")          # 90 steps of 400 slots
-    assert 0.0 <= tunnelling_demo(1 / 30, n=400) <= 1.0
+    refused(lambda: tunnelled_fraction(0, 1 / 300, n=400), "dt")          # 90 steps of 400 slots
+    assert 0.0 <= tunnelled_fraction(0, 1 / 30, n=400) <= 1.0
 
 
 def test_an_on_death_burst_is_cut_to_the_free_slots_before_it_is_built():
@@ -87,11 +101,11 @@ def test_a_very_wide_birth_law_never_asks_numpy_for_an_impossible_poisson_mean()
 
 
 @pytest.mark.parametrize("make, name", [
-    (lambda: PointEmitter(burst=P.MAX_BURST + 1), "burst"),
-    (lambda: PointEmitter().sample(0, P.MAX_BURST + 1), "k"),
-    (lambda: ParticleSystem([PointEmitter()], capacity=P.MAX_CAPACITY + 1, rng=0), "capacity"),
+    (lambda: PointEmitter(burst=E.MAX_BURST + 1), "burst"),
+    (lambda: PointEmitter().sample(0, E.MAX_BURST + 1), "k"),
+    (lambda: ParticleSystem([PointEmitter()], [], [], P.MAX_CAPACITY + 1, 0), "capacity"),
     (lambda: fountain(0, capacity=10**10), "capacity"),
-    (lambda: tunnelling_demo(0.01, n=10**10), "n"),
+    (lambda: tunnelled_fraction(0, 0.01, n=10**10), "n"),
 ])
 def test_counts_are_refused_before_anything_is_allocated(make, name):
     message, peak = peak_bytes(refused, make, name)
@@ -122,8 +136,8 @@ COMPLEX_CASES = [
     (lambda z: SphereCollider(radius=z), "radius"),
     (lambda z: SphereCollider().signed_distance(X + z), "p"),
     (lambda z: fountain(0, rate=z), "rate"),
-    (lambda z: tunnelling_demo(z), "dt"),
-    (lambda z: tunnelling_demo(0.01, speed=z), "speed"),
+    (lambda z: tunnelled_fraction(0, z), "dt"),
+    (lambda z: tunnelled_fraction(0, 0.01, speed=z), "speed"),
 ]
 
 
@@ -145,7 +159,7 @@ def test_a_tiny_softening_gives_finite_accelerations_even_at_the_centre(softenin
     np.testing.assert_allclose(a[3], [-10.0, 0, 0], rtol=1e-12)
     ps = ParticleSystem([PointEmitter(burst=30, speed=0.0)], [pull], [], 30, 0)
     ps.run(5, 0.01)
-    assert np.all(np.isfinite(ps.position)) and np.all(np.isfinite(ps.velocity))
+    assert np.all(np.isfinite(ps.positions)) and np.all(np.isfinite(ps.velocities))
 
 
 def test_a_pull_that_would_overflow_is_refused_with_the_softening_it_needs():
@@ -181,15 +195,15 @@ def test_magnitudes_beyond_the_documented_range_are_refused(make, name):
 # --------------------------------------------------------------------------- wrong kinds
 
 @pytest.mark.parametrize("make, name", [
-    (lambda: ParticleSystem(PointEmitter(), rng=0), "emitters"),
-    (lambda: ParticleSystem([3.0], rng=0), "emitters[0]"),
-    (lambda: ParticleSystem([PointEmitter()], Gravity(), rng=0), "forces"),
-    (lambda: ParticleSystem([PointEmitter()], [3.0], rng=0), "forces[0]"),
-    (lambda: ParticleSystem([PointEmitter()], [], PlaneCollider(), rng=0), "colliders"),
-    (lambda: ParticleSystem([PointEmitter()], [], [Gravity()], rng=0), "colliders[0]"),
-    (lambda: ParticleSystem([PointEmitter()], rng=0, dtype=1.0), "dtype"),
-    (lambda: ParticleSystem([PointEmitter()], rng=0, dtype=np.int32), "dtype"),
-    (lambda: ParticleSystem([PointEmitter()], capacity=2.0, rng=0), "capacity"),
+    (lambda: ParticleSystem(PointEmitter(), [], [], 10, 0), "emitters"),
+    (lambda: ParticleSystem([3.0], [], [], 10, 0), "emitters[0]"),
+    (lambda: ParticleSystem([PointEmitter()], Gravity(), [], 10, 0), "forces"),
+    (lambda: ParticleSystem([PointEmitter()], [3.0], [], 10, 0), "forces[0]"),
+    (lambda: ParticleSystem([PointEmitter()], [], PlaneCollider(), 10, 0), "colliders"),
+    (lambda: ParticleSystem([PointEmitter()], [], [Gravity()], 10, 0), "colliders[0]"),
+    (lambda: ParticleSystem([PointEmitter()], [], [], 10, 0, dtype=1.0), "dtype"),
+    (lambda: ParticleSystem([PointEmitter()], [], [], 10, 0, dtype=np.int32), "dtype"),
+    (lambda: ParticleSystem([PointEmitter()], [], [], 2.0, 0), "capacity"),
     (lambda: PointEmitter(on_death=3), "on_death"),
     (lambda: PointEmitter(burst=2.0), "burst"),
     (lambda: PointEmitter(burst=True), "burst"),
@@ -212,7 +226,8 @@ def test_magnitudes_beyond_the_documented_range_are_refused(make, name):
     (lambda: system().run(2, 0.1, record_every=0), "record_every"),
     (lambda: system().run(2, 0.1, progress=3), "progress"),
     (lambda: system().run(2, 0.1, fields=3), "fields"),
-    (lambda: tunnelling_demo(0.01, n=2.0), "n"),
+    (lambda: system().run(2, 0.1, fields=("position",)), "fields"),
+    (lambda: tunnelled_fraction(0, 0.01, n=2.0), "n"),
     (lambda: Gravity().acceleration(X, V[:2]), "v"),
 ])
 def test_arguments_of_the_wrong_kind_or_shape_are_refused_by_name(make, name):
@@ -220,12 +235,12 @@ def test_arguments_of_the_wrong_kind_or_shape_are_refused_by_name(make, name):
 
 
 @pytest.mark.parametrize("make", [
-    lambda seed: ParticleSystem([PointEmitter()], rng=seed),
+    lambda seed: ParticleSystem([PointEmitter()], [], [], 10, seed),
     lambda seed: fountain(seed),
     lambda seed: fireworks(seed),
     lambda seed: smoke(seed),
     lambda seed: figure_17_29(seed),
-    lambda seed: tunnelling_demo(0.01, rng=seed),
+    lambda seed: tunnelled_fraction(seed, 0.01),
     lambda seed: PointEmitter(rate=5.0).count(seed, 0.1),
     lambda seed: PointEmitter().sample(seed, 2),
 ])

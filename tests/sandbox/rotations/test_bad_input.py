@@ -17,7 +17,7 @@ from bad_input import assert_complex_refused, entry_label, spoiled
 from sandbox.rotations import quaternion
 from sandbox.rotations import (
     euler_from_matrix, euler_from_quat, euler_rates_jacobian, GimbalLockWarning,
-    matrix_from_euler, quat_from_euler,
+    matrix_from_angle, matrix_from_euler, quat_from_euler, unwrap_euler,
 )
 from sandbox.rotations import (
     axis_angle_from_quat, check_quat, quat_angle_between, quat_canonical, quat_conjugate,
@@ -26,11 +26,12 @@ from sandbox.rotations import (
 )
 from sandbox.rotations import (
     align_keys, quat_de_casteljau, quat_nlerp, quat_slerp, quat_squad, quat_squad_segment,
-    squad_control_points,
+    squad_control_points, squad_controls,
 )
 from sandbox.rotations import QuaternionTrack
 from sandbox.rotations import (
-    check_rotation_matrix, matrix_from_quat, matrix_lerp, quat_from_matrix,
+    check_rotation_matrix, matrix_from_axis_angle, matrix_from_quat, matrix_lerp,
+    quat_from_matrix, quat_look_at, rotvec_from_matrix,
 )
 
 Q0 = np.array([0.9, 0.1, -0.3, 0.2])
@@ -60,12 +61,15 @@ ENTRIES = [
     (quat_log, dict(q=Q0), "q"),
     (quat_slerp, dict(q0=Q0, q1=Q1, t=0.3), "q0"),
     (quat_slerp, dict(q0=Q0, q1=Q1, t=0.3), "t"),
+    (quat_slerp, dict(q0=np.tile(Q0, (300, 1)), q1=Q1, t=0.3), "q0"),  # the blocked kernel
     (quat_nlerp, dict(q0=Q0, q1=Q1, t=0.3), "q1"),
     (quat_nlerp, dict(q0=Q0, q1=Q1, t=0.3), "t"),
     (align_keys, dict(Q=KEYS), "Q"),
     (quat_de_casteljau, dict(control_points=KEYS, t=[0.3]), "control_points"),
     (quat_de_casteljau, dict(control_points=KEYS, t=[0.3]), "t"),
     (squad_control_points, dict(Q=KEYS), "Q"),
+    (squad_controls, dict(Q=KEYS, dt=[0.5, 1.0]), "Q"),
+    (squad_controls, dict(Q=KEYS, dt=[0.5, 1.0]), "dt"),
     (quat_squad_segment, dict(q0=Q0, q1=Q1, a0=Q0, a1=Q1, u=0.3), "a1"),
     (quat_squad_segment, dict(q0=Q0, q1=Q1, a0=Q0, a1=Q1, u=0.3), "u"),
     (quat_squad, dict(Q=KEYS, u=[0.5]), "u"),
@@ -77,6 +81,13 @@ ENTRIES = [
     (matrix_from_quat, dict(q=Q0), "q"),
     (matrix_from_quat, dict(q=np.tile(Q0, (300, 1))), "q"),  # the blocked fast path
     (quat_from_matrix, dict(R=R), "R"),
+    (rotvec_from_matrix, dict(R=R), "R"),
+    (rotvec_from_matrix, dict(R=R, tol=1e-6), "tol"),
+    (matrix_from_axis_angle, dict(axis=[0.0, 0.0, 1.0], angle=0.5), "axis"),
+    (matrix_from_axis_angle, dict(axis=[0.0, 0.0, 1.0], angle=0.5), "angle"),
+    (quat_look_at, dict(eye=[1.0, 2.0, 3.0], target=[0.0, 0.5, 0.0]), "eye"),
+    (quat_look_at, dict(eye=[1.0, 2.0, 3.0], target=[0.0, 0.5, 0.0]), "target"),
+    (quat_look_at, dict(eye=[1.0, 2.0, 3.0], target=[0.0, 0.5, 0.0], up=[0.0, 1.0, 0.5]), "up"),
     (quat_from_matrix, dict(R=R, tol=1e-6), "tol"),
     (check_rotation_matrix, dict(name="R", R=R, tol=1e-6), "tol"),
     (matrix_lerp, dict(R0=R, R1=R.T, t=0.5), "t"),
@@ -85,6 +96,8 @@ ENTRIES = [
     (euler_from_quat, dict(q=Q0, order="ZYX"), "q"),
     (euler_from_matrix, dict(R=R, order="ZYX", tol=1e-6), "tol"),
     (euler_rates_jacobian, dict(angles=[0.1, 0.2, 0.3], order="XYZ"), "angles"),
+    (matrix_from_angle, dict(axis="Y", angle=[0.1, 0.2]), "angle"),
+    (unwrap_euler, dict(angles=[[0.1, 0.2, 0.3], [3.0, -3.0, 0.5]]), "angles"),
 ]
 
 

@@ -1,95 +1,29 @@
-"""Tests for sandbox.rotations.conversions (matrices and quaternions) and sandbox.rotations.euler
-(all 12 Euler/fixed orders, gimbal lock), which share the scipy references and the error table.
+"""Tests for sandbox.rotations.conversions: rotation matrices and quaternions, rotation vectors,
+the camera's look-at rotation, and the element-wise matrix blend.
 
-scipy's Rotation is the independent reference: its quaternions are scalar-LAST (converted
-below), its upper-case sequences are intrinsic and lower-case ones extrinsic.
+scipy's Rotation is the independent reference: its quaternions are scalar-LAST (converted by
+the shared helpers of tests/quaternions.py).
 """
-
-import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given
-from hypothesis import strategies as st
+from quaternions import same_rotation_error, to_scipy
 from scipy.spatial.transform import Rotation
 
 from sandbox.rotations import quat_from_axis_angle, quat_rotate, random_quat
+from sandbox.rotations import matrix_from_euler, quat_from_euler
 from sandbox.rotations import (
-    euler_from_matrix, euler_from_quat, EULER_ORDERS, euler_rates_jacobian, GimbalLockWarning,
-    matrix_from_euler, quat_from_euler,
-)
-from sandbox.rotations import (
-    check_rotation_matrix, matrix_from_quat, matrix_lerp, quat_from_matrix,
+    check_rotation_matrix, matrix_from_axis_angle, matrix_from_quat, matrix_lerp, quat_from_matrix,
+    quat_look_at, rotvec_from_matrix,
 )
 
 TOL = 1e-12
-TAIT_BRYAN = EULER_ORDERS[:6]
-PROPER = EULER_ORDERS[6:]
-ALL_CONVENTIONS = [(order, intrinsic) for order in EULER_ORDERS for intrinsic in (True, False)]
-
-
-def to_scipy(q):
-    return np.roll(np.asarray(q, dtype=float), -1, axis=-1)
-
-
-def from_scipy(x):
-    return np.roll(np.asarray(x, dtype=float), 1, axis=-1)
-
-
-def scipy_seq(order, intrinsic):
-    return order if intrinsic else order.lower()
-
-
-def same_rotation_error(a, b):
-    """Largest min(|a - b|, |a + b|): q and -q count as equal."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    return float(np.max(np.minimum(np.linalg.norm(a - b, axis=-1), np.linalg.norm(a + b, axis=-1))))
-
-
-def angle_error(a, b):
-    """Largest difference of angles modulo 2π."""
-    d = np.mod(np.asarray(a) - np.asarray(b) + np.pi, 2 * np.pi) - np.pi
-    return float(np.max(np.abs(d)))
-
-
-def random_angles(rng, n, order):
-    angles = rng.uniform(-np.pi, np.pi, (n, 3))
-    if order[0] == order[2]:
-        angles[:, 1] = rng.uniform(0, np.pi, n)
-    else:
-        angles[:, 1] = rng.uniform(-np.pi / 2, np.pi / 2, n)
-    return angles
-
-
-def locked_angles(rng, n, order):
-    angles = rng.uniform(-3.0, 3.0, (n, 3))
-    lock = (0.0, np.pi) if order[0] == order[2] else (np.pi / 2, -np.pi / 2)
-    angles[:, 1] = rng.choice(lock, n)
-    return angles
 
 
 # -- (a) reference values ---------------------------------------------------------------------
-def test_quarter_turn_matrix_and_conventions():
+def test_quarter_turn_matrix_is_active_on_column_vectors():
     R = matrix_from_quat(quat_from_axis_angle([0, 0, 1], np.pi / 2))
     np.testing.assert_allclose(R @ [1, 0, 0], [0, 1, 0], atol=TOL)  # active, column vectors
-    Rx = matrix_from_euler([90, 0, 0], "XYZ", degrees=True)
-    np.testing.assert_allclose(Rx @ [0, 1, 0], [0, 0, 1], atol=TOL)  # right-handed about x
-
-
-def test_intrinsic_and_extrinsic_are_reverses_of_each_other():
-    angles = np.array([0.3, -0.7, 1.1])
-    for order in EULER_ORDERS:
-        fixed = matrix_from_euler(angles, order, intrinsic=False)
-        rotating = matrix_from_euler(angles[::-1], order[::-1], intrinsic=True)
-        np.testing.assert_allclose(fixed, rotating, atol=TOL)
-
-
-def test_same_three_numbers_give_different_orientations_under_different_orders():
-    angles = [30.0, 45.0, 60.0]
-    mats = [matrix_from_euler(angles, order, degrees=True) for order in TAIT_BRYAN]
-    for i in range(len(mats)):
-        for j in range(i + 1, len(mats)):
-            assert not np.allclose(mats[i], mats[j], atol=1e-3)
 
 
 def test_shepperd_reads_half_turns_and_tiny_turns_accurately():
@@ -119,26 +53,25 @@ def test_matrix_lerp_halfway_between_plus_and_minus_90():
     assert dets[2] == pytest.approx(0.0, abs=TOL) and dets[1] < 1  # shrinks, then collapses
 
 
-def test_jacobian_smallest_singular_value_closed_form():
-    middle = np.linspace(-np.pi, np.pi, 41)
-    for order in EULER_ORDERS:
-        for intrinsic in (True, False):
-            angles = np.stack([np.full_like(middle, 0.4), middle, np.full_like(middle, -1.3)], -1)
-            sigma = np.linalg.svd(euler_rates_jacobian(angles, order, intrinsic),
-                                  compute_uv=False)[:, -1]
-            trig = np.sin(middle) if order[0] != order[2] else np.cos(middle)
-            np.testing.assert_allclose(sigma, np.sqrt(1 - np.abs(trig)), atol=1e-7)
+def test_rotation_vectors_of_reference_turns():
+    np.testing.assert_allclose(rotvec_from_matrix(np.eye(3)), [0, 0, 0], atol=TOL)
+    half = rotvec_from_matrix(np.diag([1.0, -1.0, -1.0]))  # a half turn about x, either sign
+    np.testing.assert_allclose(np.abs(half), [np.pi, 0, 0], atol=TOL)
+    R = matrix_from_quat(quat_from_axis_angle([0, 3, 4], 0.5))
+    np.testing.assert_allclose(rotvec_from_matrix(R), [0, 0.3, 0.4], atol=TOL)
 
 
-def test_jacobian_loses_rank_at_lock_only():
-    for order in TAIT_BRYAN:
-        J = euler_rates_jacobian([20, 90, -35], order, degrees=True)
-        assert np.linalg.matrix_rank(J, tol=1e-9) == 2
-        np.testing.assert_allclose(np.cross(J[:, 0], J[:, 2]), 0, atol=TOL)  # axes 1, 3 align
-        assert np.linalg.matrix_rank(euler_rates_jacobian([20, 60, -35], order, degrees=True)) == 3
+def test_the_camera_looks_down_its_minus_z_axis():
+    np.testing.assert_allclose(quat_look_at([0, 0, 5], [0, 0, 0]), [1, 0, 0, 0], atol=TOL)
+    c = np.sqrt(0.5)
+    np.testing.assert_allclose(quat_look_at([5, 0, 0], [0, 0, 0]), [c, 0, c, 0], atol=TOL)
+    np.testing.assert_allclose(quat_look_at([0, 0, -5], [0, 0, 0]), [0, 0, 1, 0], atol=TOL)
+    above = matrix_from_quat(quat_look_at([0, 6, 0], [0, 0, 0]))  # straight down
+    np.testing.assert_allclose(above @ [0, 0, -1], [0, -1, 0], atol=TOL)
+    np.testing.assert_allclose(above @ [1, 0, 0], [1, 0, 0], atol=TOL)  # x stays to the right
 
 
-# -- (b) against scipy, all 12 orders, intrinsic and extrinsic; round trips -------------------
+# -- (b) against scipy; properties ------------------------------------------------------------
 def test_matrix_from_quat_and_back_match_scipy():
     q = random_quat(np.random.default_rng(0), 500)
     rot = Rotation.from_quat(to_scipy(q))
@@ -147,121 +80,61 @@ def test_matrix_from_quat_and_back_match_scipy():
     np.testing.assert_allclose(matrix_from_quat(-q), matrix_from_quat(q), atol=TOL)
 
 
-@pytest.mark.parametrize("order, intrinsic", ALL_CONVENTIONS)
-def test_euler_conversions_match_scipy(order, intrinsic):
-    rng = np.random.default_rng(2 * EULER_ORDERS.index(order) + intrinsic)
-    seq = scipy_seq(order, intrinsic)
-    angles = random_angles(rng, 100, order)
-    ref = Rotation.from_euler(seq, angles)
-    np.testing.assert_allclose(matrix_from_euler(angles, order, intrinsic), ref.as_matrix(),
+def test_rodrigues_matches_scipy_and_the_quaternion_route():
+    rng = np.random.default_rng(11)
+    axes, angles = rng.normal(size=(200, 3)) * 5, rng.uniform(-7, 7, 200)
+    R = matrix_from_axis_angle(axes, angles)
+    unit = axes / np.linalg.norm(axes, axis=1, keepdims=True)
+    np.testing.assert_allclose(R, Rotation.from_rotvec(unit * angles[:, None]).as_matrix(),
                                atol=TOL)
-    q = quat_from_euler(angles, order, intrinsic)
-    assert same_rotation_error(q, from_scipy(ref.as_quat())) < TOL
-    assert angle_error(euler_from_quat(q, order, intrinsic), ref.as_euler(seq)) < 1e-11
-    assert angle_error(euler_from_quat(q, order, intrinsic), angles) < 1e-11  # in range
-    assert angle_error(euler_from_quat(-q, order, intrinsic), angles) < 1e-11  # q ~ -q
-    R = matrix_from_euler(angles, order, intrinsic)
-    assert angle_error(euler_from_matrix(R, order, intrinsic), angles) < 1e-11
+    np.testing.assert_allclose(R, matrix_from_quat(quat_from_axis_angle(axes, angles)), atol=TOL)
+    assert matrix_from_axis_angle([0, 0, 1], np.zeros((2, 3))).shape == (2, 3, 3, 3)
+    np.testing.assert_allclose(matrix_from_axis_angle([1, 0, 0], 90, degrees=True) @ [0, 1, 0],
+                               [0, 0, 1], atol=TOL)
 
 
-@pytest.mark.parametrize("order, intrinsic", ALL_CONVENTIONS)
-def test_euler_ranges(order, intrinsic):
-    angles = euler_from_quat(random_quat(11, 300), order, intrinsic)
-    assert np.all(np.abs(angles[:, [0, 2]]) <= np.pi)
-    if order[0] == order[2]:
-        assert np.all((angles[:, 1] >= 0) & (angles[:, 1] <= np.pi))
-    else:
-        assert np.all(np.abs(angles[:, 1]) <= np.pi / 2 + 1e-15)
+def test_rotvec_from_matrix_matches_scipy_including_half_turns():
+    rng = np.random.default_rng(9)
+    vecs = np.vstack([rng.normal(size=(50, 3)), [[np.pi, 0, 0], [0, 0, -np.pi + 1e-9], [0, 0, 0]],
+                      [[1e-9, 0, 0], [0, 2e-12, 1e-12]]])
+    R = Rotation.from_rotvec(vecs).as_matrix()
+    ours = rotvec_from_matrix(R)
+    theirs = Rotation.from_matrix(R).as_rotvec()
+    np.testing.assert_allclose(Rotation.from_rotvec(ours).as_matrix(), R, atol=1e-12)
+    small = np.linalg.norm(theirs, axis=1) < 3.1
+    np.testing.assert_allclose(ours[small], theirs[small], atol=1e-12)
+    assert rotvec_from_matrix(R.reshape(5, 11, 3, 3)).shape == (5, 11, 3)
 
 
-def test_degrees_flags():
-    q = quat_from_euler([10.0, 20.0, 30.0], "ZYX", degrees=True)
-    np.testing.assert_allclose(q, quat_from_euler(np.deg2rad([10.0, 20.0, 30.0]), "ZYX"))
-    np.testing.assert_allclose(euler_from_quat(q, "ZYX", degrees=True), [10, 20, 30], atol=1e-12)
-    np.testing.assert_allclose(
-        euler_rates_jacobian([10, 20, 30], "ZYX", degrees=True),
-        euler_rates_jacobian(np.deg2rad([10, 20, 30]), "ZYX"),
-    )
+def test_look_at_matches_a_frame_built_with_scipy_and_does_not_roll():
+    rng = np.random.default_rng(12)
+    eye, target = rng.normal(size=(200, 3)) * 4, rng.normal(size=(200, 3))
+    q = quat_look_at(eye, target)
+    assert q.shape == (200, 4) and np.all(q[:, 0] >= 0)
+    turn = Rotation.from_quat(to_scipy(q))
+    forward = (target - eye) / np.linalg.norm(target - eye, axis=1, keepdims=True)
+    np.testing.assert_allclose(turn.apply([0.0, 0.0, -1.0]), forward, atol=1e-12)
+    np.testing.assert_allclose(turn.apply([1.0, 0.0, 0.0])[:, 1], 0.0, atol=1e-12)  # no roll
+    assert np.all(turn.apply([0.0, 1.0, 0.0])[:, 1] > 0)  # the top of the picture is up
+    # scipy's own answer: the rotation taking -z to the view and +y as close as it can to up
+    theirs, _ = Rotation.align_vectors([forward[0], [0.0, 1.0, 0.0]], [[0, 0, -1.0], [0, 1.0, 0]],
+                                       weights=[np.inf, 1.0])
+    assert same_rotation_error(q[0], np.roll(theirs.as_quat(), 1)) < 1e-9
 
 
-@given(st.sampled_from(ALL_CONVENTIONS), st.integers(0, 2**31))
-def test_round_trips_quat_euler_matrix(convention, seed):
-    order, intrinsic = convention
-    q = random_quat(seed)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", GimbalLockWarning)  # a random rotation is never locked
-        angles = euler_from_quat(q, order, intrinsic)
-    assert same_rotation_error(quat_from_euler(angles, order, intrinsic), q) < 1e-12
-    np.testing.assert_allclose(matrix_from_euler(angles, order, intrinsic), matrix_from_quat(q),
-                               atol=1e-12)
-
-
-# -- gimbal lock ------------------------------------------------------------------------------
-@pytest.mark.parametrize("order, intrinsic", ALL_CONVENTIONS)
-def test_lock_warns_and_still_reproduces_the_rotation(order, intrinsic):
-    rng = np.random.default_rng(3)
-    angles = locked_angles(rng, 20, order)
-    q = quat_from_euler(angles, order, intrinsic)
-    with pytest.warns(GimbalLockWarning, match="gimbal lock") as record:
-        found = euler_from_quat(q, order, intrinsic)
-    assert record[0].filename == __file__  # stacklevel=2 points at the caller
-    assert "20 of 20" in str(record[0].message)
-    np.testing.assert_array_equal(found[:, 2], 0.0)  # the convention: third angle zeroed
-    assert same_rotation_error(quat_from_euler(found, order, intrinsic), q) < 1e-12
-    np.testing.assert_allclose(matrix_from_euler(found, order, intrinsic),
-                               matrix_from_euler(angles, order, intrinsic), atol=1e-12)
-    with pytest.warns(GimbalLockWarning):
-        from_matrix = euler_from_matrix(matrix_from_quat(q), order, intrinsic)
-    np.testing.assert_allclose(matrix_from_euler(from_matrix, order, intrinsic),
-                               matrix_from_quat(q), atol=1e-12)
-
-
-def test_lock_message_and_no_warning_nearby():
-    R = matrix_from_euler([30, 90, 40], "XYZ", degrees=True)
-    with pytest.warns(GimbalLockWarning, match=r"intrinsic 'XYZ' the middle angle is ±90°"):
-        angles = euler_from_matrix(R, "XYZ", degrees=True)
-    assert angles[0] == pytest.approx(70.0) and angles[2] == 0.0  # only the sum 30 + 40 counts
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        euler_from_quat(quat_from_euler([30, 89.9, 40], "XYZ", degrees=True), "XYZ")
-
-
-def test_nearly_locked_angles_warn_and_stay_accurate():
-    angles = np.array([0.5, np.pi / 2 - 1e-9, -0.2])
-    q = quat_from_euler(angles, "ZYX")
-    with pytest.warns(GimbalLockWarning):
-        found = euler_from_quat(q, "ZYX")
-    assert same_rotation_error(quat_from_euler(found, "ZYX"), q) < 1e-8
-
-
-# -- (c) finite differences: the Jacobian maps angle rates to angular velocity ----------------
-@pytest.mark.parametrize("order, intrinsic", ALL_CONVENTIONS)
-def test_euler_rates_jacobian_matches_finite_differences(order, intrinsic):
-    rng = np.random.default_rng(8)
-    theta, rates = rng.uniform(-2, 2, 3), rng.normal(size=3)
-    h = 1e-6
-    dR = (matrix_from_euler(theta + h * rates, order, intrinsic)
-          - matrix_from_euler(theta - h * rates, order, intrinsic)) / (2 * h)
-    W = dR @ matrix_from_euler(theta, order, intrinsic).T  # skew matrix of ω (world frame)
-    omega = np.array([W[2, 1], W[0, 2], W[1, 0]])
-    np.testing.assert_allclose(euler_rates_jacobian(theta, order, intrinsic) @ rates, omega,
-                               atol=1e-8)
+def test_look_at_with_another_up_and_along_the_up_axis():
+    q = quat_look_at([0, 0, 0], [1, 0, 0], up=[0, 0, 2])  # z up: the camera's top towards +z
+    R = matrix_from_quat(q)
+    np.testing.assert_allclose(R @ [0, 0, -1], [1, 0, 0], atol=TOL)
+    np.testing.assert_allclose(R @ [0, 1, 0], [0, 0, 1], atol=TOL)
+    for direction in ([0, 1, 0], [0, -1, 0]):  # along up: a right-handed frame all the same
+        R = matrix_from_quat(quat_look_at([0, 0, 0], direction))
+        np.testing.assert_allclose(R @ [0, 0, -1], direction, atol=TOL)
+        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=TOL)
+        assert np.linalg.det(R) == pytest.approx(1.0)
 
 
 # -- (d) slow obvious oracles -----------------------------------------------------------------
-def oracle_matrix(angles, order, intrinsic):
-    """Textbook elementary matrices multiplied one sample at a time."""
-    def elementary(axis, a):
-        c, s = np.cos(a), np.sin(a)
-        return {"X": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]),
-                "Y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
-                "Z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
-    R = np.eye(3)
-    for axis, a in zip(order, angles):
-        R = R @ elementary(axis, a) if intrinsic else elementary(axis, a) @ R
-    return R
-
-
 def oracle_quat_from_matrix(R):
     """Bar-Itzhack's method: q is the top eigenvector of a symmetric 4x4 matrix built from R."""
     K = np.array([
@@ -274,15 +147,6 @@ def oracle_quat_from_matrix(R):
     return np.array([s, x, y, z])
 
 
-def test_matrix_from_euler_matches_oracle():
-    rng = np.random.default_rng(9)
-    for order, intrinsic in ALL_CONVENTIONS:
-        angles = rng.uniform(-3, 3, (4, 3))
-        ours = matrix_from_euler(angles, order, intrinsic)
-        for a, R in zip(angles, ours):
-            np.testing.assert_allclose(R, oracle_matrix(a, order, intrinsic), atol=TOL)
-
-
 def test_quat_from_matrix_matches_eigenvector_oracle():
     mats = matrix_from_quat(random_quat(10, 100))
     ours = quat_from_matrix(mats)
@@ -290,6 +154,16 @@ def test_quat_from_matrix_matches_eigenvector_oracle():
     assert same_rotation_error(ours, theirs) < 1e-12
     p = np.array([0.3, -1.0, 2.0])
     np.testing.assert_allclose(quat_rotate(ours, p), mats @ p, atol=TOL)
+
+
+def test_matrix_from_quat_matches_the_formula_one_sample_at_a_time():
+    for s, x, y, z in random_quat(13, 50) * 3.0:  # not unit: normalised first
+        n = np.sqrt(s * s + x * x + y * y + z * z)
+        s, x, y, z = s / n, x / n, y / n, z / n
+        R = [[1 - 2 * (y * y + z * z), 2 * (x * y - s * z), 2 * (x * z + s * y)],
+             [2 * (x * y + s * z), 1 - 2 * (x * x + z * z), 2 * (y * z - s * x)],
+             [2 * (x * z - s * y), 2 * (y * z + s * x), 1 - 2 * (x * x + y * y)]]
+        np.testing.assert_allclose(matrix_from_quat([s * 3, x * 3, y * 3, z * 3]), R, atol=TOL)
 
 
 # -- bad input --------------------------------------------------------------------------------
@@ -308,19 +182,23 @@ def near_orthonormal(error):
         (lambda: quat_from_matrix(np.stack([np.eye(3), -np.eye(3)])), r"det = -1 at index 1"),
         (lambda: quat_from_matrix(np.eye(3)[:2]), r"`R` must have shape \(\.\.\., 3, 3\)"),
         (lambda: quat_from_matrix(np.full((3, 3), np.nan)), "`R` must be finite"),
-        (lambda: euler_from_matrix(2 * np.eye(3), "XYZ"), "`R`.*not orthonormal"),
         (lambda: matrix_lerp(np.eye(2), np.eye(3), 0.5), "`R1` must be the same size"),
         (lambda: matrix_lerp(np.eye(3), near_orthonormal(0.1), 0.5), "`R1`"),
         (lambda: matrix_lerp(np.eye(3), np.eye(3), [np.inf]), "`t` must be finite"),
         (lambda: check_rotation_matrix("M", np.eye(4)), r"`M` must have shape"),
         (lambda: matrix_from_quat([0, 0, 0, 0]), "`q` must be a non-zero quaternion"),
-        (lambda: euler_from_quat([0, 0, 0, 0], "XYZ"), "`q`"),
-        (lambda: euler_from_quat([1, 0, 0, 0], "XXY"), "`order` must be one of"),
-        (lambda: matrix_from_euler([0, 0, 0], "XY"), "`order` must be one of"),
-        (lambda: quat_from_euler([0, 0, 0], 123), "`order`"),
-        (lambda: quat_from_euler([0, 0, 0], "zyx"), r"`order` must be upper case.*`intrinsic`"),
-        (lambda: matrix_from_euler([0, 0], "XYZ"), r"`angles` must have shape \(\.\.\., 3\)"),
-        (lambda: euler_rates_jacobian([0, 0, np.nan], "XYZ"), "`angles` must be finite"),
+        (lambda: rotvec_from_matrix(np.eye(3) * 1e300), "`R` must be a rotation matrix"),
+        (lambda: rotvec_from_matrix(np.eye(4)), r"`R` must have shape \(\.\.\., 3, 3\)"),
+        (lambda: rotvec_from_matrix(np.full((3, 3), np.nan)), "`R` must be finite"),
+        (lambda: rotvec_from_matrix(np.diag([1.0, 1.0, -1.0])), "a reflection"),
+        (lambda: matrix_from_axis_angle([0, 0, 0], 0.3), "`axis` must be a non-zero vector"),
+        (lambda: matrix_from_axis_angle(np.ones((2, 3)), [1, 2, 3]), "`axis`.*`angle`"),
+        (lambda: matrix_from_axis_angle([1, 0, 0], np.nan), "`angle` must be finite"),
+        (lambda: quat_look_at([1, 2, 3], [1, 2, 3]), "`target` must differ from `eye`"),
+        (lambda: quat_look_at([1, 2, 3], [0, 0, 0], up=[0, 0, 0]), "`up` must be a non-zero"),
+        (lambda: quat_look_at([1, 2], [0, 0, 0]), r"`eye` must have shape \(\.\.\., 3\)"),
+        (lambda: quat_look_at(np.zeros((2, 3)), np.ones((3, 3))), "`eye`.*`target`"),
+        (lambda: quat_look_at([0, 0, 1], [0, np.nan, 0]), "`target` must be finite"),
     ],
 )
 def test_errors_name_the_parameter(call, match):
@@ -334,40 +212,3 @@ def test_tolerance_can_be_relaxed_for_hand_typed_matrices():
         quat_from_matrix(typed)
     q = quat_from_matrix(typed, tol=1e-3)
     assert same_rotation_error(q, quat_from_euler([0.3, 0.2, 0.1], "XYZ")) < 1e-3
-
-
-def test_matrix_from_quat_large_batch_matches_small_batches():
-    rng = np.random.default_rng(43)
-    Q = rng.normal(size=(20_000, 4))
-    whole = matrix_from_quat(Q)
-    pieces = np.concatenate([matrix_from_quat(Q[i:i + 100]) for i in range(0, 20_000, 100)])
-    np.testing.assert_allclose(whole, pieces, rtol=1e-12, atol=1e-12)
-    Q[15_000, 1] = np.inf
-    with pytest.raises(ValueError, match=r"`q`"):
-        matrix_from_quat(Q)
-
-
-@pytest.mark.parametrize("offset", [0, -1, 1, 8195])  # around one and several blocks
-def test_matrix_from_quat_at_block_boundaries_matches_scipy(offset):
-    from sandbox.rotations.conversions import _BLOCK
-    n = _BLOCK + offset
-    rng = np.random.default_rng(n)
-    Q = random_quat(rng, n)
-    Q[n // 2:] *= rng.uniform(0.01, 100.0, (n - n // 2, 1))  # unit and non-unit blocks
-    got = matrix_from_quat(Q)
-    assert got.shape == (n, 3, 3)
-    np.testing.assert_allclose(got, Rotation.from_quat(to_scipy(Q)).as_matrix(), atol=TOL)
-
-
-def test_matrix_from_quat_keeps_batch_shapes_on_the_fast_path():
-    from sandbox.rotations.conversions import _FEW
-    rng = np.random.default_rng(44)
-    grid = random_quat(rng, (3, _FEW, 2)) * 2.0
-    got = matrix_from_quat(grid)
-    assert got.shape == (3, _FEW, 2, 3, 3)
-    want = Rotation.from_quat(to_scipy(grid.reshape(-1, 4))).as_matrix().reshape(got.shape)
-    np.testing.assert_allclose(got, want, atol=TOL)
-    strided = random_quat(rng, (2 * _FEW, 2)).reshape(-1, 8)[::2, 4:]  # non-contiguous
-    np.testing.assert_allclose(matrix_from_quat(strided),
-                               Rotation.from_quat(to_scipy(strided)).as_matrix(), atol=TOL)
-    assert matrix_from_quat(strided[0]).shape == (3, 3)  # n = 1: the checked path

@@ -1,8 +1,9 @@
-"""Tests for sandbox.rotations.interpolation (slerp, nlerp, de Casteljau, squad) and
-sandbox.rotations.quaternion_track (keyframed orientations, built on them).
+"""Tests for sandbox.rotations.interpolation (slerp, nlerp, de Casteljau, squad); the keyframed
+orientations built on them are tested in test_quaternion_track.py.
 
-scipy's Slerp and Rotation (scalar-LAST quaternions, converted below) are the independent
-reference; the continuity claims are checked with finite differences.
+scipy's Slerp and Rotation (scalar-LAST quaternions, converted by the shared helpers of
+tests/quaternions.py) are the independent reference; the continuity claims are checked with
+finite differences.
 """
 
 import math
@@ -11,6 +12,9 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from quaternions import (
+    angular_speed, from_scipy, one_sided_velocities, same_rotation_error, to_scipy,
+)
 from scipy.spatial.transform import Rotation, Slerp
 
 from sandbox.rotations import (
@@ -18,42 +22,11 @@ from sandbox.rotations import (
 )
 from sandbox.rotations import (
     align_keys, quat_de_casteljau, quat_nlerp, quat_slerp, quat_squad, quat_squad_segment,
-    squad_control_points,
+    squad_control_points, squad_controls,
 )
-from sandbox.rotations import QuaternionTrack
 
 TOL = 1e-12
 IDENTITY = np.array([1.0, 0.0, 0.0, 0.0])
-
-
-def to_scipy(q):
-    return np.roll(np.asarray(q, dtype=float), -1, axis=-1)
-
-
-def from_scipy(x):
-    return np.roll(np.asarray(x, dtype=float), 1, axis=-1)
-
-
-def same_rotation_error(a, b):
-    """Largest min(|a - b|, |a + b|): q and -q count as equal."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    return float(np.max(np.minimum(np.linalg.norm(a - b, axis=-1), np.linalg.norm(a + b, axis=-1))))
-
-
-def angular_speed(curve, t, h=1e-6):
-    """|ω| = 2 |dq/dt| for a unit-quaternion curve, by central differences."""
-    return 2 * np.linalg.norm((curve(t + h) - curve(t - h)) / (2 * h), axis=-1)
-
-
-def one_sided_velocities(curve, t, h=1e-5):
-    """Second-order one-sided dq/dt just left and just right of t."""
-    left = (3 * curve(t) - 4 * curve(t - h) + curve(t - 2 * h)) / (2 * h)
-    right = (-3 * curve(t) + 4 * curve(t + h) - curve(t + 2 * h)) / (2 * h)
-    return left, right
-
-
-def random_track_keys(rng, n=6):
-    return np.cumsum(rng.uniform(0.3, 2.0, n)), random_quat(rng, n)
 
 
 # -- (a) reference values ---------------------------------------------------------------------
@@ -140,59 +113,6 @@ def test_slerp_angle_is_linear_in_t(seed, t):
                                                                          abs=1e-9)
 
 
-def test_track_keys_are_aligned_without_changing_rotations():
-    rng = np.random.default_rng(4)
-    times, Q = random_track_keys(rng)
-    flipped = Q * np.array([1, -1, 1, -1, -1, 1])[:, None]
-    a, b = QuaternionTrack(times, Q), QuaternionTrack(times, flipped)
-    t = np.linspace(times[0], times[-1], 50)
-    assert same_rotation_error(a(t), b(t)) < TOL
-    aligned = b.aligned_keys
-    assert np.all(np.sum(aligned[1:] * aligned[:-1], axis=-1) >= 0)
-    assert same_rotation_error(aligned, Q) < TOL
-    np.testing.assert_allclose(b.keys.Q, flipped)  # keys as given
-
-
-@pytest.mark.parametrize("interpolation", ["slerp", "squad", "nlerp", "step"])
-def test_track_passes_through_keys_and_clamps(interpolation):
-    rng = np.random.default_rng(5)
-    times, Q = random_track_keys(rng)
-    track = QuaternionTrack(times, 2.0 * Q, interpolation=interpolation)
-    assert same_rotation_error(track(times), Q) < TOL
-    np.testing.assert_allclose(np.linalg.norm(track(np.linspace(0, 12, 40)), axis=-1), 1.0)
-    before, after = times[0] - 1.0, times[-1] + 1.0
-    assert same_rotation_error(track([before, after]), Q[[0, -1]]) < TOL
-    np.testing.assert_array_equal(track.angular_velocity([before, after]), 0.0)
-    assert track(0.5 * (times[0] + times[1])).shape == (4,)
-    assert track.angular_velocity(times[1]).shape == (3,)
-
-
-def test_step_track_holds_previous_key():
-    times, Q = [0.0, 1.0, 2.0], random_quat(6, 3)
-    track = QuaternionTrack(times, Q, interpolation="step")
-    t = np.array([0.0, 0.99, 1.0, 1.5, 2.0])
-    assert same_rotation_error(track(t), Q[[0, 0, 1, 1, 2]]) < TOL
-    np.testing.assert_array_equal(track.angular_velocity(t), 0.0)
-
-
-def test_slerp_track_angular_velocity_is_the_key_rotation_vector_over_the_step():
-    times, Q = [0.0, 0.5, 2.0], random_quat(7, 3)
-    track = QuaternionTrack(times, Q)
-    rots = Rotation.from_quat(to_scipy(Q))
-    for k, t in ((0, 0.2), (1, 1.1)):
-        world = (rots[k + 1] * rots[k].inv()).as_rotvec()  # the turn from key k to k + 1
-        expected = world / (times[k + 1] - times[k])
-        np.testing.assert_allclose(track.angular_velocity(t), expected, atol=1e-12)
-
-
-def test_sample_and_repr():
-    track = QuaternionTrack([0.0, 1.0], random_quat(8, 2), interpolation="nlerp")
-    times, values = track.sample(fps=10)
-    assert times.shape == (11,) and values.shape == (11, 4)
-    assert "2 keys" in repr(track) and "'nlerp'" in repr(track)
-    assert track.duration == 1.0
-
-
 # -- (c) finite differences: speeds and continuity --------------------------------------------
 def test_slerp_speed_is_constant_and_nlerp_speed_is_not():
     q1 = quat_from_axis_angle([0, 0, 1], 120, degrees=True)
@@ -202,33 +122,6 @@ def test_slerp_speed_is_constant_and_nlerp_speed_is_not():
     np.testing.assert_allclose(slerp_speed, np.deg2rad(120), rtol=1e-8)
     assert nlerp_speed.max() / nlerp_speed.min() > 1.3  # faster in the middle
     assert np.argmax(nlerp_speed) == len(t) // 2
-
-
-@pytest.mark.parametrize("interpolation", ["slerp", "squad", "nlerp", "step"])
-def test_track_derivatives_match_finite_differences(interpolation):
-    rng = np.random.default_rng(9)
-    times, Q = random_track_keys(rng)
-    track = QuaternionTrack(times, Q, interpolation=interpolation)
-    t = np.linspace(times[0], times[-1], 301)
-    t = t[np.min(np.abs(t[:, None] - times), axis=1) > 1e-4]  # keep clear of the keys
-    h = 1e-6
-    fd = (track(t + h) - track(t - h)) / (2 * h)
-    np.testing.assert_allclose(track.derivative(t), fd, atol=1e-7)
-    speed = np.linalg.norm(track.angular_velocity(t), axis=-1)
-    np.testing.assert_allclose(speed, angular_speed(track, t), atol=1e-7)
-
-
-def test_squad_track_is_c1_at_keys_with_unequal_spacing():
-    rng = np.random.default_rng(10)
-    times, Q = random_track_keys(rng, n=7)
-    squad = QuaternionTrack(times, Q, interpolation="squad")
-    slerp = QuaternionTrack(times, Q, interpolation="slerp")
-    for tk in times[1:-1]:
-        left, right = one_sided_velocities(squad, tk)
-        np.testing.assert_allclose(left, right, atol=1e-6)
-        np.testing.assert_allclose(squad.derivative(tk), right, atol=1e-6)
-        left, right = one_sided_velocities(slerp, tk)  # the contrast: slerp has corners
-        assert np.max(np.abs(left - right)) > 1e-2
 
 
 def test_uniform_squad_is_c1_in_u_and_passes_through_keys():
@@ -297,6 +190,32 @@ def test_squad_control_points_and_segment_match_oracle():
     assert same_rotation_error(quat_squad(Q, 1 + u), expected) < 1e-12
 
 
+def test_squad_controls_reduce_to_shoemakes_points_for_equal_spacings():
+    Q = random_quat(15, 6)
+    incoming, outgoing = squad_controls(Q, np.full(5, 0.7))
+    np.testing.assert_allclose(outgoing, squad_control_points(Q), atol=TOL)
+    np.testing.assert_allclose(incoming, squad_control_points(Q), atol=TOL)
+    incoming, outgoing = squad_controls(Q, [0.2, 1.0, 0.5, 3.0, 0.1])
+    np.testing.assert_allclose(incoming[[0, -1]], align_keys(Q)[[0, -1]], atol=TOL)
+    assert same_rotation_error(outgoing[1:-1], squad_control_points(Q)[1:-1]) > 1e-3
+
+
+def test_squad_controls_make_the_timed_curve_c1_at_the_keys():
+    """Key k at time times[k]: the segment parameter u = (t - t_k) / dt_k."""
+    Q, dt = align_keys(random_quat(16, 4)), np.array([0.3, 1.2, 0.6])
+    times = np.concatenate([[0.0], np.cumsum(dt)])
+    incoming, outgoing = squad_controls(Q, dt)
+
+    def curve(t):
+        k = np.clip(np.searchsorted(times, t, side="right") - 1, 0, 2)
+        u = (t - times[k]) / dt[k]
+        return quat_squad_segment(Q[k], Q[k + 1], outgoing[k], incoming[k + 1], u)
+
+    for tk in times[1:-1]:
+        left, right = one_sided_velocities(curve, tk)
+        np.testing.assert_allclose(left, right, atol=1e-5)
+
+
 # -- bad input --------------------------------------------------------------------------------
 @pytest.mark.parametrize(
     "call, match",
@@ -313,108 +232,13 @@ def test_squad_control_points_and_segment_match_oracle():
         (lambda: squad_control_points(np.zeros((3, 4))), "`Q` must be a non-zero quaternion"),
         (lambda: quat_squad_segment(IDENTITY, IDENTITY, [0, 0, 0, 0], IDENTITY, 0.5), "`a0`"),
         (lambda: align_keys(IDENTITY), r"`Q` must have shape \(n, 4\)"),
-        (lambda: QuaternionTrack([0.0, 1.0, 1.0], random_quat(0, 3)), "`times` must be strictly"),
-        (lambda: QuaternionTrack([0.0], [IDENTITY]), "`times` must hold at least 2 keys"),
-        (lambda: QuaternionTrack([0.0, 1.0], random_quat(0, 3)), "`Q` must have one quaternion"),
-        (lambda: QuaternionTrack([0.0, 1.0], IDENTITY), r"`Q` must have shape \(n, 4\)"),
-        (lambda: QuaternionTrack([[0.0, 1.0]], random_quat(0, 2)), "`times` must have 1"),
-        (lambda: QuaternionTrack([0, 1], random_quat(0, 2), interpolation="cubic"),
-         "`interpolation` must be one of"),
-        (lambda: QuaternionTrack([0, 1], random_quat(0, 2), extrapolation="cycle"),
-         "`extrapolation` must be one of"),
-        (lambda: QuaternionTrack([0, 1], random_quat(0, 2))(np.zeros((2, 2))), "`t` must have"),
-        (lambda: QuaternionTrack([0, 1], random_quat(0, 2)).sample(fps=0), "`fps` must be"),
+        (lambda: squad_controls([IDENTITY], []), "`Q` must hold at least 2 keys"),
+        (lambda: squad_controls([IDENTITY] * 3, [1.0]), r"`dt` must have one spacing .*\(2,\)"),
+        (lambda: squad_controls([IDENTITY] * 3, [1.0, 0.0]), "`dt` must be positive; got 0"),
+        (lambda: squad_controls([IDENTITY] * 3, [1.0, np.nan]), "`dt` must be finite"),
     ],
 )
 def test_errors_name_the_parameter(call, match):
     with pytest.raises(ValueError, match=match):
         call()
 
-
-def test_blocked_fast_path_matches_the_checked_path_on_large_batches():
-    # Large inputs take a blocked path with cheap finiteness checks; small ones the checked path.
-    rng = np.random.default_rng(42)
-    q0 = rng.normal(size=(20_000, 4))
-    q1 = rng.normal(size=(20_000, 4))
-    t = rng.uniform(-0.5, 1.5, 20_000)
-    whole = quat_slerp(q0, q1, t)
-    pieces = np.concatenate([quat_slerp(q0[i:i + 100], q1[i:i + 100], t[i:i + 100])
-                             for i in range(0, 20_000, 100)])
-    np.testing.assert_allclose(whole, pieces, rtol=1e-12, atol=1e-12)
-    bad = q0.copy()
-    bad[15_000, 2] = np.nan
-    with pytest.raises(ValueError, match=r"`q0` must be finite"):
-        quat_slerp(bad, q1, t)
-
-
-def slerp_in_small_pieces(q0, q1, t, shortest=True):
-    """quat_slerp on broadcast, flattened input in pieces of 100: always the checked path."""
-    lead = np.broadcast_shapes(np.shape(q0)[:-1], np.shape(q1)[:-1], np.shape(t))
-    a = np.broadcast_to(q0, lead + (4,)).reshape(-1, 4)
-    b = np.broadcast_to(q1, lead + (4,)).reshape(-1, 4)
-    u = np.broadcast_to(t, lead).reshape(-1)
-    pieces = [quat_slerp(a[i:i + 100], b[i:i + 100], u[i:i + 100], shortest=shortest)
-              for i in range(0, a.shape[0], 100)]
-    return np.concatenate(pieces).reshape(lead + (4,))
-
-
-def awkward_pairs(n, rng, shortest, rescale):
-    """n unit pairs with the fast path's special rows; with ``rescale``, non-unit norms too.
-
-    Rows 0-9: q1 = q0 (θ = 0, the limit branch); rows 10-19: q1 = -q0 (flipped by
-    ``shortest``, replaced otherwise); row 20: q0 . q1 = -0.0 exactly (no flip: it is not
-    negative). ``rescale`` varies the norms from row n // 2 on, so that blocks of unit
-    input (which skip the normalisation) and of non-unit input both occur.
-    """
-    q0, q1 = random_quat(rng, n), random_quat(rng, n)
-    q1[:10] = q0[:10]
-    q1[10:20] = -q0[10:20] if shortest else random_quat(rng, 10)
-    q0[20], q1[20] = [1.0, 0.0, 0.0, 0.0], [-0.0, -1.0, -0.0, -0.0]
-    if rescale:
-        q0[n // 2:] *= rng.uniform(0.01, 100.0, (n - n // 2, 1))
-        q1[n // 2:] *= rng.uniform(0.01, 100.0, (n - n // 2, 1))
-    return q0, q1
-
-
-@pytest.mark.parametrize("rescale", [False, True])
-@pytest.mark.parametrize("shortest", [True, False])
-@pytest.mark.parametrize("offset", [0, -1, 1, 8195])  # around one and several blocks
-def test_fast_path_at_block_boundaries_matches_checked_path_and_oracle(offset, shortest,
-                                                                         rescale):
-    from sandbox.rotations.interpolation import _BLOCK
-    n = _BLOCK + offset
-    rng = np.random.default_rng(n + shortest)
-    q0, q1 = awkward_pairs(n, rng, shortest, rescale)
-    t = rng.uniform(-0.5, 1.5, n)  # outside [0, 1] the arc continues
-    whole = quat_slerp(q0, q1, t, shortest=shortest)
-    assert whole.shape == (n, 4)
-    np.testing.assert_allclose(whole, slerp_in_small_pieces(q0, q1, t, shortest),
-                               rtol=1e-12, atol=1e-12)
-    for i in [*range(10), 10, 15, 20, n // 2 - 1, n // 2, n - 1]:  # the slow oracle
-        a, b = q0[i] / np.linalg.norm(q0[i]), q1[i] / np.linalg.norm(q1[i])
-        if shortest and np.dot(a, b) < 0:
-            b = -b
-        want = a * (1 - t[i]) + b * t[i] if np.allclose(a, b) else oracle_slerp_4d(a, b, t[i])
-        np.testing.assert_allclose(whole[i], want, atol=1e-12)
-    half = t[20] * np.pi / 2  # -0.0 is not negative: q1 is kept as given, not flipped
-    np.testing.assert_allclose(whole[20], [np.cos(half), -np.sin(half), 0, 0], atol=1e-12)
-
-
-def test_fast_path_keeps_every_broadcast_shape():
-    from sandbox.rotations.interpolation import _FEW
-    rng = np.random.default_rng(7)
-    many = random_quat(rng, 2 * _FEW)
-    grid = random_quat(rng, (20, 1)) * 3.0
-    cases = [
-        (many[0], many, 0.3),                                   # one q0 against many q1
-        (many, many[::-1], rng.uniform(0, 1, (3, 1, 1))[..., 0]),  # t adds a leading axis
-        (grid, random_quat(rng, (1, 30)), rng.uniform(0, 1, (20, 30))),
-        (many.reshape(2, _FEW, 4), many[0], rng.uniform(0, 1, _FEW)),
-        (many, random_quat(rng, (2 * _FEW, 2)).reshape(-1, 8)[:, 4:], 0.5),  # non-contiguous
-    ]
-    for q0, q1, t in cases:
-        want = slerp_in_small_pieces(q0, q1, t)
-        got = quat_slerp(q0, q1, t)
-        assert got.shape == want.shape
-        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
-    assert quat_slerp(many[0], many[1], 0.5).shape == (4,)  # n = 1: the checked path

@@ -5,6 +5,7 @@ import pytest
 import pythreejs as p3
 from scipy.spatial.transform import Rotation
 
+from sandbox.rotations import quat_look_at
 from widgets.base.viewer import MESH_KINDS, Viewer3D, make_mesh, show_scene
 
 
@@ -45,6 +46,12 @@ def test_camera_starts_aimed_at_the_orbit_target(eye, target):
     if abs(forward[1]) < 0.99:  # no roll: the camera's x axis stays horizontal
         assert abs(turn.apply([1.0, 0.0, 0.0])[1]) < 1e-9
         assert turn.apply([0.0, 1.0, 0.0])[1] > 0
+
+
+def test_the_camera_orientation_comes_from_the_core():
+    viewer = Viewer3D(camera_position=(-3, 1, -2), target=(1, 1, 1))
+    q = quat_look_at((-3, 1, -2), (1, 1, 1))  # [s, x, y, z]; three.js keeps (x, y, z, w)
+    np.testing.assert_allclose(viewer.camera.quaternion, np.roll(q, -1), atol=1e-12)
 
 
 def test_options_size_and_hide_helpers():
