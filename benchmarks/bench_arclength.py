@@ -29,9 +29,8 @@ from scipy import integrate
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
-from sandbox.motion import ArcLengthTable, ConvergenceWarning  # noqa: E402
-from sandbox.motion import CircleArc, CubicBezier, Helix  # noqa: E402
 from sandbox.keyframing import Track  # noqa: E402
+from sandbox.motion import ArcLengthTable, CircleArc, ConvergenceWarning, CubicBezier, Helix  # noqa: E402  # noqa: E402
 
 
 class Bezier(CubicBezier):

@@ -22,8 +22,11 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
-from sandbox.face import generic_face  # noqa: E402
-from sandbox.face import action_unit_displacements, blend
+from sandbox.face import (
+    action_unit_displacements,
+    blend,
+    generic_face,  # noqa: E402
+)
 from sandbox.face.facs import component_weights  # noqa: E402
 
 AUS = (1, 2, 4, 5, 6, 7, 9, 10, 12, 14, 15, 16, 17, 20, 23, 25, 26)

@@ -22,9 +22,12 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import markdown_table, plot_scaling  # noqa: E402
 
-from sandbox.kinematics import solve  # noqa: E402
-from sandbox.kinematics import forward_kinematics, joint_positions  # noqa: E402
-from sandbox.kinematics import planar_chain  # noqa: E402
+from sandbox.kinematics import (  # noqa: E402
+    forward_kinematics,
+    joint_positions,
+    planar_chain,  # noqa: E402
+    solve,  # noqa: E402
+)
 
 TOL = 1e-4
 

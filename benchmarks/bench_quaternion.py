@@ -37,9 +37,11 @@ from scipy.spatial.transform import Rotation, Slerp
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import machine_load  # noqa: E402
 
-from sandbox.rotations import random_quat  # noqa: E402
-from sandbox.rotations import quat_slerp  # noqa: E402
-from sandbox.rotations import matrix_from_quat  # noqa: E402
+from sandbox.rotations import (
+    matrix_from_quat,  # noqa: E402
+    quat_slerp,  # noqa: E402
+    random_quat,  # noqa: E402
+)
 
 
 def naive_slerp(q0: list, q1: list, t: float) -> list:

@@ -20,10 +20,14 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
-from sandbox.kinematics import forward_kinematics  # noqa: E402
-from sandbox.kinematics import humanoid  # noqa: E402
 from sandbox.kinematics import (
-    bone_distances, distance_weights, linear_blend_skin, rigid_skin, skinning_matrices,
+    bone_distances,
+    distance_weights,
+    forward_kinematics,  # noqa: E402
+    humanoid,  # noqa: E402
+    linear_blend_skin,
+    rigid_skin,
+    skinning_matrices,
 )
 
 SUBSET = 2_000

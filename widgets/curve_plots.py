@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from sandbox.keyframing import printed_tcb_tangents, Track
+from sandbox.keyframing import Track, printed_tcb_tangents
 
 from .base.static_figure import StaticFigure as Figure
 from .base.style import BLUE, GREEN, OCHRE, PURPLE, RUST

@@ -18,15 +18,21 @@ import numpy as np
 import traitlets
 
 from sandbox.motion import (
-    ConstantAcceleration, ConstantSpeed, DistanceCurve, DistanceTime, EaseInOut,
-    from_acceleration, from_velocity, PROFILES,
+    PROFILES,
+    ConstantAcceleration,
+    ConstantSpeed,
+    DistanceCurve,
+    DistanceTime,
+    EaseInOut,
+    from_acceleration,
+    from_velocity,
 )
 
 from .base.controls import slider
 from .base.messages import MessageLine
 from .base.static_figure import StaticFigure
-from .base.view_parts import FigureImage
 from .base.style import BLUE, DARK_GRAY, GREEN, OCHRE, PURPLE, RUST
+from .base.view_parts import FigureImage
 
 __all__ = ["KINDS", "DistanceTimeLab", "TimingPicker", "distance_time_figure"]
 

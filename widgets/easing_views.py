@@ -15,10 +15,11 @@ from collections.abc import Sequence
 import ipywidgets as ipw
 import numpy as np
 
-from sandbox.principles import cubic_bezier, ease, ease_derivative, Easing, EASINGS
+from sandbox.principles import EASINGS, Easing, cubic_bezier, ease, ease_derivative
 
 from .base.controls import slider
 from .base.static_figure import StaticFigure
+from .base.style import BLUE, GRAY, RUST, VERMILION
 from .base.view_parts import (
     ClipView,
     FigureImage,
@@ -28,7 +29,6 @@ from .base.view_parts import (
     sample_times,
     set_points,
 )
-from .base.style import BLUE, GRAY, RUST, VERMILION
 from .base.viewer import Viewer3D
 
 __all__ = ["BEZIER", "EasingChooser", "easing_figure", "easing_curves"]

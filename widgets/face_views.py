@@ -51,17 +51,30 @@ import ipywidgets as ipw
 import numpy as np
 import pythreejs as p3
 
-from sandbox.face import conform, CONFORMATION_RANGES, Face, generic_face, PRESETS, vertex_normals
-from sandbox.face import action_unit_basis, ACTION_UNITS, EMOTIONS, head_transform, mix_emotions, pose
-from sandbox.face import lip_sync_action_units, lip_sync_track
+from sandbox.face import (
+    ACTION_UNITS,
+    CONFORMATION_RANGES,
+    EMOTIONS,
+    PRESETS,
+    Face,
+    action_unit_basis,
+    conform,
+    generic_face,
+    head_transform,
+    lip_sync_action_units,
+    lip_sync_track,
+    mix_emotions,
+    pose,
+    vertex_normals,
+)
 from sandbox.keyframing import Track
 
+from .base.controls import slider
 from .base.convert import float32_array, threejs_quat_tuple
 from .base.messages import MessageLine
+from .base.style import CLOUD, CREAM, PALE_BLUE
 from .base.timer_player import TimerPlayer
 from .base.viewer import Viewer3D
-from .base.controls import slider
-from .base.style import CLOUD, CREAM, PALE_BLUE
 
 __all__ = [
     "AU_GROUPS",

@@ -28,21 +28,42 @@ import PIL.Image
 import pythreejs as p3
 
 from sandbox.checks import as_finite_array, check_choice
-from sandbox.rotations import euler_from_quat, EULER_ORDERS, euler_rates_jacobian, quat_from_euler
-from sandbox.rotations import quat_from_axis_angle
-from sandbox.rotations import matrix_from_quat
+from sandbox.rotations import (
+    EULER_ORDERS,
+    euler_from_quat,
+    euler_rates_jacobian,
+    matrix_from_quat,
+    quat_from_axis_angle,
+    quat_from_euler,
+)
 
 from .base.controls import slider
 from .base.convert import threejs_quat_tuple
 from .base.messages import MessageLine
 from .base.static_figure import StaticFigure
-from .base.throttle import Throttle
-from .base.viewer import Viewer3D, check_object_name, label_sprite
 from .base.style import (
-    AMBER, BLUE, DARK_AMBER, ERROR_RED, FOG, GOLD, GREEN, MID_GRAY, NOTE_GRAY, ORANGE,
-    PALE_GREEN, PALE_YELLOW, ROYAL_BLUE, RUST, SALMON, SIGNAL_RED, SKY_BLUE, VIOLET,
+    AMBER,
+    BLUE,
+    DARK_AMBER,
+    ERROR_RED,
+    FOG,
+    GOLD,
+    GREEN,
+    MID_GRAY,
+    NOTE_GRAY,
+    ORANGE,
+    PALE_GREEN,
+    PALE_YELLOW,
+    ROYAL_BLUE,
+    RUST,
+    SALMON,
+    SIGNAL_RED,
+    SKY_BLUE,
+    VIOLET,
     WARNING_BROWN,
 )
+from .base.throttle import Throttle
+from .base.viewer import Viewer3D, check_object_name, label_sprite
 
 __all__ = ["AXIS_COLORS", "LOCKED_SIGMA", "NEAR_LOCK_SIGMA", "GimbalLab",
            "make_airplane", "orders_gallery", "ring_quaternions", "show_gimbal"]

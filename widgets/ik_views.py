@@ -32,23 +32,45 @@ import numpy.typing as npt
 import pythreejs as p3
 
 from sandbox.checks import as_finite_array, check_choice, check_positive
-from sandbox.kinematics import Goal, IKReport, METHODS, solve, two_link_ik
-from sandbox.kinematics import forward_kinematics, joint_positions
-from sandbox.kinematics import Skeleton
-from sandbox.kinematics import humanoid, planar_chain
+from sandbox.kinematics import (
+    METHODS,
+    Goal,
+    IKReport,
+    Skeleton,
+    forward_kinematics,
+    humanoid,
+    joint_positions,
+    planar_chain,
+    solve,
+    two_link_ik,
+)
+from sandbox.principles import quat_aligning_y
+from sandbox.vectors import EPS
 
 from .base.controls import slider
 from .base.convert import threejs_quat_tuple, vector_tuple
 from .base.messages import MessageLine
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
+from .base.style import (
+    BRIGHT_BLUE,
+    CHARCOAL_GRAY,
+    CRIMSON,
+    DARK_GRAY,
+    GOLD,
+    GRAY,
+    GREEN,
+    LIGHT_BLUE,
+    LIGHT_GRAY,
+    MAROON,
+    ORANGE,
+    RED,
+    SILVER_GRAY,
+    VIOLET,
+)
 from .base.throttle import Throttle
 from .base.view_parts import FigureImage
 from .base.viewer import Viewer3D
-from .base.style import (
-    BRIGHT_BLUE, CHARCOAL_GRAY, CRIMSON, DARK_GRAY, GOLD, GRAY, GREEN, LIGHT_BLUE, LIGHT_GRAY,
-    MAROON, ORANGE, RED, SILVER_GRAY, VIOLET,
-)
 
 __all__ = [
     "METHOD_COLOURS", "FKStackView", "IKLab", "SkeletonDrawing", "bone_frames", "status_html",
@@ -87,8 +109,9 @@ def bone_frames(P: npt.ArrayLike, bones: npt.ArrayLike) -> tuple[np.ndarray, np.
     -------
     mids : ndarray, shape (..., b, 3)
     Q : ndarray, shape (..., b, 4)
-        Unit quaternions [s, x, y, z] turning +y onto each bone (the half-way quaternion
-        [1 + y·d, y × d], normalised; a bone pointing straight down turns 180° about x).
+        Unit quaternions [s, x, y, z] turning +y onto each bone
+        (:func:`sandbox.principles.quat_aligning_y`; a bone pointing straight down turns
+        180° about x, a bone of zero length stays upright).
     lengths : ndarray, shape (..., b)
     """
     P = as_finite_array("P", P, last_axis=3)
@@ -96,14 +119,8 @@ def bone_frames(P: npt.ArrayLike, bones: npt.ArrayLike) -> tuple[np.ndarray, np.
     a, b = P[..., bones[:, 0], :], P[..., bones[:, 1], :]
     d = b - a
     lengths = np.linalg.norm(d, axis=-1)
-    u = d / np.where(lengths < 1e-12, 1.0, lengths)[..., None]
-    u = np.where((lengths < 1e-12)[..., None], [0.0, 1.0, 0.0], u)
-    # y x u = (u_z, 0, -u_x)
-    Q = np.stack([1.0 + u[..., 1], u[..., 2], np.zeros_like(u[..., 0]), -u[..., 0]], axis=-1)
-    norm = np.linalg.norm(Q, axis=-1)
-    down = norm < 1e-6
-    Q = np.where(down[..., None], [0.0, 1.0, 0.0, 0.0], Q / np.where(down, 1.0, norm)[..., None])
-    return 0.5 * (a + b), Q, lengths
+    direction = np.where((lengths < EPS)[..., None], [0.0, 1.0, 0.0], d)  # a point: upright
+    return 0.5 * (a + b), quat_aligning_y(direction), lengths
 
 
 class SkeletonDrawing:

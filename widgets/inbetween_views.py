@@ -17,14 +17,13 @@ from __future__ import annotations
 import ipywidgets as ipw
 import numpy as np
 
-from sandbox.motion import ArcLengthTable
 from sandbox.keyframing import Track
-from sandbox.motion import EaseInOut, reparameterize
+from sandbox.motion import ArcLengthTable, EaseInOut, reparameterize
 from sandbox.principles import spring_chain
 from sandbox.rotations import quat_from_axis_angle
 
-from .principles_views import FPS, Y_AXIS
 from .base.controls import slider
+from .base.style import BLUE, INK, SLATE, VERMILION
 from .base.view_parts import (
     ClipView,
     caption,
@@ -36,8 +35,8 @@ from .base.view_parts import (
     sample_times,
     set_points,
 )
-from .base.style import BLUE, INK, SLATE, VERMILION
 from .base.viewer import Viewer3D
+from .principles_views import FPS, Y_AXIS
 
 __all__ = ["ArcsView", "PoseToPoseView"]
 

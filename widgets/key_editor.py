@@ -14,14 +14,21 @@ import numpy as np
 import traitlets
 from matplotlib.figure import Figure
 
-from sandbox.keyframing import END_CONDITIONS, TRACK_INTERPOLATIONS, Keys, Track
-from sandbox.keyframing import delete_key, insert_key, move_key
+from sandbox.keyframing import (
+    END_CONDITIONS,
+    TRACK_INTERPOLATIONS,
+    Keys,
+    Track,
+    delete_key,
+    insert_key,
+    move_key,
+)
 
 from .base.blit_canvas import BlitCanvas
 from .base.controls import slider
-from .curve_plots import CURVE_COLOR, KEY_STYLE, SPEED_COLOR
 from .base.messages import MessageLine
 from .base.throttle import Throttle
+from .curve_plots import CURVE_COLOR, KEY_STYLE, SPEED_COLOR
 
 __all__ = ["KeyEditor", "show_curve"]
 

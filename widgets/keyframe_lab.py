@@ -17,11 +17,11 @@ import pythreejs as p3
 from sandbox.keyframing import Track
 
 from .base.convert import float32_array
-from .key_editor import KeyEditor
 from .base.playback import ClipPlayer
-from .base.throttle import Debounce
 from .base.style import BLUE, RUST
+from .base.throttle import Debounce
 from .base.viewer import Viewer3D, make_mesh, points_geometry
+from .key_editor import KeyEditor
 
 __all__ = ["KeyframeLab", "keyframe_lab"]
 

@@ -24,18 +24,26 @@ import pythreejs as p3
 from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap
 
-from sandbox.automata import voxel_points
-from sandbox.automata import check_board, parse_rule, RULES, run
-from sandbox.automata import pattern, PATTERNS, place
-from sandbox.automata import parse_rle, to_rle
+from sandbox.automata import (
+    PATTERNS,
+    RULES,
+    check_board,
+    parse_rle,
+    parse_rule,
+    pattern,
+    place,
+    run,
+    to_rle,
+    voxel_points,
+)
 
-from .base.convert import float32_array
 from .base.blit_canvas import BlitCanvas
+from .base.convert import float32_array
 from .base.messages import MessageLine
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
-from .base.viewer import Viewer3D
 from .base.style import DARK_TEAL, IVORY, POWDER_BLUE, RUST, STONE
+from .base.viewer import Viewer3D
 
 __all__ = ["CloudView", "LifeBoard", "board_figure", "population_figure", "show_life"]
 

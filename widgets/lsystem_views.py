@@ -18,17 +18,15 @@ import numpy as np
 import pythreejs as p3
 from matplotlib.collections import LineCollection
 
-from sandbox.lsystems import LSystem, parse_stages
-from sandbox.lsystems import EXAMPLES
-from sandbox.lsystems import turtle, TurtleDrawing
+from sandbox.lsystems import EXAMPLES, LSystem, TurtleDrawing, parse_stages, turtle
 
 from .base.controls import slider
 from .base.convert import float32_array
 from .base.messages import MessageLine
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
-from .base.viewer import Viewer3D
 from .base.style import BARK_BROWN, LEAF_GREEN, MINT, MIST, RUST
+from .base.viewer import Viewer3D
 
 __all__ = ["PlantLab", "derivation_figure", "plant_objects", "show_plant"]
 

@@ -17,13 +17,12 @@ import ipywidgets as ipw
 import numpy as np
 import numpy.typing as npt
 
-from sandbox.motion import arc_length, ArcLengthTable
 from sandbox.keyframing import Track
-from sandbox.motion import ConstantSpeed, from_velocity, reparameterize
+from sandbox.motion import ArcLengthTable, ConstantSpeed, arc_length, from_velocity, reparameterize
 
-from .distance_time_views import TimingPicker
 from .base.controls import slider
 from .base.static_figure import StaticFigure
+from .base.style import BLUE, GRAY, GREEN, INK, RUST, SAFFRON, VERMILION
 from .base.view_parts import (
     ClipView,
     caption,
@@ -34,8 +33,8 @@ from .base.view_parts import (
     sample_times,
     set_points,
 )
-from .base.style import BLUE, GRAY, GREEN, INK, RUST, SAFFRON, VERMILION
 from .base.viewer import Viewer3D
+from .distance_time_views import TimingPicker
 
 __all__ = [
     "DEFAULT_PATH_KEYS", "DEFAULT_PATH_TIMES", "KeysOnlyView", "TicksAlongPath",

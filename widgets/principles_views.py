@@ -18,16 +18,22 @@ import ipywidgets as ipw
 import numpy as np
 import pythreejs as p3
 
-from sandbox.principles import ease
 from sandbox.motion import ConstantAcceleration
 from sandbox.principles import (
-    bouncing_ball, exaggerate, quat_aligning_y, spring_chain, spring_chain_max_dt, squash_stretch,
+    bouncing_ball,
+    ease,
+    exaggerate,
+    quat_aligning_y,
+    spring_chain,
+    spring_chain_max_dt,
+    squash_stretch,
     three_phase_motion,
 )
 from sandbox.rotations import quat_from_axis_angle, quat_multiply, quat_rotate
 
 from .base.controls import slider
 from .base.static_figure import StaticFigure
+from .base.style import BLUE, BROWN, GREEN, PALE_SILVER, SAFFRON, SILVER_GRAY, SLATE, VERMILION
 from .base.view_parts import (
     ClipView,
     FigureImage,
@@ -39,7 +45,6 @@ from .base.view_parts import (
     sample_times,
     set_points,
 )
-from .base.style import BLUE, BROWN, GREEN, PALE_SILVER, SAFFRON, SILVER_GRAY, SLATE, VERMILION
 from .base.viewer import Viewer3D
 
 __all__ = [

@@ -27,23 +27,44 @@ import numpy.typing as npt
 import pythreejs as p3
 
 from sandbox.checks import as_finite_array, check_choice, check_in_range, check_positive
-from sandbox.rotations import euler_from_quat, EULER_ORDERS, quat_from_euler, unwrap_euler
 from sandbox.keyframing import Track
-from sandbox.rotations import quat_angle_between, quat_from_axis_angle, quat_multiply
-from sandbox.rotations import align_keys, quat_de_casteljau, quat_nlerp, quat_slerp
-from sandbox.rotations import QuaternionTrack
-from sandbox.rotations import matrix_from_quat, matrix_lerp, quat_from_matrix
+from sandbox.rotations import (
+    EULER_ORDERS,
+    QuaternionTrack,
+    align_keys,
+    euler_from_quat,
+    matrix_from_quat,
+    matrix_lerp,
+    quat_angle_between,
+    quat_de_casteljau,
+    quat_from_axis_angle,
+    quat_from_euler,
+    quat_from_matrix,
+    quat_multiply,
+    quat_nlerp,
+    quat_slerp,
+    unwrap_euler,
+)
 
 from .base.controls import slider
 from .base.convert import float32_array, threejs_quat_tuple
-from .gimbal import label_sprite, make_airplane
 from .base.messages import MessageLine
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
-from .base.viewer import Viewer3D
 from .base.style import (
-    BRIGHT_BLUE, GRAY, GREEN, LIGHT_GRAY, NAVY, ORANGE, PINK, RASPBERRY, VIOLET, WINE,
+    BRIGHT_BLUE,
+    GRAY,
+    GREEN,
+    LIGHT_GRAY,
+    NAVY,
+    ORANGE,
+    PINK,
+    RASPBERRY,
+    VIOLET,
+    WINE,
 )
+from .base.viewer import Viewer3D
+from .gimbal import label_sprite, make_airplane
 
 __all__ = [
     "DEFAULT_METHODS", "METHODS", "InterpolationRace", "MatrixLerpDemo", "airplane_edges",

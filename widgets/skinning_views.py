@@ -27,22 +27,36 @@ import numpy.typing as npt
 import pythreejs as p3
 
 from sandbox.checks import check_in_range, check_positive
-from sandbox.kinematics import forward_kinematics_vectorized
 from sandbox.kinematics import (
-    bone_distances, corrective_bulge, dense_weights, distance_weights, linear_blend_skin,
-    nearest_joint, rigid_skin, tube_arm, TubeArm,
+    TubeArm,
+    bone_distances,
+    corrective_bulge,
+    dense_weights,
+    distance_weights,
+    forward_kinematics_vectorized,
+    linear_blend_skin,
+    nearest_joint,
+    rigid_skin,
+    tube_arm,
 )
 
 from .base.controls import slider
 from .base.convert import float32_array
 from .base.messages import MessageLine
 from .base.static_figure import StaticFigure
+from .base.style import (
+    AMBER,
+    BRIGHT_BLUE,
+    CHARCOAL_GRAY,
+    DARK_GRAY,
+    GRAPHITE,
+    GRAY,
+    GREEN,
+    SILVER_GRAY,
+)
 from .base.throttle import Throttle
 from .base.view_parts import label_sprite
 from .base.viewer import Viewer3D
-from .base.style import (
-    AMBER, BRIGHT_BLUE, CHARCOAL_GRAY, DARK_GRAY, GRAPHITE, GRAY, GREEN, SILVER_GRAY,
-)
 
 __all__ = ["JOINT_COLOURS", "SkinningLab", "arm_pose", "show_skinning", "skin_thickness",
            "thickness_figure", "weight_colours", "weights_figure"]

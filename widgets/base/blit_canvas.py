@@ -15,7 +15,6 @@ from matplotlib.figure import Figure
 
 from .throttle import Debounce
 
-
 #: zlib level of the PNG frames sent to the browser. matplotlib's default (6) spent about
 #: 12 ms of a 19 ms slider update compressing one difference frame here; level 1 takes about
 #: 4 ms for a frame some 15% larger, which the local websocket carries in well under 1 ms.

@@ -24,9 +24,9 @@ from .convert import float32_array, threejs_quat_tuple, vector_tuple
 from .messages import MessageLine
 from .playback import ClipPlayer
 from .static_figure import StaticFigure
+from .style import BLUE, NEAR_BLACK, SKIN, TERRACOTTA
 from .throttle import Throttle
 from .viewer import Viewer3D, label_sprite, points_geometry
-from .style import BLUE, NEAR_BLACK, SKIN, TERRACOTTA
 
 __all__ = [
     "ClipView", "FigureImage", "caption", "colored_mesh", "figure_png",
