@@ -25,7 +25,7 @@ from common import best_time, markdown_table, plot_scaling  # noqa: E402
 from sandbox.face import (
     action_unit_displacements,
     blend,
-    generic_face,  # noqa: E402
+    generic_face,
 )
 from sandbox.face.facs import component_weights  # noqa: E402
 

@@ -25,8 +25,8 @@ from common import markdown_table, plot_scaling  # noqa: E402
 from sandbox.kinematics import (  # noqa: E402
     forward_kinematics,
     joint_positions,
-    planar_chain,  # noqa: E402
-    solve,  # noqa: E402
+    planar_chain,
+    solve,
 )
 
 TOL = 1e-4

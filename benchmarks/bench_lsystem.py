@@ -23,9 +23,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
 from sandbox.lsystems import (
-    LSystem,  # noqa: E402
-    example,  # noqa: E402
-    turtle,  # noqa: E402
+    LSystem,
+    example,
+    turtle,
 )
 
 

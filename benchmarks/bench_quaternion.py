@@ -38,9 +38,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import machine_load  # noqa: E402
 
 from sandbox.rotations import (
-    matrix_from_quat,  # noqa: E402
-    quat_slerp,  # noqa: E402
-    random_quat,  # noqa: E402
+    matrix_from_quat,
+    quat_slerp,
+    random_quat,
 )
 
 

@@ -23,8 +23,8 @@ from common import best_time, markdown_table, plot_scaling  # noqa: E402
 from sandbox.kinematics import (
     bone_distances,
     distance_weights,
-    forward_kinematics,  # noqa: E402
-    humanoid,  # noqa: E402
+    forward_kinematics,
+    humanoid,
     linear_blend_skin,
     rigid_skin,
     skinning_matrices,
