@@ -419,9 +419,10 @@ class FaceLab:
         with self.mesh.hold_sync():
             for attr, d in zip(geometry.morphAttributes["position"], fields):
                 attr.array = float32_array("target", face.vertices + d)
-            for eye, c in zip(self.eyes, face.eye_centers):
-                eye.position = tuple(map(float, c))
-                eye.scale = (face.eye.radius / self._generic.eye.radius,) * 3
+            for eye, c in zip(self.eyes, face.eye_centers, strict=True):
+                with eye.hold_sync():
+                    eye.position = tuple(map(float, c))
+                    eye.scale = (face.eye.radius / self._generic.eye.radius,) * 3
         self.face = face
         self._blended = True  # force the position buffer to be rewritten
         self._update()
@@ -460,8 +461,9 @@ class FaceLab:
                 eye.quaternion = threejs_quat_tuple(q)
             q, position = head_transform(self.face, *np.radians(
                 [self.head_yaw.value, self.head_pitch.value, self.head_roll.value]))
-            self.head.quaternion = threejs_quat_tuple(q)
-            self.head.position = tuple(map(float, position))
+            with self.head.hold_sync():
+                self.head.quaternion = threejs_quat_tuple(q)
+                self.head.position = tuple(map(float, position))
             shown = ", ".join(f"{k} {v:.2f}" for k, v in sorted(self.weights.items()) if v) or "neutral"
             how = (f"{active} morph targets blended by three.js" if self.path == "morph" else
                    f"{active} targets needed, more than three.js r97's {MAX_INFLUENCES}: "

@@ -182,10 +182,11 @@ class SkeletonDrawing:
         mids, Q, lengths = bone_frames(P, self.skeleton.bones)
         for mesh, p in zip(self.joints, P):
             mesh.position = vector_tuple("position", p)
-        for mesh, m, q, length in zip(self.bones, mids, Q, lengths):
-            mesh.position = vector_tuple("position", m)
-            mesh.quaternion = threejs_quat_tuple(q)
-            mesh.scale = (1.0, max(float(length), 1e-6), 1.0)
+        for mesh, m, q, length in zip(self.bones, mids, Q, lengths, strict=True):
+            with mesh.hold_sync():  # one message per bone, so a bone never shows half-moved
+                mesh.position = vector_tuple("position", m)
+                mesh.quaternion = threejs_quat_tuple(q)
+                mesh.scale = (1.0, max(float(length), 1e-6), 1.0)
         self.positions = P.copy()
 
     def set_pose(self, pose: npt.ArrayLike) -> np.ndarray:

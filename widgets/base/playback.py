@@ -365,7 +365,8 @@ class ClipPlayer:
         step = self._time_step or (0.01 if duration >= 0.5 else duration / 50.0)
         self._updating = True
         try:
-            with self.time_slider.hold_trait_notifications():
+            # one message to the browser, so its slider never clamps the new value to the old max
+            with self.time_slider.hold_sync(), self.time_slider.hold_trait_notifications():
                 self.time_slider.max = duration
                 self.time_slider.step = step
                 self.time_slider.value = t_now
