@@ -72,6 +72,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..checks import check_choice, check_int, check_rng
+from ..stepping import check_progress, run_recorded
 from ..vectors import (
     MAX_MAGNITUDE,
     bounded_in_range,
@@ -711,13 +712,7 @@ class Flock:
             else:
                 near_mean[k] = near_min[k] = np.nan
 
-        record(0)
-        for k in range(1, steps + 1):
-            self.step(dt)
-            if k % record_every == 0:
-                record(k // record_every)
-            if progress is not None:
-                progress(k, steps)
+        run_recorded(self.step, record, steps, dt, record_every, progress)
         return FlockClip(t, P, V, Q, order, near_mean, near_min)
 
     def _check_run(self, steps: object, record_every: object, progress: object) -> tuple[int, int]:
@@ -737,10 +732,7 @@ class Flock:
                 "or raise sandbox.flocking.flock.MAX_BOID_STEPS on purpose)"
             )
         every = check_int("record_every", record_every, low=1)
-        if progress is not None and not callable(progress):
-            raise ValueError(
-                f"`progress` must be None or a callable(done, total); got {type(progress).__name__}"
-            )
+        check_progress(progress)
         m = steps // every + 1
         if m * n * 13 * 8 > _CLIP_BYTES:
             raise ValueError(

@@ -80,6 +80,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..checks import check_int, check_rng
+from ..stepping import check_progress, run_recorded
 from ..vectors import bounded_positive, check_frames, row_blocks, row_norms
 from . import _kernel
 from .colliders import PlaneCollider, SphereCollider
@@ -585,10 +586,7 @@ class ParticleSystem:
         dt = bounded_positive("dt", dt)
         steps = check_steps("steps", steps, self.capacity)
         record_every = check_int("record_every", record_every, low=1)
-        if progress is not None and not callable(progress):
-            raise ValueError(
-                f"`progress` must be None or a callable(done, total); got {type(progress).__name__}"
-            )
+        check_progress(progress)
         m = steps // record_every + 1
         store = self._clip_store(m, fields)
         t = np.empty(m)
@@ -604,13 +602,7 @@ class ParticleSystem:
             for name, frames in store.items():
                 frames[k] = read[name]()
 
-        record(0)
-        for k in range(1, steps + 1):
-            self.step(dt)
-            if k % record_every == 0:
-                record(k // record_every)
-            if progress is not None:
-                progress(k, steps)
+        run_recorded(self.step, record, steps, dt, record_every, progress)
         return ParticleClip(t, **store)
 
     def _clip_store(self, m: int, fields: object) -> dict[str, np.ndarray]:
