@@ -1,4 +1,4 @@
-"""Shared steps of the headless tests of the views built on widgets.base.view_parts.ClipView:
+"""Shared steps of the headless tests of the views built on widgets.base.lab.ClipView:
 what a view shipped to three.js, and a sweep of every slider to its ends."""
 
 from __future__ import annotations

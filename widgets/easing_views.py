@@ -18,10 +18,10 @@ import numpy as np
 from sandbox.principles import EASINGS, Easing, cubic_bezier, ease, ease_derivative
 
 from .base.controls import slider
+from .base.lab import ClipView
 from .base.static_figure import StaticFigure
 from .base.style import BLUE, GRAY, RUST, VERMILION
 from .base.view_parts import (
-    ClipView,
     FigureImage,
     colored_mesh,
     label_sprite,
@@ -131,7 +131,7 @@ class EasingChooser(ClipView):
         self.plot = FigureImage(self._make_figure(), "anima-easing-plot")
         self.rest_readout = ipw.HTML()
         controls = [self.choice, *self.bezier.values()]
-        self._start(viewer, controls, autoplay=autoplay, css_class="anima-easing-chooser",
+        self._start_clip(viewer, controls, autoplay=autoplay, css_class="anima-easing-chooser",
                     below=[ipw.HBox([self.plot.widget, self.rest_readout])])
         self.player.seek(self.HOLD + 0.3 * self.MOVE)
 

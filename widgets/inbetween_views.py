@@ -23,9 +23,9 @@ from sandbox.principles import spring_chain
 from sandbox.rotations import quat_from_axis_angle
 
 from .base.controls import slider
+from .base.lab import ClipView
 from .base.style import BLUE, INK, SLATE, VERMILION
 from .base.view_parts import (
-    ClipView,
     caption,
     colored_mesh,
     head_group,
@@ -82,7 +82,7 @@ class ArcsView(ClipView):
                                                           color))
             viewer.add(label_sprite(f"arcs-label-{name}", text, (0.0, y + 0.45, 0.0), color,
                                     height=0.17))
-        self._start(viewer, [self.dip, self.move_time], autoplay=autoplay,
+        self._start_clip(viewer, [self.dip, self.move_time], autoplay=autoplay,
                     css_class="anima-arcs-view", below=[caption(
                         "Same poses, same timing: natural moves follow arcs (a head dips as it "
                         "turns); the straight line reads as mechanical.")])
@@ -177,7 +177,7 @@ class PoseToPoseView(ClipView):
                                     height=0.17))
         self.readout = ipw.HTML()
         self.readout.add_class("anima-pose-readout")
-        self._start(viewer, [self.stiffness, self.damping_ratio], autoplay=autoplay,
+        self._start_clip(viewer, [self.stiffness, self.damping_ratio], autoplay=autoplay,
                     css_class="anima-pose-view", below=[self.readout])
 
     def compute(self) -> dict:

@@ -21,10 +21,10 @@ from sandbox.keyframing import Track
 from sandbox.motion import ArcLengthTable, ConstantSpeed, arc_length, from_velocity, reparameterize
 
 from .base.controls import slider
+from .base.lab import ClipView
 from .base.static_figure import StaticFigure
 from .base.style import BLUE, GRAY, GREEN, INK, RUST, SAFFRON, VERMILION
 from .base.view_parts import (
-    ClipView,
     caption,
     colored_mesh,
     label_sprite,
@@ -107,7 +107,7 @@ class KeysOnlyView(ClipView):
                                                                  self.LANES[name]), color))
         viewer.add(points_object("keys-marks", [[self.X0, 0.02, 0.0], [self.X0 + 4.0, 0.02, 0.0]],
                                  INK, 0.22))
-        self._start(viewer, [], autoplay=autoplay, css_class="anima-keys-view", below=[caption(
+        self._start_clip(viewer, [], autoplay=autoplay, css_class="anima-keys-view", below=[caption(
             "Dots: where each ball is at t = 0, 1, ..., 10 s. Black squares: the keys, "
             "(0 s, 0 m) and (10 s, 20 m), met by both.")])
 
@@ -325,7 +325,7 @@ class TicksAlongPath(ClipView):
                                     (path[0, 0] + 0.55, y + 0.5, path[0, 2]), color, height=0.16))
         self.readout = ipw.HTML()
         self.readout.add_class("anima-ticks-readout")
-        self._start(viewer, [self.dt_slider], autoplay=autoplay, css_class="anima-ticks-view",
+        self._start_clip(viewer, [self.dt_slider], autoplay=autoplay, css_class="anima-ticks-view",
                     below=[ipw.HBox([self.picker, self.readout])])
         self.picker.observe(lambda _change: self._throttled(), names="motion")
 

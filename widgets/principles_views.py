@@ -32,10 +32,10 @@ from sandbox.principles import (
 from sandbox.rotations import quat_from_axis_angle, quat_multiply, quat_rotate
 
 from .base.controls import slider
+from .base.lab import ClipView
 from .base.static_figure import StaticFigure
 from .base.style import BLUE, BROWN, GREEN, PALE_SILVER, SAFFRON, SILVER_GRAY, SLATE, VERMILION
 from .base.view_parts import (
-    ClipView,
     FigureImage,
     caption,
     colored_mesh,
@@ -109,7 +109,7 @@ class TimingView(ClipView):
             self.boxes[name] = viewer.add(colored_mesh("box", f"timing-{name}", (1, 1, 1), color))
             self.box_labels[name] = viewer.add(label_sprite(f"timing-{name}-label", "00.0 kg",
                                                             (-2.3, 0.2, z), color, height=0.17))
-        self._start(viewer, [self.duration_slider, self.mass_slider], autoplay=autoplay,
+        self._start_clip(viewer, [self.duration_slider, self.mass_slider], autoplay=autoplay,
                     css_class="anima-timing-view", below=[caption(
                         "Heads, left to right: a turn in 0.25 s (a flinch), in the time you set, "
                         "and in 2.4 s (a slow search). Boxes: the same force pushes each for "
@@ -227,7 +227,7 @@ class SquashStretchView(ClipView):
         self.path = viewer.add(polyline_object("squash-path", np.zeros((2, 3)), PALE_SILVER))
         self.readout = ipw.HTML()
         self.readout.add_class("anima-squash-readout")
-        self._start(viewer, [self.gain, self.max_stretch, self.restitution, self.rigid],
+        self._start_clip(viewer, [self.gain, self.max_stretch, self.restitution, self.rigid],
                     autoplay=autoplay, css_class="anima-squash-view", below=[self.readout])
         self.player.seek(max(float(self.state["ball"].impact_times[0]) - 2.5 / FPS, 0.0))
 
@@ -323,7 +323,7 @@ class AnticipationView(ClipView):
                                     position=(x, 0.15, 0.0)))
             viewer.add(label_sprite(f"arm-{name}-label", text, (x, 2.0, 0.0), color, height=0.16))
         self.plot = FigureImage(self._make_figure(), "anima-anticipation-plot")
-        self._start(viewer, list(self.sliders.values()), autoplay=autoplay,
+        self._start_clip(viewer, list(self.sliders.values()), autoplay=autoplay,
                     css_class="anima-anticipation-view", below=[self.plot.widget])
 
     def _times(self) -> tuple[float, float]:
@@ -442,7 +442,7 @@ class FollowThroughView(ClipView):
             self.hair[name] = (segments, knots)
             viewer.add(label_sprite(f"hair-{name}-label", text, self.CENTRES[name] + [0, 0.62, 0],
                                     height=0.15))
-        self._start(viewer, list(self.sliders.values()), autoplay=autoplay,
+        self._start_clip(viewer, list(self.sliders.values()), autoplay=autoplay,
                     css_class="anima-hair-view", below=[caption(
                         "Both heads make the same turn and stop. The spring hair lags behind "
                         "and swings on after the stop; the rigid hair stops with the head.")])

@@ -1,5 +1,7 @@
 """The kit every view is built from.
 
+- :mod:`~widgets.base.lab`: the one way a view is built (controls -> recompute -> player or
+  figure -> message line); :class:`~widgets.base.lab.ClipView` for a view of one clip.
 - :mod:`~widgets.base.viewer`: the 3D preview (a pythreejs scene with grid, axes, lights,
   orbit camera) and its meshes.
 - :mod:`~widgets.base.playback`: a precomputed clip played by three.js keyframe tracks.

@@ -1,5 +1,5 @@
 """Small parts shared by the principle and motion-control views: a figure shown as a PNG that
-can be redrawn, labelled sliders, 3D labels, point clouds, a head, and hair segments.
+can be redrawn, captions, 3D labels, point clouds, polylines, a head and simple meshes.
 
 Nothing here computes motion; these helpers only build controls and scene objects and move
 arrays into them. Conventions as everywhere in ``widgets``: y up, scene units, quaternions
@@ -21,15 +21,12 @@ import pythreejs as p3
 from sandbox.rotations import quat_from_axis_angle
 
 from .convert import float32_array, threejs_quat_tuple, vector_tuple
-from .messages import MessageLine
-from .playback import ClipPlayer
 from .static_figure import StaticFigure
 from .style import BLUE, NEAR_BLACK, SKIN, TERRACOTTA
-from .throttle import Throttle
-from .viewer import Viewer3D, label_sprite, points_geometry
+from .viewer import label_sprite, points_geometry
 
 __all__ = [
-    "ClipView", "FigureImage", "caption", "colored_mesh", "figure_png",
+    "FigureImage", "caption", "colored_mesh", "figure_png",
     "head_group", "label_sprite", "points_object", "polyline_object", "sample_times",
     "set_points",
 ]
@@ -149,60 +146,3 @@ def sample_times(duration: float, fps: float) -> np.ndarray:
     """Frame times 0, 1/fps, ... covering [0, duration] with both ends included."""
     count = max(int(np.ceil(duration * fps - 1e-9)) + 1, 2)
     return np.linspace(0.0, duration, count)
-
-
-class ClipView(ipw.VBox):
-    """Base of the views that turn control values into one precomputed clip.
-
-    A subclass builds its scene and controls, then calls :meth:`_start`; from then on every
-    control change runs :meth:`update` (throttled): :meth:`compute` calls the core and
-    returns the new state, :meth:`tracks` turns it into ClipPlayer tracks, and
-    :meth:`redraw` updates anything else (lines, a figure, a readout). A ``ValueError`` or a
-    warning from the core shows in :attr:`message` and leaves the previous clip playing
-    (``redraw`` runs inside the same guard, so it may warn too).
-
-    Attributes
-    ----------
-    viewer : Viewer3D
-    player : ClipPlayer
-    message : MessageLine
-    state : dict
-        What :meth:`compute` returned last time it succeeded (what the scene shows).
-    """
-
-    def _start(self, viewer: Viewer3D, controls: Sequence[ipw.Widget], *, autoplay: bool = False,
-               throttle: float = 0.05, below: Sequence[ipw.Widget] = (),
-               css_class: str = "") -> None:
-        self.viewer = viewer
-        self.message = MessageLine()
-        with self.message.catching(exceptions=()):  # the defaults must be valid; warnings shown
-            self.state = self.compute()
-            self.player = ClipPlayer(viewer, self.tracks(self.state), self.state["duration"],
-                                     autoplay=autoplay)
-            self.redraw(self.state)
-        self._throttled = Throttle(self.update, throttle)
-        for control in controls:
-            control.observe(lambda _change: self._throttled(), names="value")
-        rows = [ipw.HBox(list(controls[i:i + 2])) for i in range(0, len(controls), 2)]
-        self.children = [self.player.widget, *rows, self.message.widget, *below]
-        if css_class:
-            self.add_class(css_class)
-
-    def compute(self) -> dict:
-        """Call the core with the current control values; return the state (with "duration")."""
-        raise NotImplementedError
-
-    def tracks(self, state: dict) -> dict:
-        """ClipPlayer tracks ``{object: {property: (t, values)}}`` for ``state``."""
-        raise NotImplementedError
-
-    def redraw(self, state: dict) -> None:
-        """Update what is not a track (lines, figures, readouts). Default: nothing."""
-
-    def update(self) -> None:
-        """Recompute from the controls and send the new clip (errors go to the message line)."""
-        with self.message.catching():
-            state = self.compute()
-            self.player.set_tracks(self.tracks(state), state["duration"])
-            self.state = state
-            self.redraw(state)
