@@ -35,7 +35,7 @@ from sandbox.flocking import FlockClip, SphereObstacle, obstacle_course, turnbac
 
 from .base.controls import slider
 from .base.convert import float32_array
-from .base.messages import MessageLine
+from .base.lab import Lab
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
 from .base.style import BRICK, CARAMEL, CHARCOAL, DENIM, WHITE
@@ -194,7 +194,7 @@ def _obstacle_meshes(obstacles: Sequence[Any], prefix: str) -> list[p3.Mesh]:
             for k, ob in enumerate(obstacles) if isinstance(ob, SphereObstacle)]
 
 
-class FlockLab(ipw.VBox):
+class FlockLab(Lab):
     """The obstacle course of :func:`sandbox.flocking.obstacle_course` with its urges on sliders.
 
     Change weights, the acceleration budget, the combiner or the priority order, press
@@ -216,11 +216,11 @@ class FlockLab(ipw.VBox):
     Attributes
     ----------
     clip : FlockClip
-        What the scene plays.
+        What the scene plays (also ``state[0]``).
     cones : pythreejs.SkinnedMesh
         The flock, one bone per boid (:func:`skinned_flock`).
     bones : list of pythreejs.Bone
-    viewer, player (a ClipPlayer), message, figure
+    viewer, player (a ClipPlayer), message, figure, recompute_button, progress
     """
 
     #: Cone length and radius (scene units).
@@ -235,8 +235,7 @@ class FlockLab(ipw.VBox):
                                target=(-3.0, 2.5, 0.0), grid_size=40, grid_divisions=20,
                                axes_size=0, antialias=False)  # see Viewer3D: dense scene
         self.viewer.controls.enableKeys = False  # arrow keys move the sliders, not the camera
-        self.message = MessageLine()
-        self._make_controls(n, steps)
+        self._make_controls(n)
         self.cones: p3.SkinnedMesh | None = None
         self.bones: list[p3.Bone] = []
         self._generation = 0
@@ -246,18 +245,13 @@ class FlockLab(ipw.VBox):
         obstacles = obstacle_course(0, 1).params.obstacles
         for mesh in _obstacle_meshes(obstacles, "obstacle"):
             self.viewer.add(mesh)
-        with self.message.catching(exceptions=()):  # the defaults must work
-            self.recompute()
-        sliders = [*self.sliders.values(), self.budget, self.count]
-        rows = [ipw.HBox(sliders[i:i + 2]) for i in range(0, len(sliders), 2)]
-        self.children = [self.viewer.widget, self.player.controls, *rows,
-                         ipw.HBox([self.combine]), self.priority,
-                         ipw.HBox([self.recompute_button, self.progress]), self.message.widget,
-                         self.summary, self.figure.widget]
-        self.add_class("anima-flock-lab")
+        self._start(lambda: [self.viewer.widget, self.player.controls],
+                    [*self.sliders.values(), self.budget, self.count, [self.combine],
+                     [self.priority]], recompute="button",
+                    below=lambda: [self.summary, self.figure.widget], css_class="anima-flock-lab")
 
-    def _make_controls(self, n: int, steps: int) -> None:
-        """The weight, budget and size sliders, the combiner and priorities, Recompute."""
+    def _make_controls(self, n: int) -> None:
+        """The weight, budget and size sliders, the combiner and priorities."""
         size = dict(width="340px", label_width="90px")
         self.sliders = {}
         defaults = {"avoidance": 1.0, "separation": 1.0, "alignment": 1.0, "cohesion": 0.5,
@@ -271,15 +265,8 @@ class FlockLab(ipw.VBox):
                                          description="combine", style={"button_width": "80px"})
         self.priority = ipw.Dropdown(options=list(PRIORITY_PRESETS),
                                      description="priorities", layout=ipw.Layout(width="420px"))
-        self.recompute_button = ipw.Button(description="Recompute", icon="refresh",
-                                           button_style="primary")
-        self.recompute_button.add_class("anima-recompute")
-        self.progress = ipw.IntProgress(value=0, min=0, max=steps, description="",
-                                        layout=ipw.Layout(width="240px"))
-        self.progress.add_class("anima-progress")
         self.summary = ipw.HTML()
         self.summary.add_class("anima-summary")
-        self.recompute_button.on_click(lambda _b: self.recompute())
 
     # -- the core call -------------------------------------------------------------------------
     def overrides(self) -> dict:
@@ -288,23 +275,18 @@ class FlockLab(ipw.VBox):
                     max_accel=self.budget.value,
                     priorities=PRIORITY_PRESETS[self.priority.value])
 
-    def recompute(self) -> None:
-        """Run the core with the control values; on success ship the new clip (frame 0)."""
-        with self.message.catching():
-            flock = obstacle_course(self.rng, int(self.count.value), self.combine.value,
-                                    **self.overrides())
-            self.progress.value = 0
-            every = max(1, self.steps // 40)
+    def compute(self) -> tuple[FlockClip, Sequence[Any]]:
+        """Run the core with the control values: the clip and the course's obstacles."""
+        flock = obstacle_course(self.rng, int(self.count.value), self.combine.value,
+                                **self.overrides())
+        clip = flock.run(self.steps, self.dt, self.record_every,
+                         progress=self.progress_callback(self.steps),
+                         forward=FORWARD, body_up=BODY_UP)
+        return clip, flock.params.obstacles
 
-            def progress(done: int, total: int) -> None:
-                if done % every == 0 or done == total:
-                    self.progress.value = done
-
-            clip = flock.run(self.steps, self.dt, self.record_every, progress=progress,
-                             forward=FORWARD, body_up=BODY_UP)
-            self._show_clip(clip, flock.params.obstacles)
-
-    def _show_clip(self, clip: FlockClip, obstacles: Sequence[Any]) -> None:
+    def show(self, state: tuple[FlockClip, Sequence[Any]]) -> None:
+        """Ship the clip (frame 0), the summary line and the metrics figure."""
+        clip, obstacles = state
         n = clip.positions.shape[1]
         if self.player is not None:
             self.player.pause()

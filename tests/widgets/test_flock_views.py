@@ -89,7 +89,7 @@ def test_lab_recompute_follows_the_controls(lab):
     lab.combine.value = "average"
     lab.sliders["cohesion"].value = 2.0
     lab.count.value = 60
-    lab.recompute()
+    lab.update()
     assert lab.clip.positions.shape == (16, 60, 3)
     assert lab.cones.geometry.attributes["position"].array.shape == (300, 3)
     # a new flock size brings bones with new names (the browser caches bindings by name)
@@ -102,11 +102,11 @@ def test_lab_recompute_follows_the_controls(lab):
 
 def test_extreme_budget_shows_a_warning_and_keeps_playing(lab):
     lab.budget.value = 0.5  # a boid at 4 units/s needs 16 units to stop: a warning, not a crash
-    lab.recompute()
+    lab.update()
     assert "may enter obstacles" in lab.message.widget.value
     assert lab.clip is not None
     lab.budget.value = 12.0
-    lab.recompute()
+    lab.update()
     assert lab.message.widget.value == ""
 
 

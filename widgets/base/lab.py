@@ -44,6 +44,10 @@ def _flatten(controls: Controls) -> list[ipw.Widget]:
     return flat
 
 
+def _widgets(given: Sequence[ipw.Widget] | Callable[[], Sequence[ipw.Widget]]) -> list:
+    return list(given() if callable(given) else given)
+
+
 def _watchable(widget: ipw.Widget) -> bool:
     """A control whose value a student sets (not a button, a label or a progress bar)."""
     return widget.has_trait("value") and not isinstance(
@@ -91,7 +95,8 @@ class Lab(ipw.VBox):
 
     def _start(self, view: Sequence[ipw.Widget] | Callable[[], Sequence[ipw.Widget]],
                controls: Controls, *, recompute: str = "change", watch: Sequence[Any] | None = None,
-               throttle: float = 0.05, columns: int = 2, below: Sequence[ipw.Widget] = (),
+               throttle: float = 0.05, columns: int = 2,
+               below: Sequence[ipw.Widget] | Callable[[], Sequence[ipw.Widget]] = (),
                css_class: str = "") -> None:
         """Compute and show the defaults, wire the controls, lay the lab out.
 
@@ -111,8 +116,8 @@ class Lab(ipw.VBox):
             Least time between two recomputes while a control is dragged (s).
         columns : int
             Single controls per row.
-        below : sequence of widgets
-            Shown under the message line (readouts, a second figure).
+        below : sequence of widgets, or a callable returning one
+            Shown under the message line (readouts, a second figure); called as ``view``.
         css_class : str
             A class added to the lab, for the browser tests to find it.
 
@@ -138,9 +143,8 @@ class Lab(ipw.VBox):
             watched = [w for w in _flatten(controls) if _watchable(w)] if watch is None else watch
             for control in watched:
                 control.observe(lambda _change: self._throttled(), names="value")
-        widgets = view() if callable(view) else view
-        self.children = [*widgets, *control_rows(controls, columns), *tail, self.message.widget,
-                         *below]
+        self.children = [*_widgets(view), *control_rows(controls, columns), *tail,
+                         self.message.widget, *_widgets(below)]
         if css_class:
             self.add_class(css_class)
 
