@@ -24,7 +24,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table  # noqa: E402
 
 from sandbox.flocking import Flock, FlockParams, MigrationGoal, PlaneObstacle, find_neighbours
-from sandbox.flocking import neighbours as neighbour_search  # noqa: E402
 
 RADIUS = 2.0
 NEIGHBOURS = 15.0  # boids per perception ball before the field of view cuts it
@@ -45,13 +44,8 @@ def numpy_pairs(p, radius):
 
 
 def numpy_neighbours(p, radius, v, fov, max_neighbours=None):
-    """find_neighbours with its pair search swapped for :func:`numpy_pairs`."""
-    saved = neighbour_search._brute_pairs       # find_neighbours looks it up there
-    neighbour_search._brute_pairs = numpy_pairs
-    try:
-        return find_neighbours(p, radius, v, fov, max_neighbours, method="brute")
-    finally:
-        neighbour_search._brute_pairs = saved
+    """find_neighbours with :func:`numpy_pairs` as its pair search."""
+    return find_neighbours(p, radius, v, fov, max_neighbours, method=numpy_pairs)
 
 
 class CdistFlock(Flock):

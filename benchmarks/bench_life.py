@@ -5,8 +5,9 @@ Usage: python benchmarks/bench_life.py [--size 4096] [--generations 20] [--plot 
 Both run Conway's B3/S23 with a dead boundary on the same random board (density 0.3) in
 this process, on one core. "cell updates per second" is cells x generations / time.
 ``run`` is the public call (packs the board, steps, unpacks); "engine" is the stepping alone
-(what a long run costs per generation). The baseline is ``sandbox.automata.life.reference_step``:
-eight ``np.roll`` shifts summed in uint8, then the rule, once per generation.
+(what a long run costs per generation), measured through the same call as the extra time of
+``2 g`` generations over ``g``, so packing and unpacking cancel. The baseline is
+``sandbox.automata.life.reference_step``: eight ``np.roll`` shifts summed in uint8, then the rule, once per generation.
 """
 
 from __future__ import annotations
@@ -21,7 +22,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import best_time, markdown_table, plot_scaling  # noqa: E402
 
 from sandbox.automata import reference_step, run  # noqa: E402
-from sandbox.automata._bitpacked import PackedLife  # noqa: E402
 
 
 def main(argv=None):
@@ -42,9 +42,9 @@ def main(argv=None):
             check = reference_step(check)
         assert np.array_equal(run(board, 3), check), "engines disagree"
 
-        engine = PackedLife(board, frozenset({3}), frozenset({2, 3}), "dead")
-        per_engine = best_time(lambda: engine.step(g), repeat=5) / g
         per_run = best_time(lambda: run(board, g), repeat=3) / g
+        per_run_twice = best_time(lambda: run(board, 2 * g), repeat=3) / g
+        per_engine = max(per_run_twice - per_run, 1e-12)  # the g extra generations, each
         per_roll = best_time(lambda: reference_step(board), repeat=3 if n >= 4096 else 5)
         t_run.append(per_run)
         t_engine.append(per_engine)

@@ -46,6 +46,7 @@ Taught in: chapters/08_facial_animation.ipynb
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import NamedTuple
 
 import ipywidgets as ipw
 import numpy as np
@@ -57,6 +58,7 @@ from sandbox.face import (
     EMOTIONS,
     PRESETS,
     Face,
+    Pose,
     action_unit_basis,
     conform,
     generic_face,
@@ -71,7 +73,7 @@ from sandbox.keyframing import Track
 
 from .base.controls import slider
 from .base.convert import float32_array, threejs_quat_tuple
-from .base.messages import MessageLine
+from .base.lab import Lab
 from .base.style import CLOUD, CREAM, PALE_BLUE
 from .base.timer_player import TimerPlayer
 from .base.viewer import Viewer3D
@@ -81,6 +83,7 @@ __all__ = [
     "DEMO_PHRASE",
     "ExpressionKeysView",
     "FaceLab",
+    "FacePose",
     "LIP_SYNC_FPS",
     "LipSyncView",
     "MAX_INFLUENCES",
@@ -201,13 +204,25 @@ def _face_viewer(width: int, height: int) -> Viewer3D:
 
 
 def _slider(description: str, low: float, high: float, value: float = 0.0, step: float = 0.05,
-            css: str | None = None, width: str = "260px") -> ipw.FloatSlider:
+            css: str | None = None, width: str = "260px",
+            label_width: str = "60px") -> ipw.FloatSlider:
     """The face lab's sliders: the kit's slider with the lab's narrow labels."""
     return slider(description, float(value), float(low), float(high), float(step), width=width,
-                  label_width="60px", css_class=css)
+                  label_width=label_width, css_class=css)
 
 
-class FaceLab:
+class FacePose(NamedTuple):
+    """What :class:`FaceLab` shows: the core's pose, the head's turn about the neck pivot
+    (``head_quat`` [s, x, y, z], ``head_position`` (3,)) and the AU halves whose requests
+    summed past 1 before saturation (``saturated``: key to the raw sum)."""
+
+    result: Pose
+    head_quat: np.ndarray
+    head_position: np.ndarray
+    saturated: dict[str, float]
+
+
+class FaceLab(Lab):
     """Action-unit, emotion, expressive and conformational sliders on a 3D face.
 
     Parameters
@@ -244,11 +259,12 @@ class FaceLab:
         Per-half AU intensities of the last update (after saturation).
     readout : ipywidgets.HTML
     message : MessageLine
-    widget : ipywidgets.VBox
+    state : FacePose
+        What the last update showed.
     """
 
     def __init__(self, density: float = 0.8, width: int = 440, height: int = 480) -> None:
-        self.message = MessageLine()
+        super().__init__()
         self._generic = generic_face(density)
         self.face = self._generic
         self.viewer = _face_viewer(width, height)
@@ -269,10 +285,10 @@ class FaceLab:
             self._individual_panel(),
         ], titles=("action units", "emotions", "eyes, head", "individual"))
         tabs.layout.width = "400px"
-        self.widget = ipw.VBox([
-            ipw.HBox([self.viewer.widget, tabs]), self.readout, self.message.widget])
-        self.widget.add_class("anima-face-lab")
-        self._update()
+        sliders = [*self.au_sliders.values(), *self.emotion_sliders.values(), self.eye_opening,
+                   self.gaze_yaw, self.gaze_pitch, self.head_yaw, self.head_pitch, self.head_roll]
+        self._start([ipw.HBox([self.viewer.widget, tabs]), self.readout], [], watch=sliders,
+                    throttle=0.0, css_class="anima-face-lab")
 
     # -- the control panels ---------------------------------------------------------------
     def _au_panel(self) -> ipw.VBox:
@@ -290,8 +306,10 @@ class FaceLab:
                 row = []
                 for key in keys:
                     label = {"L": "left", "R": "right"}[key[-1]] if au.sided else "intensity"
-                    s = _slider(label, 0.0, 1.0, css=f"anima-au-{key.lower()}", width="185px")
-                    s.observe(self._on_au(key), names="value")
+                    # two to a row inside the tab: narrow labels leave the track its width
+                    s = _slider(label, 0.0, 1.0, css=f"anima-au-{key.lower()}", width="165px",
+                                label_width="34px")
+                    s.observe(self._mirror(key), names="value")
                     self.au_sliders[key] = s
                     row.append(s)
                 rows.append(ipw.HBox(row))
@@ -304,8 +322,6 @@ class FaceLab:
         self.emotion_sliders = {
             name: _slider(name, 0.0, 1.0, css=f"anima-emotion-{name}")
             for name in EMOTIONS if name != "neutral"}
-        for s in self.emotion_sliders.values():
-            s.observe(self._update, names="value")
         self.mood = ipw.ToggleButtons(options=["neutral", "slightly sad", "angrily surprised",
                                                "happy"], value=None, style={"button_width": "120px"})
         self.mood.observe(self._on_mood, names="value")
@@ -321,8 +337,6 @@ class FaceLab:
         self.head_roll = _slider("head tilt (°)", -25.0, 25.0, step=1.0)
         expressive = [self.eye_opening, self.gaze_yaw, self.gaze_pitch,
                       self.head_yaw, self.head_pitch, self.head_roll]
-        for s in expressive:
-            s.observe(self._update, names="value")
         return ipw.VBox(expressive)
 
     def _individual_panel(self) -> ipw.VBox:
@@ -341,18 +355,18 @@ class FaceLab:
         return ipw.VBox([self.preset, *self.conform_sliders.values()])
 
     # -- callbacks ----------------------------------------------------------------------
-    def _on_au(self, key: str):
+    def _mirror(self, key: str):
+        """A callback moving the other side of a sided AU with this one (when symmetric);
+        registered before the base's, so the face updates once, with both sides moved."""
         def callback(change) -> None:
-            if self._setting:
+            if self._setting or not (self.symmetric.value and key[-1] in "LR"):
                 return
-            if self.symmetric.value and key[-1] in "LR":
-                other = self.au_sliders[key[:-1] + ("R" if key[-1] == "L" else "L")]
-                self._setting = True
-                try:
-                    other.value = change["new"]
-                finally:
-                    self._setting = False
-            self._update()
+            other = self.au_sliders[key[:-1] + ("R" if key[-1] == "L" else "L")]
+            self._setting = True
+            try:
+                other.value = change["new"]
+            finally:
+                self._setting = False
         return callback
 
     def _on_mood(self, change) -> None:
@@ -400,7 +414,7 @@ class FaceLab:
                     self.au_sliders[k].value = float(value)
         finally:
             self._setting = False
-        self._update()
+        self.update()
 
     def set_emotions(self, weights: Mapping[str, float]) -> None:
         """Set the emotion sliders to ``weights`` (others to 0)."""
@@ -410,7 +424,7 @@ class FaceLab:
                 s.value = float(weights.get(name, 0.0))
         finally:
             self._setting = False
-        self._update()
+        self.update()
 
     def set_face(self, face: Face) -> None:
         """Show another individual (same topology): replaces positions and morph targets."""
@@ -425,63 +439,71 @@ class FaceLab:
                     eye.scale = (face.eye.radius / self._generic.eye.radius,) * 3
         self.face = face
         self._blended = True  # force the position buffer to be rewritten
-        self._update()
+        self.update()
 
-    def _update(self, _change=None) -> None:
+    def compute(self) -> FacePose:
+        """The core's pose for the sliders: AU intensities, emotions, eyes and head."""
+        units = {k: s.value for k, s in self.au_sliders.items() if s.value}
+        emotions = {k: s.value for k, s in self.emotion_sliders.items() if s.value}
+        raw = dict(units)
+        for name, w in emotions.items():
+            for comp, a in mix_emotions({name: w}).items():
+                raw[comp] = raw.get(comp, 0.0) + a
+        result = pose(self.face, units, emotions=emotions, eye_opening=self.eye_opening.value,
+                      gaze=(self.gaze_yaw.value, self.gaze_pitch.value))
+        q, position = head_transform(self.face, *np.radians(
+            [self.head_yaw.value, self.head_pitch.value, self.head_roll.value]))
+        over = {k: v for k, v in raw.items() if v > 1.0 + 1e-9}
+        return FacePose(result, np.asarray(q), np.asarray(position), over)
+
+    def show(self, state: FacePose) -> None:
+        """Morph targets when three.js can blend them, else the core's blended positions."""
+        result = state.result
+        self.weights = dict(result.action_units)
+        influences, active = morph_influences(self.weights)
+        geometry = self.mesh.geometry
+        if active <= MAX_INFLUENCES:
+            self.path = "morph"
+            if self._blended:
+                geometry.attributes["position"].array = float32_array("vertices", self.face.vertices)
+                geometry.attributes["normal"].array = float32_array("normals", self.face.normals)
+                self._blended = False
+            self.mesh.morphTargetInfluences = [float(x) for x in influences]
+        else:
+            self.path = "blend"
+            self.mesh.morphTargetInfluences = [0.0] * len(MORPH_KEYS)
+            geometry.attributes["position"].array = float32_array("blend", result.vertices)
+            geometry.attributes["normal"].array = float32_array(
+                "normals", vertex_normals(result.vertices, self.face.faces))
+            self._blended = True
+        for eye, q in zip(self.eyes, result.eye_quats, strict=True):
+            eye.quaternion = threejs_quat_tuple(q)
+        with self.head.hold_sync():
+            self.head.quaternion = threejs_quat_tuple(state.head_quat)
+            self.head.position = tuple(map(float, state.head_position))
+        shown = ", ".join(f"{k} {v:.2f}" for k, v in sorted(self.weights.items()) if v) or "neutral"
+        how = (f"{active} morph targets blended by three.js" if self.path == "morph" else
+               f"{active} targets needed, more than three.js r97's {MAX_INFLUENCES}: "
+               "positions written from the core's blend")
+        self.readout.value = f"<b>{how}</b> · {shown}"
+
+    def update(self) -> None:
+        """Pose the face from the sliders (not while the lab moves its own sliders); a note
+        follows when AU halves saturate."""
         if self._setting:
             return
-        over: dict[str, float] = {}
-        with self.message.catching():
-            units = {k: s.value for k, s in self.au_sliders.items() if s.value}
-            emotions = {k: s.value for k, s in self.emotion_sliders.items() if s.value}
-            raw = dict(units)
-            for name, w in emotions.items():
-                for comp, a in mix_emotions({name: w}).items():
-                    raw[comp] = raw.get(comp, 0.0) + a
-            result = pose(self.face, units, emotions=emotions, eye_opening=self.eye_opening.value,
-                          gaze=(self.gaze_yaw.value, self.gaze_pitch.value))
-            self.weights = dict(result.action_units)
-            influences, active = morph_influences(self.weights)
-            geometry = self.mesh.geometry
-            if active <= MAX_INFLUENCES:
-                self.path = "morph"
-                if self._blended:
-                    geometry.attributes["position"].array = float32_array("vertices", self.face.vertices)
-                    geometry.attributes["normal"].array = float32_array("normals", self.face.normals)
-                    self._blended = False
-                self.mesh.morphTargetInfluences = [float(x) for x in influences]
-            else:
-                self.path = "blend"
-                self.mesh.morphTargetInfluences = [0.0] * len(MORPH_KEYS)
-                geometry.attributes["position"].array = float32_array("blend", result.vertices)
-                geometry.attributes["normal"].array = float32_array(
-                    "normals", vertex_normals(result.vertices, self.face.faces))
-                self._blended = True
-            for eye, q in zip(self.eyes, result.eye_quats):
-                eye.quaternion = threejs_quat_tuple(q)
-            q, position = head_transform(self.face, *np.radians(
-                [self.head_yaw.value, self.head_pitch.value, self.head_roll.value]))
-            with self.head.hold_sync():
-                self.head.quaternion = threejs_quat_tuple(q)
-                self.head.position = tuple(map(float, position))
-            shown = ", ".join(f"{k} {v:.2f}" for k, v in sorted(self.weights.items()) if v) or "neutral"
-            how = (f"{active} morph targets blended by three.js" if self.path == "morph" else
-                   f"{active} targets needed, more than three.js r97's {MAX_INFLUENCES}: "
-                   "positions written from the core's blend")
-            self.readout.value = f"<b>{how}</b> · {shown}"
-            over = {k: v for k, v in raw.items() if v > 1.0 + 1e-9}
-        if over and not self.message.text:  # after `catching()`, which clears on success
+        before = self.state
+        super().update()
+        over = self.state.saturated if self.state is not before else {}
+        if over and not self.message.text:  # after the guard, which clears on success
             key, value = max(over.items(), key=lambda kv: kv[1])
             self.message.show(
                 f"{len(over)} AU halves sum past 1 (largest {key} at {value:.2f}); "
                 "saturated at 1: a muscle contracts at most fully", "info")
 
-    def _repr_mimebundle_(self, **kwargs):
-        return self.widget._repr_mimebundle_(**kwargs)
-
 
 def lip_sync_influences(clip, keys: Sequence[str], fps: float = LIP_SYNC_FPS):
-    """Sample a lip-sync clip as morph influences: times (m,) and values (m, len(keys)).
+    """Sample a lip-sync clip as morph influences: times (m,) and values (m, len(morph_keys)).
 
     ``keys`` are two-sided or midline :data:`MORPH_KEYS` entries; the visemes are symmetric,
     so each key's intensity is that of its (equal) halves.
@@ -496,7 +518,7 @@ def lip_sync_influences(clip, keys: Sequence[str], fps: float = LIP_SYNC_FPS):
     return t, np.stack(cols, axis=1)
 
 
-class LipSyncView:
+class LipSyncView(Lab):
     """A phoneme track played on the face in 3D, with play, pause and a scrubber.
 
     The clip is sampled once at :data:`LIP_SYNC_FPS` as morph influences (:attr:`influences`);
@@ -512,41 +534,43 @@ class LipSyncView:
     Attributes
     ----------
     clip : sandbox.face.visemes.LipSync
-    keys : tuple of str
+    morph_keys : tuple of str
         The morph targets the clip animates.
     times, influences : ndarray
-        The frames: (m,) seconds and (m, len(keys)).
+        The frames: (m,) seconds and (m, len(morph_keys)).
     player : widgets.base.timer_player.TimerPlayer
         Play, Pause and the scrubber; ``player.seek(t)`` shows the mouth at ``t`` seconds.
     message : MessageLine
-    widget : ipywidgets.VBox
     """
 
     def __init__(self, phonemes=DEMO_PHRASE, density: float = 0.8, width: int = 620,
                  height: int = 460) -> None:
+        super().__init__()
         self.clip = lip_sync_track(phonemes)
         self.face = generic_face(density)
         self.viewer = _face_viewer(width, height)
-        self.keys = ("AU10", "AU17", "AU18", "AU20", "AU22", "AU23", "AU24", "AU25", "AU26")
-        self.mesh = face_mesh(self.face, keys=self.keys)
+        self.morph_keys = ("AU10", "AU17", "AU18", "AU20", "AU22", "AU23", "AU24", "AU25", "AU26")
+        self.mesh = face_mesh(self.face, keys=self.morph_keys)
         self.viewer.add(self.mesh)
         for s, c in zip(("left", "right"), self.face.eye_centers):
             self.viewer.add(_eye_mesh(self.face, f"eye-{s}", c))
-        self.times, self.influences = lip_sync_influences(self.clip, self.keys)
-        self.message = MessageLine()
-        self.player = TimerPlayer(self.times, self.show_frame, LIP_SYNC_FPS, message=self.message)
         words = " ".join(p for p, _, _ in phonemes)
         caption = ipw.HTML(f"phonemes: <code>{words}</code> · visemes: {' '.join(self.clip.visemes)}")
-        self.widget = ipw.VBox([self.viewer.widget, self.player.widget, caption, self.message.widget])
-        self.widget.add_class("anima-lipsync")
+        self._start(lambda: [self.viewer.widget, self.player.widget, caption], [],
+                    css_class="anima-lipsync")
+
+    def compute(self) -> tuple[np.ndarray, np.ndarray]:
+        """The clip's frames: times (m,) and morph influences (m, len(morph_keys))."""
+        return lip_sync_influences(self.clip, self.morph_keys)
+
+    def show(self, state: tuple[np.ndarray, np.ndarray]) -> None:
+        """A timer player over the frames."""
+        self.times, self.influences = state
+        self.player = TimerPlayer(self.times, self.show_frame, LIP_SYNC_FPS, message=self.message)
 
     def show_frame(self, i: int) -> None:
         """Show the mouth of frame ``i`` (at ``times[i]``)."""
         self.mesh.morphTargetInfluences = [float(x) for x in self.influences[i]]
-
-    def _repr_mimebundle_(self, **kwargs):
-        return self.widget._repr_mimebundle_(**kwargs)
-
 
 def default_expression_tracks() -> dict[str, Track]:
     """Three keyed expressive parameters over 3.2 s: a glance left and back, a blink, a smile.
@@ -623,7 +647,7 @@ def expression_frames(face: Face, tracks: Mapping[str, Track], fps: float = LIP_
     return times, weights, head
 
 
-class ExpressionKeysView:
+class ExpressionKeysView(Lab):
     """Expressive parameters keyed like any other parameter (§17.4.1), played on the face.
 
     Head yaw, eye opening and emotion weights are :class:`sandbox.keyframing.track.Track` objects;
@@ -641,21 +665,21 @@ class ExpressionKeysView:
     Attributes
     ----------
     tracks : dict of str to Track
-    keys : tuple of str
+    morph_keys : tuple of str
         The morph targets used (those some frame needs, in :data:`MORPH_KEYS` order).
     times : ndarray, shape (m,)
-    influences : ndarray, shape (m, len(keys))
+    influences : ndarray, shape (m, len(morph_keys))
     head_frames : ndarray, shape (m, 7)
         Head quaternion [s, x, y, z] and position per frame.
     mesh, head : pythreejs.Mesh, pythreejs.Group
     player : widgets.base.timer_player.TimerPlayer
         As for :class:`LipSyncView`.
     message : MessageLine
-    widget : ipywidgets.VBox
     """
 
     def __init__(self, tracks: Mapping[str, Track] | None = None, density: float = 0.8,
                  width: int = 620, height: int = 460) -> None:
+        super().__init__()
         self.tracks = dict(default_expression_tracks() if tracks is None else tracks)
         self.face = generic_face(density)
         self.times, weights, self.head_frames = expression_frames(self.face, self.tracks)
@@ -663,23 +687,29 @@ class ExpressionKeysView:
         used = np.flatnonzero(np.any(full != 0.0, axis=0))
         if used.size == 0:
             used = np.array([_INDEX["AU26"]])
-        self.keys = tuple(MORPH_KEYS[i] for i in used)
+        self.morph_keys = tuple(MORPH_KEYS[i] for i in used)
         self.influences = full[:, used]
         if max(np.count_nonzero(row) for row in self.influences) > MAX_INFLUENCES:
             raise ValueError(f"tracks: a frame needs more than {MAX_INFLUENCES} morph targets; "
                              "key fewer emotions at once")
         self.viewer = _face_viewer(width, height)
-        self.mesh = face_mesh(self.face, keys=self.keys)
+        self.mesh = face_mesh(self.face, keys=self.morph_keys)
         eyes = [_eye_mesh(self.face, f"eye-{s}", c)
                 for s, c in zip(("left", "right"), self.face.eye_centers)]
         self.head = p3.Group(children=[self.mesh, *eyes], name="head")
         self.viewer.add(self.head)
-        self.message = MessageLine()
-        self.player = TimerPlayer(self.times, self.show_frame, LIP_SYNC_FPS, message=self.message)
         names = ", ".join(f"{k} ({tr.keys.times.size} keys)" for k, tr in self.tracks.items())
-        caption = ipw.HTML(f"keyed: {names} · morph targets: {' '.join(self.keys)}")
-        self.widget = ipw.VBox([self.viewer.widget, self.player.widget, caption, self.message.widget])
-        self.widget.add_class("anima-expression-keys")
+        caption = ipw.HTML(f"keyed: {names} · morph targets: {' '.join(self.morph_keys)}")
+        self._start(lambda: [self.viewer.widget, self.player.widget, caption], [],
+                    css_class="anima-expression-keys")
+
+    def compute(self) -> np.ndarray:
+        """The frame times (m,) the player steps through (the frames are made once)."""
+        return self.times
+
+    def show(self, state: np.ndarray) -> None:
+        """A timer player over the frames, showing the first."""
+        self.player = TimerPlayer(state, self.show_frame, LIP_SYNC_FPS, message=self.message)
         self.show_frame(0)
 
     def show_frame(self, i: int) -> None:
@@ -688,6 +718,3 @@ class ExpressionKeysView:
             self.head.quaternion = threejs_quat_tuple(self.head_frames[i, :4])
             self.head.position = tuple(map(float, self.head_frames[i, 4:]))
         self.mesh.morphTargetInfluences = [float(x) for x in self.influences[i]]
-
-    def _repr_mimebundle_(self, **kwargs):
-        return self.widget._repr_mimebundle_(**kwargs)

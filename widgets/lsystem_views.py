@@ -22,7 +22,7 @@ from sandbox.lsystems import EXAMPLES, LSystem, TurtleDrawing, parse_stages, tur
 
 from .base.controls import slider
 from .base.convert import float32_array
-from .base.messages import MessageLine
+from .base.lab import Lab
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
 from .base.style import BARK_BROWN, LEAF_GREEN, MINT, MIST, RUST
@@ -134,7 +134,7 @@ def plant_objects(d: TurtleDrawing, name: str, scale: float = 1.0, leaf_length: 
 
 
 # -- the lab ------------------------------------------------------------------------------------
-class PlantLab:
+class PlantLab(Lab):
     """Type a grammar, see the plant in 3D, and play its growth step by step.
 
     Parameters
@@ -162,7 +162,6 @@ class PlantLab:
     viewer : Viewer3D
     player : ClipPlayer
     message : MessageLine
-    widget : ipywidgets.VBox
 
     Taught in: chapters/13_lsystems.ipynb
     """
@@ -171,13 +170,14 @@ class PlantLab:
                  width: int = 680, height: int = 430) -> None:
         if example not in EXAMPLES:
             raise ValueError(f"`example` must be one of {', '.join(map(repr, EXAMPLES))}; got {example!r}")
+        super().__init__()
         self.seconds_per_step = float(seconds_per_step)
-        self.message = MessageLine()
         self._version = 0
         self._holding = False
         self.strings: list[str] = []
         self.drawings: list[TurtleDrawing] = []
         self._objects: list = []
+        self.player: ClipPlayer | None = None
         self.examples = ipw.Dropdown(options=list(EXAMPLES), value=example, description="example",
                                      layout=ipw.Layout(width="300px"))
         self.axiom = ipw.Text(description="axiom", continuous_update=False, layout=ipw.Layout(width="300px"))
@@ -195,21 +195,12 @@ class PlantLab:
         self.viewer = Viewer3D(width, height, camera_position=(2.6, 1.9, 3.0), target=(0.0, 1.05, 0.0),
                                grid_size=4.0, grid_divisions=8, axes_size=0.0, background=MIST)
         self._load_example(example, rebuild=False)
-        self.rebuild()
-        self.player = ClipPlayer(self.viewer, self._tracks(), loop=True)
-        self.player.seek(self.player.duration * 0.999)  # show the grown plant first
         self.examples.observe(lambda c: self._load_example(c["new"]), "value")
-        for w in (self.axiom, self.productions, self.angle, self.steps, self.seed):
-            w.observe(lambda _c: self.update(), "value")
-        self.widget = ipw.VBox([
-            ipw.HBox([self.examples, self.axiom]),
-            self.productions,
-            ipw.HBox([self.angle, self.steps, self.seed]),
-            self.player.widget,
-            self.info,
-            self.message.widget,
-        ])
-        self.widget.add_class("anima-plant-lab")
+        self._start(lambda: [self.player.widget, self.info],
+                    [[self.examples, self.axiom], [self.productions],
+                     [self.angle, self.steps, self.seed]],
+                    watch=[self.axiom, self.productions, self.angle, self.steps, self.seed],
+                    throttle=0.0, css_class="anima-plant-lab")
 
     # -- editing -------------------------------------------------------------------------------
     def _load_example(self, name: str, rebuild: bool = True) -> None:
@@ -238,8 +229,9 @@ class PlantLab:
         base, stages = parse_stages(self.productions.value)
         return LSystem(self.axiom.value, base, stages=stages, max_length=2_000_000)
 
-    def rebuild(self) -> None:
-        """Derive, draw every step, and put the plants in the scene (raises on bad input)."""
+    def compute(self) -> tuple[list[str], list[TurtleDrawing]]:
+        """Derive the grammar in the boxes and draw every step (raises ValueError on bad
+        input or a plant too big for the view); returns ``(strings, drawings)``."""
         system = self.lsystem()
         rng = np.random.default_rng(int(self.seed.value))
         strings = system.derivation(int(self.steps.value), rng=rng)
@@ -248,6 +240,11 @@ class PlantLab:
         if total > MAX_SEGMENTS:
             raise ValueError(f"{len(strings) - 1} steps draw {total:,} segments, more than the 3D view's "
                              f"{MAX_SEGMENTS:,}; lower `steps`")
+        return strings, drawings
+
+    def show(self, state: tuple[list[str], list[TurtleDrawing]]) -> None:
+        """Put the plants of every step in the scene and play their growth (grown plant first)."""
+        strings, drawings = state
         final = drawings[-1]
         extent = np.concatenate([final.segments.reshape(-1, 3), final.leaves, np.zeros((1, 3))])
         size = float(np.max(extent.max(axis=0) - extent.min(axis=0)))
@@ -270,15 +267,16 @@ class PlantLab:
         self.strings, self.drawings = strings, drawings
         self.info.value = (f"{len(strings) - 1} steps · {len(strings[-1]):,} symbols · "
                            f"{final.segments.shape[0]:,} branches · {final.leaves.shape[0]:,} leaves")
+        if self.player is None:
+            self.player = ClipPlayer(self.viewer, self._tracks(), loop=True)
+        else:
+            self.player.set_tracks(self._tracks())
+        self.player.seek(self.player.duration * 0.999)  # show the grown plant first
 
     def update(self) -> None:
         """Rebuild from the boxes; a malformed grammar becomes a message and the plant stays."""
-        if self._holding:
-            return
-        with self.message.catching():
-            self.rebuild()
-            self.player.set_tracks(self._tracks())
-            self.player.seek(self.player.duration * 0.999)
+        if not self._holding:
+            super().update()
 
     def _tracks(self) -> dict:
         """Scale keys per object: step k shows during [k T, (k + 1) T) (the last one to the end),
@@ -305,10 +303,6 @@ class PlantLab:
             for obj in pair:
                 out[obj] = {"scale": (times, np.repeat(size[:, None], 3, axis=1))}
         return out
-
-    def _repr_mimebundle_(self, **kwargs):
-        return self.widget._repr_mimebundle_(**kwargs)
-
 
 def show_plant(example: str = "3D bush", **kwargs) -> PlantLab:
     """One call: a :class:`PlantLab` (display it as the cell's last value)."""

@@ -32,6 +32,7 @@ from .heading import (
 )
 from .neighbours import (
     Neighbours,
+    PairSearch,
     find_neighbours,
     nearest_neighbour_distances,
 )
@@ -77,6 +78,7 @@ __all__ = [
     "Neighbours",
     "obstacle_course",
     "order_parameter",
+    "PairSearch",
     "path_velocity",
     "PathGoal",
     "PlaneObstacle",

@@ -32,6 +32,7 @@ Taught in: chapters/14_flocking.ipynb
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,11 +52,21 @@ from ..vectors import (
 )
 from . import _kernel
 
-__all__ = ["MAX_PAIRS", "Neighbours", "find_neighbours", "nearest_neighbour_distances"]
+__all__ = [
+    "MAX_PAIRS",
+    "Neighbours",
+    "PairSearch",
+    "find_neighbours",
+    "nearest_neighbour_distances",
+]
 
 MAX_PAIRS = 20_000_000
 """Largest expected number of neighbour pairs (memory guard); raise it on purpose
 (``sandbox.flocking.neighbours.MAX_PAIRS = ...``: :func:`find_neighbours` reads it here)."""
+
+
+PairSearch = Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]
+"""A pair search ``(p (n, 3), radius) -> (a, b)``: the pairs a < b within ``radius``."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,7 +219,7 @@ def find_neighbours(
     v: npt.ArrayLike | None = None,
     fov: float = 360.0,
     max_neighbours: int | None = None,
-    method: str = "kdtree",
+    method: str | PairSearch = "kdtree",
 ) -> Neighbours:
     """Each boid's visible neighbours: within ``radius`` and inside its cone of vision.
 
@@ -226,9 +237,11 @@ def find_neighbours(
         Full angle of the cone of vision, degrees.
     max_neighbours : int, optional
         Keep only the nearest this many visible mates of each boid.
-    method : {"kdtree", "brute"}
-        scipy's ``cKDTree.query_pairs`` (about N log N) or measuring every pair with scipy's
-        ``cdist`` (N^2; a baseline in benchmarks/bench_boids.py).
+    method : {"kdtree", "brute"} or callable
+        scipy's ``cKDTree.query_pairs`` (about N log N), measuring every pair with scipy's
+        ``cdist`` (N^2; a baseline in benchmarks/bench_boids.py), or a pair search of your
+        own, ``method(p, radius) -> (a, b)``: index arrays of the pairs a < b within
+        ``radius`` (the cone of vision and ``max_neighbours`` are applied after it).
 
     Returns
     -------
@@ -253,7 +266,8 @@ def find_neighbours(
     fov = bounded_in_range("fov", fov, 0.0, 360.0)
     if max_neighbours is not None:
         max_neighbours = check_int("max_neighbours", max_neighbours, low=1)
-    check_choice("method", method, ("kdtree", "brute"))
+    if not callable(method):
+        check_choice("method", method, ("kdtree", "brute"))
     if v is not None:
         v = check_points("v", v, n)
     elif fov < 360.0:
@@ -277,7 +291,9 @@ def find_neighbours(
     return Neighbours._trusted(i, j, offset, distance, n)
 
 
-def _candidate_pairs(p: np.ndarray, radius: float, method: str) -> tuple[np.ndarray, np.ndarray]:
+def _candidate_pairs(
+    p: np.ndarray, radius: float, method: str | PairSearch
+) -> tuple[np.ndarray, np.ndarray]:
     """Pairs a < b of points within ``radius``, after the :data:`MAX_PAIRS` guard."""
     n = p.shape[0]
     tree = None
@@ -290,6 +306,8 @@ def _candidate_pairs(p: np.ndarray, radius: float, method: str) -> tuple[np.ndar
                 f"pairs, above the limit {MAX_PAIRS:,} (lower the radius or raise "
                 "sandbox.flocking.neighbours.MAX_PAIRS)"
             )
+    if callable(method):
+        return _checked_pairs(method(p, radius), n)
     if method != "kdtree":
         return _brute_pairs(p, radius)
     if tree is None:
@@ -298,6 +316,29 @@ def _candidate_pairs(p: np.ndarray, radius: float, method: str) -> tuple[np.ndar
         tree = cKDTree(p, balanced_tree=False, compact_nodes=False)
     found = tree.query_pairs(radius, output_type="ndarray")
     return found[:, 0], found[:, 1]
+
+
+def _checked_pairs(pairs: object, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """A pair search's answer as two index arrays a < b in [0, n) (raises ValueError)."""
+    try:
+        a, b = (np.asarray(x) for x in pairs)  # type: ignore[attr-defined]
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"`method` must return two index arrays (a, b); got {type(pairs).__name__}"
+        ) from None
+    if (
+        a.shape != b.shape
+        or a.ndim != 1
+        or not np.issubdtype(a.dtype, np.integer)
+        or not np.issubdtype(b.dtype, np.integer)
+    ):
+        raise ValueError(
+            "`method` must return two integer arrays of one shape (m,); "
+            f"got {a.dtype} {a.shape} and {b.dtype} {b.shape}"
+        )
+    if a.size and (a.min() < 0 or b.max() >= n or np.any(a >= b)):
+        raise ValueError(f"`method` must return pairs a < b of indices in [0, {n}); got others")
+    return a.astype(np.intp, copy=False), b.astype(np.intp, copy=False)
 
 
 def _in_view(

@@ -1,5 +1,5 @@
-"""No private name (``_x``) is imported from another module, in the core, the views or the
-chapters. A package may import its own private modules (``from . import _bitpacked``) and the
+"""No private name (``_x``) is imported from another module, or reached as an attribute of an
+imported module, in the core, the views, the chapters, the benchmarks or the scripts. A package may import its own private modules (``from . import _bitpacked``) and the
 public names they define; what several modules share is a public, documented name.
 """
 
@@ -56,6 +56,26 @@ def private_imports(source: str, package: str) -> list[str]:
     return found
 
 
+def private_attributes(source: str, package: str) -> list[str]:
+    """``module._x`` reached through a module of the project imported by ``source``."""
+    tree = ast.parse(source)
+    modules = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            for module, name in _imports(node, package):
+                alias = next(a for a in node.names if a.name == name)
+                if module.startswith(("sandbox", "widgets")) and _is_module(f"{module}.{name}"):
+                    modules[alias.asname or name] = f"{module}.{name}"
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith(("sandbox", "widgets")) and alias.asname:
+                    modules[alias.asname] = alias.name
+    return [f"{modules[node.value.id]}.{node.attr}" for node in ast.walk(tree)
+            if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
+            and node.value.id in modules and node.attr.startswith("_")
+            and not node.attr.startswith("__")]
+
+
 def test_the_check_finds_what_it_should():
     assert private_imports("from .skeleton import _norms", "sandbox.kinematics") == [
         "sandbox.kinematics.skeleton._norms"]
@@ -65,14 +85,22 @@ def test_the_check_finds_what_it_should():
         "sandbox.automata._bitpacked.pack_board"]
     assert private_imports("from sandbox.face import _sculpt", "widgets") == [
         "sandbox.face._sculpt"]
+    patched = "from sandbox.flocking import neighbours as nb\nnb._brute_pairs = None\nnb.MAX_PAIRS"
+    assert private_attributes(patched, "benchmarks") == ["sandbox.flocking.neighbours._brute_pairs"]
+    assert private_attributes("import sandbox.automata.life as life\nlife._as_cells", "scripts") == [
+        "sandbox.automata.life._as_cells"]
+    assert private_attributes("from sandbox.flocking import Flock\nFlock._x", "benchmarks") == []
 
 
 def test_no_private_name_is_imported_from_another_module():
     found = []
-    for top in ("sandbox", "widgets"):
+    for top in ("sandbox", "widgets", "benchmarks", "scripts"):
         for path in sorted((ROOT / top).rglob("*.py")):
             module, package = _module_name(path)
-            found += [f"{module} <- {name}" for name in private_imports(path.read_text(), package)]
+            source = path.read_text()
+            found += [f"{module} <- {name}" for name in private_imports(source, package)]
+            if top in ("benchmarks", "scripts"):
+                found += [f"{module} <- {name}" for name in private_attributes(source, package)]
     for path in sorted((ROOT / "chapters").glob("*.ipynb")):
         for cell in json.loads(path.read_text())["cells"]:
             if cell["cell_type"] == "code":

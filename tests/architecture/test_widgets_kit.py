@@ -22,3 +22,45 @@ def test_sliders_come_from_the_factory_only():
     found = [f"{p.relative_to(ROOT)}: {m.group(0)}" for p in VIEWS if p.name != "controls.py"
              for m in SLIDER.finditer(p.read_text())]
     assert found == []
+
+
+def _lab_classes():
+    """Every Lab subclass defined in widgets/ (the kit's own bases excluded)."""
+    import importlib
+    import inspect
+
+    from widgets.base.lab import ClipView, Lab
+
+    found = []
+    for path in sorted((ROOT / "widgets").glob("*.py")):
+        module = importlib.import_module(f"widgets.{path.stem}")
+        for _name, cls in inspect.getmembers(module, inspect.isclass):
+            if (issubclass(cls, Lab) and cls not in (Lab, ClipView)
+                    and cls.__module__ == module.__name__):
+                found.append(cls)
+    return found
+
+
+def test_labs_do_not_shadow_what_a_widget_already_means():
+    """A lab is an ipywidgets.VBox: an attribute such as ``keys`` or ``layout`` set on it
+    would silently break how the browser receives it."""
+    import ast
+    import inspect
+
+    import ipywidgets as ipw
+
+    taken = set(dir(ipw.VBox)) | set(ipw.VBox.class_trait_names())
+    labs = _lab_classes()
+    assert len(labs) >= 10
+    clashes = []
+    for cls in labs:
+        for node in ast.walk(ast.parse(inspect.getsource(cls))):
+            targets = node.targets if isinstance(node, ast.Assign) else (
+                [node.target] if isinstance(node, ast.AnnAssign | ast.AugAssign) else [])
+            for target in targets:
+                for leaf in ast.walk(target):
+                    if (isinstance(leaf, ast.Attribute) and isinstance(leaf.value, ast.Name)
+                            and leaf.value.id == "self" and leaf.attr in taken
+                            and leaf.attr not in ("children",)):
+                        clashes.append(f"{cls.__name__}.{leaf.attr}")
+    assert clashes == []

@@ -150,32 +150,32 @@ def test_lip_sync_frames_follow_the_core():
     assert max(np.count_nonzero(row) for row in view.influences) <= MAX_INFLUENCES
     # at the apex of "OW" (0.56 s) the mouth is O: lips part, jaw half open, rounded
     view.player.seek(0.56)
-    row = dict(zip(view.keys, view.mesh.morphTargetInfluences))
+    row = dict(zip(view.morph_keys, view.mesh.morphTargetInfluences))
     assert row["AU25"] > 0.9 and row["AU22"] > 0.5
     shown = view.face.vertices + sum(
         w * (np.asarray(a.array) - view.face.vertices)
         for w, a in zip(view.mesh.morphTargetInfluences, view.mesh.geometry.morphAttributes["position"]))
-    weights = {key: float(w) for key, w in zip(view.keys, view.mesh.morphTargetInfluences) if w}
+    weights = {key: float(w) for key, w in zip(view.morph_keys, view.mesh.morphTargetInfluences) if w}
     np.testing.assert_allclose(shown, blend(view.face, weights), atol=1e-5)
     view.player.play()  # no event loop here: shows the end, the mouth at rest
     assert np.allclose(view.mesh.morphTargetInfluences, 0.0, atol=1e-9)
     assert view.player.time_slider.value == pytest.approx(view.times[-1])  # the timeline follows
     view.player.time_slider.value = 0.56  # a drag of the scrubber shows that frame
-    assert dict(zip(view.keys, view.mesh.morphTargetInfluences))["AU25"] > 0.9
-    assert view.player.widget in view.widget.children and view.message.widget in view.widget.children
+    assert dict(zip(view.morph_keys, view.mesh.morphTargetInfluences))["AU25"] > 0.9
+    assert view.player.widget in view.children and view.message.widget in view.children
 
 
 def test_expression_keys_follow_the_tracks_through_the_core():
     tracks = default_expression_tracks()
     view = ExpressionKeysView(density=DENSITY)
-    assert set(view.keys) <= set(MORPH_KEYS) and "AU12" in view.keys
+    assert set(view.morph_keys) <= set(MORPH_KEYS) and "AU12" in view.morph_keys
     for i in (0, 20, 30, 45, 70):
         t = float(view.times[i])
         view.show_frame(i)
         expected = pose(view.face, emotions={"happiness": max(0.0, float(tracks["happiness"](t)))},
                         eye_opening=float(tracks["eye opening"](t)))
         infl, _ = morph_influences(expected.action_units)
-        shipped = dict(zip(view.keys, view.mesh.morphTargetInfluences))
+        shipped = dict(zip(view.morph_keys, view.mesh.morphTargetInfluences))
         for key, value in zip(MORPH_KEYS, infl):
             assert shipped.get(key, 0.0) == pytest.approx(value, abs=1e-12), (t, key)
         q, position = head_transform(view.face, float(tracks["head yaw"](t)), 0.0, 0.0)
@@ -183,8 +183,8 @@ def test_expression_keys_follow_the_tracks_through_the_core():
         assert view.head.position == pytest.approx(tuple(position), abs=1e-12)
     # the blink key (t = 1.0 s, a frame) closes the eyes fully; the smile reaches full AU12
     view.player.seek(1.0)
-    assert dict(zip(view.keys, view.mesh.morphTargetInfluences))["AU43"] == pytest.approx(1.0)
-    assert view.influences[:, view.keys.index("AU12")].max() == pytest.approx(1.0)
+    assert dict(zip(view.morph_keys, view.mesh.morphTargetInfluences))["AU43"] == pytest.approx(1.0)
+    assert view.influences[:, view.morph_keys.index("AU12")].max() == pytest.approx(1.0)
     view.player.play()  # no event loop: shows the last frame, head straight, face at rest
     assert np.allclose(view.mesh.morphTargetInfluences, 0.0, atol=1e-9)
     assert view.player.time_slider.value == pytest.approx(view.times[-1])

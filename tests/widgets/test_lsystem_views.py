@@ -4,8 +4,8 @@ PlantLab editor (edits rebuild through the core, malformed grammars become messa
 import numpy as np
 import pytest
 
-from sandbox.lsystems import CHAPTER_CHOICES, example, EXAMPLES
-from sandbox.lsystems import turtle
+from sandbox.lsystems import CHAPTER_CHOICES, EXAMPLES, example, turtle
+from widgets.base.lab import Lab
 from widgets.lsystem_views import PlantLab, derivation_figure, plant_objects
 
 
@@ -98,3 +98,11 @@ def test_lab_examples_and_stages():
     assert lab.message.text == "" and lab.drawings[-1].leaves.shape[0] > 10
     with pytest.raises(ValueError, match="must be one of"):
         PlantLab("oak")
+
+
+def test_lab_is_a_lab_and_an_example_rebuilds_once(lab):
+    assert isinstance(lab, Lab)
+    assert lab.children[0] is lab.player.widget and lab.children[-1] is lab.message.widget
+    version = lab._version
+    lab.examples.value = "parametric tree"  # four boxes change: one rebuild
+    assert lab._version == version + 1 and lab.state[0] is lab.strings

@@ -71,18 +71,41 @@ def test_neighbour_reference_values():
     nb = find_neighbours([[0, 0, 0], [1, 0, 0], [-1, 0, 0]], 2.0, [[1, 0, 0]] * 3, fov=90.0)
     assert sorted(as_sets(nb)[0]) == [1]
 
-def test_the_pair_guard_and_the_brute_baseline_are_looked_up_in_neighbours(monkeypatch):
+def test_the_pair_guard_is_looked_up_in_neighbours(monkeypatch):
     from sandbox.flocking import neighbours
 
     p = np.random.default_rng(0).uniform(0, 4, (200, 3))
     monkeypatch.setattr(neighbours, "MAX_PAIRS", 10)
     with pytest.raises(ValueError, match="sandbox.flocking.neighbours.MAX_PAIRS"):
         neighbours.find_neighbours(p, radius=2.0)
-    monkeypatch.undo()
-    seen, original = [], neighbours._brute_pairs
-    monkeypatch.setattr(neighbours, "_brute_pairs",
-                        lambda q, r: (seen.append(r), original(q, r))[1])
-    assert neighbours.find_neighbours(p, 1.0, method="brute").count().sum() > 0 and seen == [1.0]
+
+
+def loop_pairs(p, radius):
+    """A pair search of one's own: every pair a < b, one at a time."""
+    found = [(a, b) for a in range(len(p)) for b in range(a + 1, len(p))
+             if np.linalg.norm(p[b] - p[a]) <= radius]
+    a, b = zip(*found, strict=True) if found else ((), ())
+    return np.array(a, dtype=int), np.array(b, dtype=int)
+
+
+@pytest.mark.parametrize("fov", [360.0, 200.0])
+def test_a_pair_search_of_ones_own_gets_the_view_cone_and_the_nearest_k(fov):
+    rng = np.random.default_rng(5)
+    p, v = rng.uniform(0, 5, (50, 3)), rng.normal(size=(50, 3))
+    nb = find_neighbours(p, 1.6, v, fov, max_neighbours=3, method=loop_pairs)
+    assert as_sets(nb) == brute_neighbours(p, v, 1.6, fov, max_neighbours=3)
+
+
+@pytest.mark.parametrize(("answer", "match"), [
+    (None, "two index arrays"),
+    ((np.array([0]), np.array([1, 2])), "two integer arrays of one shape"),
+    ((np.array([0.0]), np.array([1.0])), "two integer arrays"),
+    ((np.array([1]), np.array([0])), r"pairs a < b of indices in \[0, 3\)"),
+    ((np.array([0]), np.array([3])), r"pairs a < b of indices in \[0, 3\)"),
+])
+def test_a_pair_search_that_answers_badly_is_named(answer, match):
+    with pytest.raises(ValueError, match=f"`method` must return {match}"):
+        find_neighbours(np.zeros((3, 3)), 1.0, method=lambda p, r: answer)
 
 
 def test_nearest_neighbour_distances_of_a_grid_are_its_spacing():
