@@ -1,5 +1,6 @@
 """The core passes its linter and its type checker with no finding: ruff (pyflakes, pycodestyle,
-import order, bugbear; and the formatter) and mypy, configured in pyproject.toml."""
+import order, bugbear; and the formatter) and mypy, configured in pyproject.toml. The views,
+tests, benchmarks and scripts pass pyflakes (no unused import, no undefined name)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,8 @@ ROOT = Path(__file__).resolve().parents[2]
 CHECKS = {
     "ruff check": [sys.executable, "-m", "ruff", "check", "--no-cache", "sandbox"],
     "ruff format": [sys.executable, "-m", "ruff", "format", "--no-cache", "--check", "sandbox"],
+    "pyflakes elsewhere": [sys.executable, "-m", "ruff", "check", "--no-cache", "--select", "F",
+                           "widgets", "tests", "benchmarks", "scripts"],
     "mypy": [sys.executable, "-m", "mypy", "--no-incremental", "--cache-dir", "/dev/null"],
 }
 

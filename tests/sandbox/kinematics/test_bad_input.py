@@ -15,7 +15,7 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 import sandbox.kinematics.skeleton as skeleton_module
-from sandbox.kinematics import Goal, METHODS, solve, two_link_ik
+from sandbox.kinematics import Goal, solve, two_link_ik
 from sandbox.kinematics import (
     dof_axes, finite_difference_jacobian, forward_kinematics, forward_kinematics_vectorized,
     jacobian, joint_positions, local_transforms, MIN_STEP,
@@ -26,10 +26,8 @@ from sandbox.kinematics.skeleton import MAX_JOINTS, MAX_OFFSET
 from sandbox.kinematics import planar_chain, serial_chain
 from sandbox.kinematics import (
     bone_distances, corrective_bulge, dense_weights, distance_weights, linear_blend_skin,
-    nearest_joint, normalize_weights, point_segment_distance, rigid_skin, skinning_matrices,
-    tube_arm,
+    nearest_joint, normalize_weights, point_segment_distance, rigid_skin, tube_arm,
 )
-from sandbox.kinematics.skinning import MAX_TUBE_VERTICES
 
 ARM = planar_chain(2, 1.0)
 EYE2 = np.stack([np.eye(4), np.eye(4)])
