@@ -24,6 +24,7 @@ Taught in: chapters/06_skeletons_ik.ipynb
 from __future__ import annotations
 
 import html
+import warnings
 from collections.abc import Mapping
 
 import ipywidgets as ipw
@@ -49,7 +50,7 @@ from sandbox.vectors import EPS
 
 from .base.controls import slider
 from .base.convert import threejs_quat_tuple, vector_tuple
-from .base.messages import MessageLine
+from .base.lab import Lab
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
 from .base.style import (
@@ -68,7 +69,6 @@ from .base.style import (
     SILVER_GRAY,
     VIOLET,
 )
-from .base.throttle import Throttle
 from .base.view_parts import FigureImage
 from .base.viewer import Viewer3D
 
@@ -180,7 +180,7 @@ class SkeletonDrawing:
         """Draw the skeleton with its joints at ``P`` (n, 3)."""
         P = as_finite_array("P", P, ndim=2, last_axis=3)
         mids, Q, lengths = bone_frames(P, self.skeleton.bones)
-        for mesh, p in zip(self.joints, P):
+        for mesh, p in zip(self.joints, P, strict=True):
             mesh.position = vector_tuple("position", p)
         for mesh, m, q, length in zip(self.bones, mids, Q, lengths, strict=True):
             with mesh.hold_sync():  # one message per bone, so a bone never shows half-moved
@@ -218,8 +218,12 @@ def _frame(skeleton: Skeleton, pose: np.ndarray) -> tuple[np.ndarray, float]:
     return 0.5 * (lo + hi), size
 
 
-class IKLab(ipw.VBox):
+class IKLab(Lab):
     """Move a target; watch an IK solver pull the chain to it, iteration by iteration.
+
+    A :class:`~widgets.base.lab.Lab`: a change of the target sliders, the solver or the
+    damping solves again (throttled) and shows the result; the ghost toggle only shows or
+    hides the replay, and a double-click on the pick plane moves the target (one solve).
 
     Parameters
     ----------
@@ -264,10 +268,12 @@ class IKLab(ipw.VBox):
         Residual per iteration (log scale) with the tolerance.
     picker : pythreejs.Picker
         Double-click on the translucent plane through the target moves it there.
+    state : tuple of (ndarray, IKReport)
+        The solved pose and its report, as last shown.
     pose : ndarray
-        The last solved pose.
+        The last solved pose (``state[0]``).
     report : IKReport
-        The last report.
+        The last report (``state[1]``).
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
@@ -281,36 +287,22 @@ class IKLab(ipw.VBox):
         super().__init__()
         target = self._set_chain(skeleton, effector, root, start, target, planted)
         self.max_iter, self.tol = int(max_iter), check_positive("tol", tol)
-        self.message = MessageLine()
         centre, size = _frame(self.skeleton, self.start)
         self.size = size
         self._build_scene(centre, size, target, width, height)
         self._build_controls(centre, size, target, method, damping, show_iterations)
         self._build_plot()
-        self.pose, self.report = self.start.copy(), None
-        self.drawing.set_pose(self.start)
+        self.player: ClipPlayer | None = None
+        self._moving_target = False  # set while set_target moves several sliders
         self.ghost.set_pose(self.start)
-        self._solve()
-        tracks, duration = self._replay_tracks()
-        self.player = ClipPlayer(self.viewer, tracks, duration=duration, loop=False,
-                                 interpolation="step")
-        self.player.widget.add_class("anima-ik-player")
-        self._redraw()
-
-        self._throttled = Throttle(self.update, 0.05)
-        for s in self.sliders:
-            s.observe(lambda change: self._throttled(), names="value")
-        self.method_menu.observe(lambda change: self.update(), names="value")
-        self.damping_slider.observe(lambda change: self._throttled(), names="value")
+        self.ghost.set_visible(self.iterations_toggle.value)
+        # showing the ghost or not changes no solve: wired here, not watched by the base
         self.iterations_toggle.observe(lambda change: self.ghost.set_visible(change["new"]),
                                        names="value")
-        self.ghost.set_visible(self.iterations_toggle.value)
-        self.damping_slider.disabled = self.method != "dls"
-        controls = ipw.VBox([self.method_menu, self.damping_slider, *self.sliders,
-                             self.iterations_toggle, self.status, self.message.widget],
-                            layout=ipw.Layout(width="360px"))
-        self.children = [ipw.HBox([controls, self.plot.widget]), self.player.widget]
-        self.add_class("anima-ik")
+        self._start(self._view, [[self.method_menu, self.damping_slider], *self.sliders,
+                                 self.iterations_toggle],
+                    watch=[self.method_menu, self.damping_slider, *self.sliders],
+                    below=[ipw.HBox([self.status, self.plot.widget])], css_class="anima-ik")
 
     def _set_chain(self, skeleton: Skeleton | None, effector: str, root: str | None,
                    start: npt.ArrayLike | None, target: npt.ArrayLike | None,
@@ -388,7 +380,7 @@ class IKLab(ipw.VBox):
             slider(f"target {axis}", float(np.clip(target[i], low[i], high[i])), float(low[i]),
                    float(high[i]), 0.01 * size, width="330px")
             for i, axis in enumerate("xyz"))
-        for s, axis in zip(self.sliders, "xyz"):
+        for s, axis in zip(self.sliders, "xyz", strict=True):
             s.add_class(f"anima-ik-{axis}")
         self.method_menu = ipw.Dropdown(options=[(METHOD_COLOURS[m][0], m) for m in METHODS],
                                         value=check_choice("method", method, METHODS),
@@ -430,45 +422,79 @@ class IKLab(ipw.VBox):
     def target(self) -> np.ndarray:
         return np.array([s.value for s in self.sliders])
 
+    @property
+    def pose(self) -> np.ndarray:
+        """The pose shown: the last successful solve's (``state[0]``)."""
+        return self.state[0]
+
+    @property
+    def report(self) -> IKReport:
+        """The report of the last successful solve (``state[1]``)."""
+        return self.state[1]
+
     def goals(self) -> list[Goal]:
-        """What :func:`sandbox.kinematics.ik.solve` is asked: the target, then the planted effectors."""
+        """What :func:`sandbox.kinematics.ik.solve` is asked: the target, then the planted
+        effectors."""
         return [Goal(self.effector, self.target, root=self.root), *self._planted_goals]
 
-    def set_target(self, x: float | None = None, y: float | None = None, z: float | None = None) -> None:
+    def set_target(self, x: float | None = None, y: float | None = None,
+                   z: float | None = None) -> None:
         """Move the target (sliders clamp to their ranges) and solve once."""
-        self._batch = True
+        self._moving_target = True
         try:
-            for s, v in zip(self.sliders, (x, y, z)):
+            for s, v in zip(self.sliders, (x, y, z), strict=True):
                 if v is not None:
                     s.value = float(np.clip(v, s.min, s.max))
         finally:
-            self._batch = False
+            self._moving_target = False
         self.update()
 
-    # -- updates -------------------------------------------------------------------------------
-    def _solve(self) -> bool:
-        with self.message.catching():
-            pose, report = solve(self.skeleton, self.start, self.goals(), method=self.method,
-                                 max_iter=self.max_iter, tol=self.tol,
-                                 damping=float(self.damping_slider.value), record=True)
-            self.pose, self.report = pose, report
-            return True
-        return False
+    # -- the core call and the view ------------------------------------------------------------
+    def compute(self) -> tuple[np.ndarray, IKReport]:
+        """Solve from the start pose for the current target, solver and damping, recording
+        every iteration for the replay: ``(pose, report)``. Warns (the message line shows
+        it) when a goal stays out of reach."""
+        pose, report = solve(self.skeleton, self.start, self.goals(), method=self.method,
+                             max_iter=self.max_iter, tol=self.tol,
+                             damping=float(self.damping_slider.value), record=True)
+        if not all(report.reached):
+            warnings.warn("target out of reach (or blocked by joint limits): the chain "
+                          "stretches toward it and the solver reports it", stacklevel=2)
+        return pose, report
+
+    def show(self, state: tuple[np.ndarray, IKReport]) -> None:
+        """Ship the replay of the iterations, draw the solved pose, the target, the residual
+        plot and the status line."""
+        pose, report = state
+        tracks, duration = self._replay_tracks(report.poses)
+        if self.player is None:
+            self.player = ClipPlayer(self.viewer, tracks, duration=duration, loop=False,
+                                     interpolation="step")
+            self.player.widget.add_class("anima-ik-player")
+        else:
+            self.player.set_tracks(tracks, duration)
+            self.player.seek(0.0)
+        self.damping_slider.disabled = report.method != "dls"
+        self.drawing.set_pose(pose)
+        self.target_mesh.position = vector_tuple("target", self.target)
+        pp = self.pick_plane.position
+        self.pick_plane.position = (pp[0], pp[1], float(self.target[2]))
+        self._draw_residuals(report)
+        self.status.value = status_html(report)
 
     def update(self) -> None:
-        """Solve from the start pose for the current target and method; redraw everything."""
-        if getattr(self, "_batch", False):
-            return
-        self.damping_slider.disabled = self.method != "dls"
-        if self._solve():
-            with self.message.catching():
-                tracks, duration = self._replay_tracks()
-                self.player.set_tracks(tracks, duration)
-                self.player.seek(0.0)
-            self._redraw()
+        """Solve and show (see :meth:`compute`); while :meth:`set_target` moves several
+        sliders at once it waits, and solves once after the last."""
+        if not self._moving_target:
+            super().update()
 
-    def _replay_tracks(self) -> tuple[dict, float]:
-        poses = self.report.poses
+    def _view(self) -> list[ipw.Widget]:
+        if self.player is None:  # made by the first show, before the layout asks for it
+            raise RuntimeError("the replay player is made by the first show")
+        return [self.player.widget]
+
+    def _replay_tracks(self, poses: np.ndarray) -> tuple[dict, float]:
+        """Ghost tracks through the recorded poses (at most 60 of them), and their length."""
         if poses.shape[0] > 60:  # keep the clip short: every k-th iteration and the last
             keep = np.unique(np.r_[np.linspace(0, poses.shape[0] - 1, 60).round().astype(int)])
             poses = poses[keep]
@@ -477,25 +503,17 @@ class IKLab(ipw.VBox):
         P = joint_positions(self.skeleton, poses)
         return self.ghost.tracks(t, P), float(t[-1] + dt)
 
-    def _redraw(self) -> None:
-        r = self.report
-        self.drawing.set_pose(self.pose)
-        self.target_mesh.position = vector_tuple("target", self.target)
-        pp = self.pick_plane.position
-        self.pick_plane.position = (pp[0], pp[1], float(self.target[2]))
-        colour = METHOD_COLOURS[r.method][1]
-        self._line.set_data(np.arange(r.residuals.size), np.maximum(r.residuals, 1e-12))
+    def _draw_residuals(self, report: IKReport) -> None:
+        label, colour = METHOD_COLOURS[report.method]
+        residuals = report.residuals
+        self._line.set_data(np.arange(residuals.size), np.maximum(residuals, 1e-12))
         self._line.set_color(colour)
-        self._ax.set_xlim(-0.5, max(r.residuals.size - 0.5, 1.5))
-        self._ax.set_ylim(min(r.residuals.min(), self.tol) * 0.3, r.residuals.max() * 3)
-        self._ax.set_title(f"{METHOD_COLOURS[r.method][0]}: residual per iteration", fontsize=9)
+        self._ax.set_xlim(-0.5, max(residuals.size - 0.5, 1.5))
+        self._ax.set_ylim(min(residuals.min(), self.tol) * 0.3, residuals.max() * 3)
+        self._ax.set_title(f"{label}: residual per iteration", fontsize=9)
         self.plot.refresh()
-        self.status.value = status_html(r)
-        if not all(r.reached):
-            self.message.show("target out of reach (or blocked by joint limits): the chain "
-                              "stretches toward it and the solver reports it", "warning")
 
-    def _on_pick(self, change) -> None:
+    def _on_pick(self, change: dict) -> None:
         point = change["new"]
         if point is None or len(point) != 3:
             return
@@ -554,13 +572,14 @@ def fk_trace_html(skeleton: Skeleton, pose: npt.ArrayLike, upto: int | None = No
             f"{head}{''.join(rows)}</table>")
 
 
-class FKStackView(ipw.VBox):
+class FKStackView(Lab):
     """Step through forward kinematics: the stack, the current matrix and the figure so far.
 
     A step slider walks the trace of ``forward_kinematics(skeleton, pose, trace=True)``; the
     3D view shows the joints whose world transform is known after that step (blue), the joint
-    just visited (red for push, grey for pop), and the readout shows the stack and the
-    current matrix.
+    just visited (red for push, grey for pop), and the readout beside it shows the stack and
+    the current matrix. A :class:`~widgets.base.lab.Lab`: the trace is computed once, and a
+    change of the slider computes the stack after that step and shows it.
 
     Attributes
     ----------
@@ -569,6 +588,9 @@ class FKStackView(ipw.VBox):
     readout : ipywidgets.HTML
     viewer : Viewer3D
     drawing : SkeletonDrawing
+    state : dict
+        What is shown: ``"step"`` (int), ``"stack"`` (joint names, bottom first),
+        ``"seen"`` (joints visited) and ``"current"`` (the FKStep just taken, or None).
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
@@ -591,18 +613,16 @@ class FKStackView(ipw.VBox):
         for mesh in self.drawing.joints:  # one material per joint, to colour them one by one
             mesh.material = p3.MeshStandardMaterial(color=LIGHT_GRAY, roughness=0.5)
             self._materials.append(mesh.material)
-        self.slider = slider("step", int(np.clip(step, 0, len(self.steps))), 0, len(self.steps), 1,
-                             width="360px", label_width="")
-        self.slider.add_class("anima-fk-step")
+        self.slider = slider("step", int(np.clip(step, 0, len(self.steps))), 0,
+                             len(self.steps), 1, width="360px", label_width="",
+                             css_class="anima-fk-step")
         self.readout = ipw.HTML()
         self.readout.add_class("anima-fk-readout")
-        self.slider.observe(lambda change: self.update(), names="value")
-        self.children = [ipw.HBox([self.viewer.widget, ipw.VBox([self.slider, self.readout])])]
-        self.add_class("anima-fk")
-        self.update()
+        self._start([ipw.HBox([self.viewer.widget, self.readout])], [self.slider],
+                    css_class="anima-fk")
 
-    def state(self, k: int) -> tuple[list[str], set[str]]:
-        """Names on the stack and joints visited after ``k`` steps."""
+    def stack_after(self, k: int) -> tuple[list[str], set[str]]:
+        """Names on the stack (bottom first) and joints visited after ``k`` steps."""
         stack, seen = [], set()
         for st in self.steps[:k]:
             if st.action == "push":
@@ -612,11 +632,17 @@ class FKStackView(ipw.VBox):
                 stack.pop()
         return stack, seen
 
-    def update(self) -> None:
+    def compute(self) -> dict:
+        """The stack, the visited joints and the step just taken, after the slider's step."""
         k = int(self.slider.value)
-        stack, seen = self.state(k)
-        current = self.steps[k - 1] if k else None
-        for name, material in zip(self.skeleton.names, self._materials):
+        stack, seen = self.stack_after(k)
+        return {"step": k, "stack": stack, "seen": seen,
+                "current": self.steps[k - 1] if k else None}
+
+    def show(self, state: dict) -> None:
+        """Colour the joints and write the step, the stack and the current matrix."""
+        k, stack, seen, current = state["step"], state["stack"], state["seen"], state["current"]
+        for name, material in zip(self.skeleton.names, self._materials, strict=True):
             if current is not None and name == current.joint:
                 material.color = RED if current.action == "push" else GRAY
             else:
@@ -691,7 +717,7 @@ def elbow_solutions_figure(target: npt.ArrayLike = (1.2, 0.9), l1: float = 1.0, 
     for k, (colour, name) in enumerate(((BRIGHT_BLUE, "elbow solution 1 (θ2 ≥ 0)"),
                                         (ORANGE, "elbow solution 2 (θ2 ≤ 0)"))):
         _planar(ax1, joint_positions(arm2, sol.angles[k]), colour, label=name, alpha=0.9)
-    for start, colour in (([0.2, 0.8], BRIGHT_BLUE), ([1.2, -0.8], ORANGE)):
+    for start in ([0.2, 0.8], [1.2, -0.8]):  # an elbow-up and an elbow-down start
         pose, _ = solve(arm2, start, goal, method="dls", tol=1e-8)
         _planar(ax1, joint_positions(arm2, pose), "black", lw=1.0, ls="--")
     ax1.plot([], [], "k--", lw=1, label="DLS from two starts")
@@ -730,7 +756,7 @@ def skeleton_figure(skeleton: Skeleton, poses: Mapping[str, npt.ArrayLike] | npt
     drawn = [joint_positions(skeletons.get(label, skeleton), pose) for label, pose in poses.items()]
     every = np.concatenate(drawn)
     pad = 0.05 * np.ptp(every[:, :2], axis=0).max()
-    for ax, (label, pose), P in zip(axes, poses.items(), drawn):
+    for ax, label, P in zip(axes, poses, drawn, strict=True):
         sk = skeletons.get(label, skeleton)
         for a, b in sk.bones:
             ax.plot(P[[a, b], 0], P[[a, b], 1], color=_BONE_COLOUR, lw=3, solid_capstyle="round")

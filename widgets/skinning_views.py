@@ -42,7 +42,7 @@ from sandbox.kinematics import (
 
 from .base.controls import slider
 from .base.convert import float32_array
-from .base.messages import MessageLine
+from .base.lab import Lab
 from .base.static_figure import StaticFigure
 from .base.style import (
     AMBER,
@@ -54,7 +54,6 @@ from .base.style import (
     GREEN,
     SILVER_GRAY,
 )
-from .base.throttle import Throttle
 from .base.view_parts import label_sprite
 from .base.viewer import Viewer3D
 
@@ -102,8 +101,12 @@ def skin_thickness(arm: TubeArm, vertices: npt.ArrayLike, pose: npt.ArrayLike,
     return float(r.min() / r0.min())
 
 
-class SkinningLab(ipw.VBox):
+class SkinningLab(Lab):
     """A tube arm skinned rigidly (left) and smoothly (right), bent and twisted by sliders.
+
+    A :class:`~widgets.base.lab.Lab`: a change of any control (throttled) asks the core for
+    the pose, the smooth weights (only when the blend zone moved) and both skins, then
+    replaces the meshes' buffers in place and rewrites the readout.
 
     Parameters
     ----------
@@ -126,8 +129,14 @@ class SkinningLab(ipw.VBox):
     bulge_toggle : ipywidgets.Checkbox
     readout : ipywidgets.HTML
     message : MessageLine
+    state : dict
+        What is shown: ``"pose"`` (radians), ``"falloff"`` (m), ``"bulge"`` (bool),
+        ``"weights"`` and ``"indices"`` (V, K), the vertices ``"rigid"``, ``"smooth"`` and
+        ``"smooth_raw"`` (V, 3; the smooth skin before the bulge) and the ``"joints"``
+        (J, 3) the bones are drawn between.
     weights, indices : ndarray, shape (V, K)
-        Smooth-skinning weights and their joints; ``rigid_joints`` (V,) the nearest bone.
+        Smooth-skinning weights and their joints (from ``state``); ``rigid_joints`` (V,)
+        the nearest bone.
 
     Taught in: chapters/07_skinning.ipynb
     """
@@ -137,16 +146,13 @@ class SkinningLab(ipw.VBox):
                  height: int = 400) -> None:
         super().__init__()
         self.arm = tube_arm() if arm is None else arm
-        sk = self.arm.skeleton
-        self.message = MessageLine()
-        self.distances = bone_distances(sk, self.arm.rest_vertices)
+        self.distances = bone_distances(self.arm.skeleton, self.arm.rest_vertices)
         self.rigid_joints = nearest_joint(self.distances)
-        self.weights, self.indices = distance_weights(self.distances, falloff)
-        self._build_scene(width, height)
         self._build_controls(elbow, twist, falloff, bulge)
-        self.children = [self.viewer.widget, self._controls]
-        self.add_class("anima-skinning")
-        self.update()
+        self._build_scene(width, height)
+        self._start([self.viewer.widget], [self.elbow_slider, self.twist_slider,
+                                           self.falloff_slider, self.bulge_toggle],
+                    throttle=0.04, below=[self.legend, self.readout], css_class="anima-skinning")
 
     def _build_scene(self, width: int, height: int) -> None:
         """The viewer with both arms side by side, their bones and labels."""
@@ -165,8 +171,9 @@ class SkinningLab(ipw.VBox):
         rigid_w = np.ones((self.rigid_joints.size, 1))
         self.rigid_mesh = self.viewer.add(self._mesh(
             "skin-rigid", weight_colours(rigid_w, self.rigid_joints[:, None], sk.names)))
+        # the smooth skin's colours are its weights: the first show paints them
         self.smooth_mesh = self.viewer.add(self._mesh(
-            "skin-smooth", weight_colours(self.weights, self.indices, sk.names)))
+            "skin-smooth", np.zeros_like(self.arm.rest_vertices)))
         self.bones = {}
         for side in ("rigid", "smooth"):
             geometry = p3.BufferGeometry(attributes={"position": p3.BufferAttribute(
@@ -180,7 +187,7 @@ class SkinningLab(ipw.VBox):
                                          CHARCOAL_GRAY, height=0.075 * length))
 
     def _build_controls(self, elbow: float, twist: float, falloff: float, bulge: bool) -> None:
-        """Sliders, the bulge toggle, the legend and readout, wired to the updates."""
+        """Sliders, the bulge toggle, the legend and the readout."""
         def bounded(description, value, low, high, step, css):
             value = float(check_in_range(description, value, low, high))
             return slider(description, value, low, high, step, width="340px", css_class=css,
@@ -198,13 +205,6 @@ class SkinningLab(ipw.VBox):
         legend = " ".join(f"<span style='color:{JOINT_COLOURS[n]}'>■</span> {w}" for n, w in
                           (("shoulder", "upper arm"), ("elbow", "forearm"), ("wrist", "hand")))
         self.legend = ipw.HTML(f"<div style='font-size:12px'>weights: {legend}</div>")
-        self._throttled = Throttle(self.update, 0.04)
-        for s in (self.elbow_slider, self.twist_slider):
-            s.observe(lambda change: self._throttled(), names="value")
-        self.falloff_slider.observe(lambda change: self.set_falloff(change["new"]), names="value")
-        self.bulge_toggle.observe(lambda change: self.update(), names="value")
-        self._controls = ipw.VBox([self.elbow_slider, self.twist_slider, self.falloff_slider,
-                                   self.bulge_toggle, self.legend, self.readout, self.message.widget])
 
     def _mesh(self, name: str, colours: np.ndarray) -> p3.Mesh:
         geometry = p3.BufferGeometry(
@@ -219,49 +219,77 @@ class SkinningLab(ipw.VBox):
         return p3.Mesh(geometry, material, name=name, position=tuple(self.offsets[side]))
 
     # -- state ---------------------------------------------------------------------------------
+    @property
+    def weights(self) -> np.ndarray:
+        """Smooth-skinning weights (V, K) shown now (``state["weights"]``)."""
+        return self.state["weights"]
+
+    @property
+    def indices(self) -> np.ndarray:
+        """The joints (V, K) of :attr:`weights` (``state["indices"]``)."""
+        return self.state["indices"]
+
     def pose(self) -> np.ndarray:
         """The arm's pose for the sliders (radians, from the core's skeleton)."""
         return arm_pose(self.arm, self.elbow_slider.value, self.twist_slider.value)
 
     def deform(self) -> dict[str, np.ndarray]:
-        """``{"rigid", "smooth", "smooth_raw"}`` vertices (V, 3) for the current sliders."""
+        """``{"rigid", "smooth", "smooth_raw"}`` vertices (V, 3) for the current controls."""
+        state = self.compute()
+        return {k: state[k] for k in ("rigid", "smooth", "smooth_raw")}
+
+    def set_falloff(self, falloff: float) -> None:
+        """Set the blend zone (m, within the slider's range; 0 gives rigid skinning): new
+        smooth weights, shown at once."""
+        s = self.falloff_slider
+        s.value = float(check_in_range("falloff", falloff, s.min, s.max))
+
+    # -- the core call and the view ------------------------------------------------------------
+    def compute(self) -> dict:
+        """Both skins from the core for the controls (see :attr:`state` for the keys); the
+        weights are those shown unless the blend zone moved."""
         a = self.arm
+        falloff = float(self.falloff_slider.value)
+        shown = self.state
+        if shown is not None and shown["falloff"] == falloff:
+            weights, indices = shown["weights"], shown["indices"]
+        else:
+            weights, indices = distance_weights(self.distances, falloff)
         pose = self.pose()
         P = forward_kinematics_vectorized(a.skeleton, pose)
         rigid = rigid_skin(a.rest_vertices, self.rigid_joints, a.rest_transforms, P)
-        smooth = linear_blend_skin(a.rest_vertices, self.weights, self.indices, a.rest_transforms, P)
-        out = {"rigid": rigid, "smooth_raw": smooth, "smooth": smooth}
-        if self.bulge_toggle.value:
+        smooth = linear_blend_skin(a.rest_vertices, weights, indices, a.rest_transforms, P)
+        bulge = bool(self.bulge_toggle.value)
+        fixed = smooth
+        if bulge:
             e = a.skeleton.index("elbow")
-            out["smooth"] = corrective_bulge(smooth, a.rest_vertices, a.rest_transforms[e, :3, 3],
-                                             P[e, :3, 3], radius=_BULGE_RADIUS)
-        return out
+            fixed = corrective_bulge(smooth, a.rest_vertices, a.rest_transforms[e, :3, 3],
+                                     P[e, :3, 3], radius=_BULGE_RADIUS)
+        return {"pose": pose, "falloff": falloff, "bulge": bulge, "weights": weights,
+                "indices": indices, "rigid": rigid, "smooth": fixed, "smooth_raw": smooth,
+                "joints": P[:, :3, 3]}
 
-    def set_falloff(self, falloff: float) -> None:
-        """New smooth weights from the distance falloff (0 gives rigid skinning)."""
-        with self.message.catching():
-            self.weights, self.indices = distance_weights(self.distances, falloff)
+    def show(self, state: dict) -> None:
+        """Replace the position buffers in place (and the colours when the weights are new),
+        move the bones and rewrite the readout."""
+        shown = self.state
+        if shown is None or state["weights"] is not shown["weights"]:
             self.smooth_mesh.geometry.attributes["color"].array = float32_array(
-                "colours", weight_colours(self.weights, self.indices, self.arm.skeleton.names))
-        self.update()
+                "colours", weight_colours(state["weights"], state["indices"],
+                                          self.arm.skeleton.names))
+        for side, mesh in (("rigid", self.rigid_mesh), ("smooth", self.smooth_mesh)):
+            mesh.geometry.attributes["position"].array = float32_array(side, state[side])
+        segments = float32_array("bones", state["joints"][self.arm.skeleton.bones.ravel()])
+        for side in ("rigid", "smooth"):
+            self.bones[side].geometry.attributes["position"].array = segments
+        self.readout.value = self._readout(state)
 
-    def update(self) -> None:
-        """Recompute both skins from the core and replace the position buffers in place."""
-        with self.message.catching():
-            skins = self.deform()
-            pose = self.pose()
-            self.rigid_mesh.geometry.attributes["position"].array = float32_array("rigid", skins["rigid"])
-            self.smooth_mesh.geometry.attributes["position"].array = float32_array("smooth", skins["smooth"])
-            P = forward_kinematics_vectorized(self.arm.skeleton, pose)[:, :3, 3]
-            segments = P[self.arm.skeleton.bones.ravel()]
-            for side in ("rigid", "smooth"):
-                self.bones[side].geometry.attributes["position"].array = float32_array("bones", segments)
-            self.readout.value = self._readout(skins, pose)
-
-    def _readout(self, skins, pose) -> str:
-        elbow = {k: skin_thickness(self.arm, v, pose, "elbow") for k, v in skins.items()}
-        wrist = skin_thickness(self.arm, skins["smooth"], pose, "wrist")
-        bulge = (f", with the bulge {elbow['smooth']:.0%}" if self.bulge_toggle.value else "")
+    def _readout(self, state: dict) -> str:
+        pose = state["pose"]
+        elbow = {k: skin_thickness(self.arm, state[k], pose, "elbow")
+                 for k in ("rigid", "smooth", "smooth_raw")}
+        wrist = skin_thickness(self.arm, state["smooth"], pose, "wrist")
+        bulge = (f", with the bulge {elbow['smooth']:.0%}" if state["bulge"] else "")
         warn = ""
         if elbow["smooth_raw"] < 0.7:
             warn += " <b style='color:#c92a2a'>collapsing elbow</b>"
@@ -287,7 +315,7 @@ def weights_figure(arm: TubeArm | None = None, falloffs=(0.0, 0.03, 0.06, 0.12),
     fig = StaticFigure(figsize=figsize, dpi=100)
     axes = fig.subplots(1, len(falloffs), sharey=True)
     joints = arm.rest_transforms[:, 0, 3]
-    for ax, falloff in zip(np.atleast_1d(axes), falloffs):
+    for ax, falloff in zip(np.atleast_1d(axes), falloffs, strict=True):
         w, j = distance_weights(D, falloff)
         dense = dense_weights(w, j, arm.skeleton.n_joints)
         for k, name in enumerate(arm.skeleton.names[:-1]):

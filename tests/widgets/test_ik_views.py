@@ -7,11 +7,18 @@ Headless; tests/browser/test_chapter_06.py moves the target and plays the replay
 import numpy as np
 import pytest
 
-from sandbox.kinematics import METHODS, solve, two_link_ik
-from sandbox.kinematics import forward_kinematics, joint_positions
-from sandbox.kinematics import humanoid, planar_chain
+from sandbox.kinematics import (
+    METHODS,
+    forward_kinematics,
+    humanoid,
+    joint_positions,
+    planar_chain,
+    solve,
+    two_link_ik,
+)
 from sandbox.rotations import matrix_from_quat
 from widgets.base.convert import quat_from_threejs_quat
+from widgets.base.static_figure import StaticFigure
 from widgets.ik_views import (
     FKStackView,
     IKLab,
@@ -23,7 +30,6 @@ from widgets.ik_views import (
     solver_comparison,
     status_html,
 )
-from widgets.base.static_figure import StaticFigure
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +56,7 @@ def test_bones_span_their_joints(lab):
     """A unit cylinder along +y, turned by the bone's quaternion, scaled by its length and
     centred at its midpoint, runs exactly from the parent joint to the child joint."""
     P = drawn_positions(lab.drawing)
-    for mesh, (a, b) in zip(lab.drawing.bones, lab.skeleton.bones):
+    for mesh, (a, b) in zip(lab.drawing.bones, lab.skeleton.bones, strict=True):
         R = matrix_from_quat(quat_from_threejs_quat(mesh.quaternion))
         half = R @ np.array([0.0, 0.5 * mesh.scale[1], 0.0])
         np.testing.assert_allclose(np.array(mesh.position) - half, P[a], atol=1e-9)
@@ -60,7 +66,7 @@ def test_bones_span_their_joints(lab):
 def test_bone_frames_handle_bones_pointing_straight_down_and_up():
     P = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 2.0, 0.0], [1.0, 1.0, 0.0]])
     mids, Q, lengths = bone_frames(P, [[0, 1], [0, 2], [0, 3]])
-    for q, (a, b) in zip(Q, [[0, 1], [0, 2], [0, 3]]):
+    for q, (a, b) in zip(Q, [[0, 1], [0, 2], [0, 3]], strict=True):
         d = P[b] - P[a]
         np.testing.assert_allclose(matrix_from_quat(q) @ [0, 1, 0], d / np.linalg.norm(d), atol=1e-12)
     np.testing.assert_allclose(lengths, [1.0, 1.0, 1.0])
@@ -123,8 +129,11 @@ def test_extreme_slider_values_show_a_message_and_never_raise(lab):
     assert lab.message.text == ""
 
 
-def test_a_core_error_becomes_a_message_not_a_traceback(lab, monkeypatch):
+def test_a_core_error_becomes_a_message_and_the_last_solve_stays_shown(lab, monkeypatch):
     import widgets.ik_views as views
+
+    lab.set_target(0.3, 1.2, 0.3)
+    shown, drawn, tracks = lab.state, drawn_positions(lab.drawing), lab.player.tracks
 
     def broken(*args, **kwargs):
         raise ValueError("`tol` must be positive; got 0")
@@ -132,6 +141,57 @@ def test_a_core_error_becomes_a_message_not_a_traceback(lab, monkeypatch):
     monkeypatch.setattr(views, "solve", broken)
     lab.sliders[0].value = lab.sliders[0].value + lab.sliders[0].step
     assert lab.message.level == "error" and "`tol`" in lab.message.text
+    assert lab.state is shown and lab.pose is shown[0] and lab.report is shown[1]
+    np.testing.assert_array_equal(drawn_positions(lab.drawing), drawn)
+    assert lab.player.tracks == tracks
+    monkeypatch.undo()
+    lab.set_target(0.3, 1.2, 0.3)
+    assert lab.message.text == "" and lab.state is not shown
+
+
+def count_solves(monkeypatch):
+    import widgets.ik_views as views
+    calls = []
+
+    def counting(*args, **kwargs):
+        calls.append(kwargs["method"])
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(views, "solve", counting)
+    return calls
+
+
+def test_watched_controls_solve_and_the_ghost_toggle_does_not(lab, monkeypatch):
+    calls = count_solves(monkeypatch)
+    lab.iterations_toggle.value = False
+    lab.iterations_toggle.value = True
+    assert calls == []
+    lab.sliders[2].value = lab.sliders[2].value - lab.sliders[2].step
+    lab.damping_slider.value = 0.2
+    lab.method_menu.value = "pinv"
+    assert calls == ["dls", "dls", "pinv"]
+    lab.method_menu.value = "dls"
+    lab.damping_slider.value = 0.1
+
+
+def test_set_target_moves_three_sliders_and_solves_once(lab, monkeypatch):
+    calls = count_solves(monkeypatch)
+    lab.set_target(0.28, 1.18, 0.33)
+    assert len(calls) == 1
+    np.testing.assert_allclose(lab.report.poses[0], lab.start)
+    hand = joint_positions(lab.skeleton, lab.pose)[lab.skeleton.index("l_hand")]
+    assert np.linalg.norm(hand - [0.28, 1.18, 0.33]) <= lab.tol
+
+
+def test_the_lab_layout_is_the_base_one(lab):
+    assert lab.children[0] is lab.player.widget      # the scene and its Play bar first
+    assert lab.message.widget in lab.children
+    below = lab.children[-1]
+    assert lab.status in below.children and lab.plot.widget in below.children
+    rows = [c for c in lab.children if c not in (lab.player.widget, lab.message.widget, below)]
+    placed = [w for row in rows for w in row.children]
+    assert placed == [lab.method_menu, lab.damping_slider, *lab.sliders, lab.iterations_toggle]
+    assert "anima-ik" in lab._dom_classes and "anima-ik-player" in lab.player.widget._dom_classes
 
 
 # -- the replay ----------------------------------------------------------------------------------
@@ -200,14 +260,43 @@ def test_fk_stack_view_walks_the_core_trace():
     assert len(view.steps) == len(steps) == 2 * fig.n_joints
     for k in range(len(steps) + 1):
         view.slider.value = k
-        stack, seen = view.state(k)
+        stack, seen = view.stack_after(k)
         assert len(stack) == (steps[k - 1].depth if k else 0)
     assert stack == [] and seen == set(fig.names)
     np.testing.assert_allclose(drawn_positions(view.drawing), world[:, :3, 3])
     view.slider.value = 1
     assert "pelvis" in view.readout.value and "push" in view.readout.value
+    assert (view.state["step"], view.state["stack"], view.state["seen"]) == (
+        1, ["pelvis"], {"pelvis"})
+    np.testing.assert_array_equal(view.state["current"].matrix, steps[0].matrix)
     table = fk_trace_html(fig, pose, upto=6)
     assert table.count("<tr>") == 7 and "spine" in table
+
+
+def test_fk_stack_view_colours_the_joints_of_the_step():
+    """After k steps the joints pushed so far are blue, the one just pushed red, the one
+    just popped grey, the rest light grey; the readout sits beside the scene."""
+    from widgets.base.style import BRIGHT_BLUE, GRAY, LIGHT_GRAY, RED
+
+    fig = humanoid()
+    view = FKStackView(fig, fig.rest_pose(), step=0)
+    _, steps = forward_kinematics(fig, fig.rest_pose(), trace=True)
+    assert view.state["current"] is None and "identity" in view.readout.value
+    colours = dict(zip(fig.names, (m.material.color for m in view.drawing.joints), strict=True))
+    assert set(colours.values()) == {LIGHT_GRAY}
+    pop = next(k for k, st in enumerate(steps, start=1) if st.action == "pop")
+    view.slider.value = pop
+    colours = dict(zip(fig.names, (m.material.color for m in view.drawing.joints), strict=True))
+    seen = {st.joint for st in steps[:pop] if st.action == "push"}
+    for name, colour in colours.items():
+        if name == steps[pop - 1].joint:
+            assert colour == GRAY
+        else:
+            assert colour == (BRIGHT_BLUE if name in seen else LIGHT_GRAY)
+    view.slider.value = pop - 1  # the step before the first pop pushed a leaf: red
+    assert view.drawing.joints[fig.index(steps[pop - 2].joint)].material.color == RED
+    assert view.children[0].children == (view.viewer.widget, view.readout)
+    assert view.message.widget in view.children and "anima-fk" in view._dom_classes
 
 
 # -- static figures ------------------------------------------------------------------------------

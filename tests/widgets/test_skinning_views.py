@@ -7,10 +7,15 @@ Headless; tests/browser/test_chapter_07.py bends the skin in a real browser.
 import numpy as np
 import pytest
 
-from sandbox.kinematics import forward_kinematics_vectorized
 from sandbox.kinematics import (
-    bone_distances, corrective_bulge, distance_weights, linear_blend_skin, nearest_joint,
-    rigid_skin, tube_arm,
+    bone_distances,
+    corrective_bulge,
+    distance_weights,
+    forward_kinematics_vectorized,
+    linear_blend_skin,
+    nearest_joint,
+    rigid_skin,
+    tube_arm,
 )
 from widgets.skinning_views import (
     JOINT_COLOURS,
@@ -119,6 +124,62 @@ def test_bones_follow_the_core_fk(lab):
     P = forward_kinematics_vectorized(lab.arm.skeleton, arm_pose(lab.arm, 45.0))[:, :3, 3]
     seg = np.asarray(lab.bones["smooth"].geometry.attributes["position"].array)
     np.testing.assert_allclose(seg, P[lab.arm.skeleton.bones.ravel()], atol=1e-6)
+
+
+def test_only_a_new_blend_zone_recomputes_the_weights(lab, monkeypatch):
+    import widgets.skinning_views as views
+    calls = []
+    monkeypatch.setattr(views, "distance_weights",
+                        lambda D, falloff: (calls.append(falloff), distance_weights(D, falloff))[1])
+    lab.twist_slider.value = 0.0
+    weights = lab.weights
+    lab.elbow_slider.value = 60.0
+    lab.bulge_toggle.value = True
+    lab.bulge_toggle.value = False
+    assert calls == [] and lab.weights is weights
+    lab.set_falloff(0.1)
+    assert calls == [0.1] and lab.falloff_slider.value == 0.1
+    w, j = distance_weights(lab.distances, 0.1)
+    np.testing.assert_array_equal(lab.weights, w)
+    np.testing.assert_array_equal(lab.indices, j)
+    colours = np.asarray(lab.smooth_mesh.geometry.attributes["color"].array)
+    np.testing.assert_allclose(colours, weight_colours(w, j, lab.arm.skeleton.names), atol=1e-6)
+    _, smooth, _ = core_skins(lab.arm, 60.0, 0.0, falloff=0.1)
+    np.testing.assert_allclose(buffer(lab.smooth_mesh), smooth, atol=1e-6)
+    with pytest.raises(ValueError, match="`falloff`"):
+        lab.set_falloff(0.5)  # beyond the slider
+    lab.set_falloff(0.06)
+
+
+def test_a_core_error_becomes_a_message_and_the_last_skin_stays(lab, monkeypatch):
+    import widgets.skinning_views as views
+
+    lab.twist_slider.value = 0.0
+    lab.elbow_slider.value = 30.0
+    shown, drawn = lab.state, buffer(lab.smooth_mesh).copy()
+
+    def broken(*args, **kwargs):
+        raise ValueError("`weights` must sum to 1 per vertex; got 0.5 at vertex 3")
+
+    monkeypatch.setattr(views, "linear_blend_skin", broken)
+    lab.elbow_slider.value = 80.0
+    assert lab.message.level == "error" and "`weights`" in lab.message.text
+    assert lab.state is shown
+    np.testing.assert_array_equal(buffer(lab.smooth_mesh), drawn)
+    monkeypatch.undo()
+    lab.elbow_slider.value = 81.0
+    assert lab.message.text == "" and lab.state["pose"] is not shown["pose"]
+    np.testing.assert_allclose(buffer(lab.smooth_mesh), core_skins(lab.arm, 81.0, 0.0)[1],
+                               atol=1e-6)
+
+
+def test_the_lab_layout_is_the_base_one(lab):
+    assert lab.children[0] is lab.viewer.widget
+    assert lab.children[-2:] == (lab.legend, lab.readout)
+    assert lab.children[-3] is lab.message.widget
+    placed = [w for row in lab.children[1:-3] for w in row.children]
+    assert placed == [lab.elbow_slider, lab.twist_slider, lab.falloff_slider, lab.bulge_toggle]
+    assert "anima-skinning" in lab._dom_classes
 
 
 def test_bad_options_are_refused():
