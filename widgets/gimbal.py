@@ -20,7 +20,9 @@ Taught in: chapters/04_rotations.ipynb
 
 from __future__ import annotations
 
+import functools
 import io
+from dataclasses import dataclass
 
 import ipywidgets as ipw
 import numpy as np
@@ -39,7 +41,7 @@ from sandbox.rotations import (
 
 from .base.controls import slider
 from .base.convert import threejs_quat_tuple
-from .base.messages import MessageLine
+from .base.lab import Lab
 from .base.static_figure import StaticFigure
 from .base.style import (
     AMBER,
@@ -62,10 +64,9 @@ from .base.style import (
     VIOLET,
     WARNING_BROWN,
 )
-from .base.throttle import Throttle
 from .base.viewer import Viewer3D, check_object_name, label_sprite
 
-__all__ = ["AXIS_COLORS", "LOCKED_SIGMA", "NEAR_LOCK_SIGMA", "GimbalLab",
+__all__ = ["AXIS_COLORS", "LOCKED_SIGMA", "NEAR_LOCK_SIGMA", "GimbalLab", "GimbalState",
            "make_airplane", "orders_gallery", "ring_quaternions", "show_gimbal"]
 
 #: Ring colours per axis, as the viewer's axes (red x, green y, blue z); the second of a
@@ -146,18 +147,24 @@ def make_airplane(name: str, size: float = 1.0, *, color: str = FOG,
     return p3.Group(children=parts, name=name, position=tuple(float(v) for v in position))
 
 
+def _ring_geometries(radius: float) -> tuple[p3.TorusBufferGeometry, p3.CylinderBufferGeometry]:
+    """The torus and the axle (along local y, through the centre) of a ring of ``radius``."""
+    torus = p3.TorusBufferGeometry(radius=radius, tube=0.03, radialSegments=16,
+                                   tubularSegments=96)
+    axle = p3.CylinderBufferGeometry(radiusTop=0.014, radiusBottom=0.014,
+                                     height=2 * radius + 0.22, radialSegments=10)
+    return torus, axle
+
+
 def _ring(name: str, radius: float, color: str) -> tuple[p3.Group, p3.Group, p3.Material]:
     """A ring turning about local z (torus, axle, bead), wrapped in an aligning group.
 
     Returns (the ring's group, its aligning child, the shared material).
     """
     material = p3.MeshStandardMaterial(color=color, roughness=0.45, metalness=0.15)
-    torus = p3.Mesh(p3.TorusBufferGeometry(radius=radius, tube=0.03, radialSegments=16,
-                                           tubularSegments=96),
-                    material, name=f"{name}-torus")
-    axle = p3.Mesh(p3.CylinderBufferGeometry(radiusTop=0.014, radiusBottom=0.014,
-                                             height=2 * radius + 0.22, radialSegments=10),
-                   material, name=f"{name}-axle", quaternion=_Y_TO_Z)
+    torus_geometry, axle_geometry = _ring_geometries(radius)
+    torus = p3.Mesh(torus_geometry, material, name=f"{name}-torus")
+    axle = p3.Mesh(axle_geometry, material, name=f"{name}-axle", quaternion=_Y_TO_Z)
     bead = p3.Mesh(p3.SphereBufferGeometry(radius=0.065, widthSegments=16, heightSegments=10),
                    material, name=f"{name}-bead", position=(radius, 0.0, 0.0))
     align = p3.Group(children=[torus, axle, bead], name=f"{name}-align")
@@ -179,8 +186,90 @@ def _lost_axis_rod(name: str, length: float) -> p3.Group:
     return p3.Group(children=[shaft, *heads], name=name, visible=False)
 
 
-class GimbalLab(ipw.VBox):
+def _lock_of(sigma: float) -> str:
+    """"locked", "near" or "free" for the smallest singular value ``sigma`` of the Jacobian."""
+    return "locked" if sigma < LOCKED_SIGMA else "near" if sigma < NEAR_LOCK_SIGMA else "free"
+
+
+def _lost_letter(order: str, intrinsic: bool) -> str:
+    """The middle ring's local axis that is perpendicular to its own and to the inner ring's."""
+    inner_axis = order[2] if intrinsic else order[0]
+    return next(c for c in "XYZ" if c not in (order[1], inner_axis))
+
+
+def _lost_direction(q_middle: np.ndarray, order: str, intrinsic: bool) -> np.ndarray:
+    """World direction (3,) of the amber axis, carried by the middle ring (``q_middle``)."""
+    return matrix_from_quat(q_middle) @ np.eye(3)["XYZ".index(_lost_letter(order, intrinsic))]
+
+
+def _singular_value_sweep(angles: np.ndarray, order: str, intrinsic: bool) -> np.ndarray:
+    """Singular values (n, 3) of the angle-rate Jacobian with θ2 swept over ``_SWEEP_DEG``
+    (θ1, θ3 from ``angles``, radians)."""
+    theta = np.tile(angles, (_SWEEP_DEG.size, 1))
+    theta[:, 1] = np.deg2rad(_SWEEP_DEG)
+    return np.linalg.svd(euler_rates_jacobian(theta, order, intrinsic), compute_uv=False)
+
+
+@functools.lru_cache(maxsize=2 * len(EULER_ORDERS))
+def _convention_sweep(order: str, intrinsic: bool) -> np.ndarray:
+    """The plot's curves for one convention, computed once (θ1 and θ3 turn the three ring
+    axes together, which leaves the singular values as they are; read-only)."""
+    sigma = _singular_value_sweep(np.zeros(3), order, intrinsic)
+    sigma.setflags(write=False)
+    return sigma
+
+
+@dataclass(frozen=True)
+class GimbalState:
+    """What a :class:`GimbalLab` shows: one setting of the gimbal and what it can do there.
+
+    Attributes
+    ----------
+    angles_deg, angles : numpy.ndarray, shape (3,)
+        (θ1, θ2, θ3) as on the sliders (degrees) and as the core takes them (radians).
+    order : str
+        One of :data:`sandbox.rotations.euler.EULER_ORDERS`.
+    intrinsic : bool
+        Euler angles (True) or fixed angles (False).
+    rings : numpy.ndarray, shape (3, 4)
+        World orientations [s, x, y, z] of the rings of θ1, θ2, θ3 (:func:`ring_quaternions`).
+    quaternion : numpy.ndarray, shape (4,)
+        The airplane's orientation [s, x, y, z].
+    jacobian : numpy.ndarray, shape (3, 3)
+        Angle rates to angular velocity (:func:`euler_rates_jacobian`): its columns are the
+        world axes of the three rings.
+    singular_values : numpy.ndarray, shape (3,)
+        Of ``jacobian``, descending.
+    lock : str
+        ``"locked"``, ``"near"`` (within about 10° of the lock) or ``"free"``.
+    lost_direction : numpy.ndarray, shape (3,)
+        World direction of the amber axis (the turn that is lost at the lock).
+    readback : numpy.ndarray, shape (3,)
+        The angles :func:`euler_from_quat` reads back from ``quaternion`` (degrees).
+    sweep : numpy.ndarray, shape (n, 3)
+        Singular values along the plot's θ2 axis for this convention (read-only).
+    """
+
+    angles_deg: np.ndarray
+    angles: np.ndarray
+    order: str
+    intrinsic: bool
+    rings: np.ndarray
+    quaternion: np.ndarray
+    jacobian: np.ndarray
+    singular_values: np.ndarray
+    lock: str
+    lost_direction: np.ndarray
+    readback: np.ndarray
+    sweep: np.ndarray
+
+
+class GimbalLab(Lab):
     """A 3D gimbal with three angle sliders, an order menu, a lock report and a rank plot.
+
+    A change of any control recomputes (throttled) a :class:`GimbalState` from the core and
+    shows it; a change of the order or of Euler/fixed also re-nests and recolours the rings
+    and redraws the plot's curves.
 
     Parameters
     ----------
@@ -219,6 +308,8 @@ class GimbalLab(ipw.VBox):
         PNG of the smallest singular value of the Jacobian against θ2, marker at θ2.
     figure : StaticFigure
         The figure behind ``plot``.
+    state : GimbalState
+        What the lab shows (the last setting the core accepted).
 
     Examples
     --------
@@ -239,7 +330,6 @@ class GimbalLab(ipw.VBox):
         self.centre = (0.0, 1.45, 0.0)
         self.viewer = Viewer3D(width=width, height=height, camera_position=(3.0, 4.45, 2.1),
                                target=self.centre, grid_size=5.0, axes_size=0.8)
-        self.message = MessageLine()
         made = [_ring(f"gimbal-ring-{k + 1}", self.RADII[k], MID_GRAY) for k in range(3)]
         self.rings = tuple(group for group, _, _ in made)
         self._aligners = tuple(align for _, align, _ in made)
@@ -273,24 +363,14 @@ class GimbalLab(ipw.VBox):
         self._build_plot()
         self.plot = ipw.Image(format="png", layout=ipw.Layout(width="460px"))
         self.plot.add_class("anima-gimbal-plot")
-
-        self._redraw = Throttle(self._update, throttle)
-        self._quiet = False
         self._marker_drawn: float | None = None
-        for w in self.sliders:
-            w.observe(self._on_slider, "value")
-        self.order.observe(self._on_convention, "value")
-        self.frame.observe(self._on_convention, "value")
+        self._convention: tuple[str, bool] | None = None  # what rings and curves show
+        self._quiet = False  # set while set_angles moves several sliders
 
-        controls = ipw.VBox([ipw.HBox([self.order, self.frame]), *self.sliders, self.status,
-                             self.readback, self.plot], layout=ipw.Layout(width="480px"))
-        # the core's warning runs long: under both columns it takes two lines, not four
-        self.children = [ipw.HBox([self.viewer.widget, controls],
-                                  layout=ipw.Layout(flex_flow="row wrap",
-                                                    align_items="flex-start")),
-                         self.message.widget]
-        self.add_class("anima-gimbal")
-        self._on_convention(None)
+        # the sliders right under the rings they turn; what the gimbal can do under them
+        self._start([self.viewer.widget], [[self.order, self.frame], *self.sliders],
+                    throttle=throttle, columns=1, below=[self.status, self.readback, self.plot],
+                    css_class="anima-gimbal")
 
     # -- public state ------------------------------------------------------------------
     @property
@@ -308,15 +388,15 @@ class GimbalLab(ipw.VBox):
         return bool(self.frame.value)
 
     def set_angles(self, theta1=None, theta2=None, theta3=None) -> None:
-        """Move the sliders (degrees; None keeps one) and redraw once, at once."""
+        """Move the sliders (degrees; None keeps one) and update once, at once."""
         self._quiet = True
         try:
-            for w, value in zip(self.sliders, (theta1, theta2, theta3)):
+            for w, value in zip(self.sliders, (theta1, theta2, theta3), strict=True):
                 if value is not None:
                     w.value = float(value)
         finally:
             self._quiet = False
-        self._update()
+        self.update()
 
     @property
     def quaternion(self) -> np.ndarray:
@@ -332,79 +412,84 @@ class GimbalLab(ipw.VBox):
     @property
     def lock_state(self) -> str:
         """"locked", "near" (within about 10° of the lock) or "free"."""
-        sigma = float(self.singular_values[-1])
-        return "locked" if sigma < LOCKED_SIGMA else "near" if sigma < NEAR_LOCK_SIGMA else "free"
+        return _lock_of(float(self.singular_values[-1]))
 
     def lost_direction(self) -> np.ndarray:
         """World direction (3,) of the amber axis: perpendicular to the middle ring's axis and
         to the shared axis of rings 1 and 3 when they line up (the turn that is lost)."""
         q_middle = ring_quaternions(self.angles, self.order.value, self.intrinsic)[1]
-        return matrix_from_quat(q_middle) @ np.eye(3)["XYZ".index(self._lost_letter())]
+        return _lost_direction(q_middle, self.order.value, self.intrinsic)
 
-    # -- drawing --------------------------------------------------------------------------
-    def _lost_letter(self) -> str:
-        order = self.order.value
-        inner_axis = order[2] if self.intrinsic else order[0]
-        return next(c for c in "XYZ" if c not in (order[1], inner_axis))
+    # -- compute -> show ------------------------------------------------------------------
+    def compute(self) -> GimbalState:
+        """Everything the lab shows, from the core, for the angles and convention set."""
+        order, intrinsic, degrees = self.order.value, self.intrinsic, self.angles_deg
+        theta = np.deg2rad(degrees)
+        rings = ring_quaternions(theta, order, intrinsic)
+        q = rings[2] if intrinsic else rings[0]  # the ring that carries the airplane
+        J = euler_rates_jacobian(theta, order, intrinsic)
+        sigma = np.linalg.svd(J, compute_uv=False)
+        return GimbalState(
+            angles_deg=degrees, angles=theta, order=order, intrinsic=intrinsic, rings=rings,
+            quaternion=q, jacobian=J, singular_values=sigma, lock=_lock_of(float(sigma[-1])),
+            lost_direction=_lost_direction(rings[1], order, intrinsic),
+            readback=euler_from_quat(q, order, intrinsic, degrees=True),  # warns at the lock
+            sweep=_convention_sweep(order, intrinsic))
 
-    def _on_slider(self, _change) -> None:
+    def show(self, state: GimbalState) -> None:
+        """Orient rings and airplane, report the lock, move the plot's marker."""
+        if (state.order, state.intrinsic) != self._convention:
+            self._show_convention(state)
+        for ring, q in zip(self.rings, state.rings, strict=True):
+            ring.quaternion = threejs_quat_tuple(q)
+        self.airplane.quaternion = threejs_quat_tuple(state.quaternion)
+        self.lost_axis.visible = state.lock != "free"
+        self.status.value = self._status_html(state)
+        self.readback.value = (
+            "<div style='color:#555;line-height:1.35'>read back from the orientation by "
+            "<code>euler_from_quat</code>: (θ1, θ2, θ3) = ("
+            + ", ".join(f"{a:.1f}°" for a in state.readback + 0.0) + ")</div>")
+        self._draw_marker(float(state.angles_deg[1]), float(state.singular_values[-1]))
+
+    def update(self) -> None:
+        """Recompute and show (skipped while :meth:`set_angles` moves several sliders)."""
         if not self._quiet:
-            self._redraw()
+            super().update()
 
-    def _on_convention(self, _change) -> None:
-        order, intrinsic = self.order.value, self.intrinsic
+    def _show_convention(self, state: GimbalState) -> None:
+        """Nest, colour and label the rings for the state's order and frame; redraw the curves."""
+        order, intrinsic = state.order, state.intrinsic
         kind = "body" if intrinsic else "world"
         nesting = (0, 1, 2) if intrinsic else (2, 1, 0)  # ring k -> 0 outer, 1 middle, 2 inner
         seen = set()
-        for k, (ring, align, material, letter) in enumerate(
-                zip(self.rings, self._aligners, self._materials, order)):
-            shade = AXIS_COLORS[letter][letter in seen]
+        for k, (align, material, letter) in enumerate(
+                zip(self._aligners, self._materials, order, strict=True)):
+            material.color = AXIS_COLORS[letter][letter in seen]
             seen.add(letter)
-            material.color = shade
             align.quaternion = threejs_quat_tuple(_align_z_to(letter))
             radius = self.RADII[nesting[k]]
             torus, axle, bead = align.children
-            torus.geometry = p3.TorusBufferGeometry(radius=radius, tube=0.03, radialSegments=16,
-                                                    tubularSegments=96)
-            axle.geometry = p3.CylinderBufferGeometry(radiusTop=0.014, radiusBottom=0.014,
-                                                      height=2 * radius + 0.22,
-                                                      radialSegments=10)
-            bead.position = (radius, 0.0, 0.0)
+            if torus.geometry.radius != radius:  # Euler <-> fixed swaps the outer and inner
+                torus.geometry, axle.geometry = _ring_geometries(radius)
+                bead.position = (radius, 0.0, 0.0)
             self.sliders[k].description = f"θ{k + 1} · {kind} {letter} (°)"
-        self.lost_axis.quaternion = threejs_quat_tuple(_align_z_to(self._lost_letter()))
-        self._plot_convention()
-        self._update()
+        self.lost_axis.quaternion = threejs_quat_tuple(
+            _align_z_to(_lost_letter(order, intrinsic)))
+        self._plot_convention(order, state.sweep)
+        self._convention = (order, intrinsic)
 
-    def _update(self) -> None:
-        """Orient rings and airplane from the core, then report the lock and move the marker."""
-        order, intrinsic, theta = self.order.value, self.intrinsic, self.angles
-        Q = ring_quaternions(theta, order, intrinsic)
-        for ring, q in zip(self.rings, Q):
-            ring.quaternion = threejs_quat_tuple(q)
-        self.airplane.quaternion = threejs_quat_tuple(Q[2] if intrinsic else Q[0])
-        state = self.lock_state
-        self.lost_axis.visible = state != "free"
-        self.status.value = self._status_html(state)
-        with self.message.catching():
-            back = euler_from_quat(Q[2] if intrinsic else Q[0], order, intrinsic, degrees=True)
-            self.readback.value = (
-                "<div style='color:#555;line-height:1.35'>read back from the orientation by "
-                "<code>euler_from_quat</code>: (θ1, θ2, θ3) = ("
-                + ", ".join(f"{a:.1f}°" for a in back + 0.0) + ")</div>")
-        self._draw_marker()
-
-    def _status_html(self, state: str) -> str:
-        order, sigma = self.order.value, float(self.singular_values[-1])
-        colour = _STATUS_STYLE[state]
-        if state == "free":
+    def _status_html(self, state: GimbalState) -> str:
+        order, sigma = state.order, float(state.singular_values[-1])
+        colour = _STATUS_STYLE[state.lock]
+        if state.lock == "free":
             text = (f"<b>3 degrees of freedom.</b> The three ring axes are independent: "
                     f"any small turn can be made (smallest singular value {sigma:.2f}).")
         else:
-            J = euler_rates_jacobian(self.angles, order, self.intrinsic)
+            J = state.jacobian
             together = "θ1 + θ3" if float(J[:, 0] @ J[:, 2]) > 0 else "θ1 − θ3"
-            d = self.lost_direction() + 0.0
+            d = state.lost_direction + 0.0
             where = f"({d[0]:.2f}, {d[1]:.2f}, {d[2]:.2f})"
-            if state == "near":
+            if state.lock == "near":
                 text = (f"<b>Close to gimbal lock</b> (smallest singular value {sigma:.3f}): "
                         f"rings 1 ({order[0]}) and 3 ({order[2]}) are nearly in one plane. "
                         f"Turning about the amber axis {where} needs ever faster angle changes.")
@@ -419,10 +504,8 @@ class GimbalLab(ipw.VBox):
     def sweep(self) -> tuple[np.ndarray, np.ndarray]:
         """θ2 from -180° to 180° (degrees) and the singular values (n, 3) of the Jacobian there
         (θ1, θ3 as on the sliders; they do not change the singular values)."""
-        theta = np.tile(self.angles, (_SWEEP_DEG.size, 1))
-        theta[:, 1] = np.deg2rad(_SWEEP_DEG)
-        J = euler_rates_jacobian(theta, self.order.value, self.intrinsic)
-        return _SWEEP_DEG.copy(), np.linalg.svd(J, compute_uv=False)
+        return _SWEEP_DEG.copy(), _singular_value_sweep(self.angles, self.order.value,
+                                                        self.intrinsic)
 
     def _build_plot(self) -> None:
         """Draw the figure's fixed parts once; :meth:`_plot_convention` fills in the curves."""
@@ -450,12 +533,11 @@ class GimbalLab(ipw.VBox):
         fig.subplots_adjust(left=0.13, right=0.97, bottom=0.2, top=0.88)
         self._ax = ax
 
-    def _plot_convention(self) -> None:
-        """The singular values along the sweep, and the lock bands, for the current order."""
-        _, sigma = self.sweep()
-        for line, values in zip(self._sigma_lines, sigma.T):
+    def _plot_convention(self, order: str, sigma: np.ndarray) -> None:
+        """The singular values ``sigma`` (n, 3) along the sweep, and the lock bands of ``order``."""
+        for line, values in zip(self._sigma_lines, sigma.T, strict=True):
             line.set_ydata(values)
-        proper = self.order.value[0] == self.order.value[2]
+        proper = order[0] == order[2]
         for kind, artists in self._lock_marks.items():
             for artist in artists:
                 artist.set_visible((kind == "proper") == proper)
@@ -473,8 +555,8 @@ class GimbalLab(ipw.VBox):
         """(θ2 in degrees, smallest singular value there): where the plot's marker is."""
         return float(self.angles_deg[1]), float(self.singular_values[-1])
 
-    def _draw_marker(self) -> None:
-        x, y = self.marker_position()
+    def _draw_marker(self, x: float, y: float) -> None:
+        """Blit the marker at (θ2 = ``x`` degrees, smallest singular value ``y``)."""
         if x == self._marker_drawn:
             return  # θ1 and θ3 do not move the marker
         self._marker.set_data([x], [y])

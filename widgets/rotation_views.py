@@ -48,8 +48,7 @@ from sandbox.rotations import (
 
 from .base.controls import slider
 from .base.convert import float32_array, threejs_quat_tuple
-from .base.messages import MessageLine
-from .base.playback import ClipPlayer
+from .base.lab import ClipView, Lab
 from .base.static_figure import StaticFigure
 from .base.style import (
     BRIGHT_BLUE,
@@ -63,8 +62,8 @@ from .base.style import (
     VIOLET,
     WINE,
 )
-from .base.viewer import Viewer3D
-from .gimbal import label_sprite, make_airplane
+from .base.viewer import Viewer3D, label_sprite
+from .gimbal import make_airplane
 
 __all__ = [
     "DEFAULT_METHODS", "METHODS", "InterpolationRace", "MatrixLerpDemo", "airplane_edges",
@@ -210,8 +209,12 @@ def _png(fig) -> bytes:
     return buffer.getvalue()
 
 
-class InterpolationRace(ipw.VBox):
+class InterpolationRace(ClipView):
     """One airplane per interpolation method, flying through the same keys side by side.
+
+    The keys are the lab's input: :meth:`compute` samples every method from the core and
+    draws the angular-speed figure; :meth:`tracks` ships the samples to the one player;
+    :meth:`set_keys` flies through new keys (a refused key set keeps the last good one).
 
     Parameters
     ----------
@@ -239,6 +242,9 @@ class InterpolationRace(ipw.VBox):
         Angular speed of each method (:func:`angular_speed_figure`).
     plot : ipywidgets.Image
     message : MessageLine
+    state : dict
+        ``times`` (n,) and ``Q`` (n, 4) of the keys shown, ``samples``, ``figure`` and the
+        clip's ``duration`` (s).
 
     Taught in: chapters/04_rotations.ipynb
     """
@@ -256,47 +262,61 @@ class InterpolationRace(ipw.VBox):
         check_choice("order", order, EULER_ORDERS)
         super().__init__()
         self.methods, self.order, self.fps = methods, order, float(fps)
-        self.message = MessageLine()
         x0 = -(len(methods) - 1) / 2 * spacing
         self.positions = {m: (x0 + i * spacing, 1.0, 0.0) for i, m in enumerate(methods)}
-        self.viewer = Viewer3D(width=width, height=height, camera_position=(0.0, 1.75, 4.6),
-                               target=(0.0, 0.7, 0.0), grid_size=10.0, grid_divisions=20,
-                               axes_size=0.0)
+        viewer = Viewer3D(width=width, height=height, camera_position=(0.0, 1.75, 4.6),
+                          target=(0.0, 0.7, 0.0), grid_size=10.0, grid_divisions=20,
+                          axes_size=0.0)
         self.airplanes = {}
         for m in methods:
             plane = make_airplane(f"race-{m}", size=1.2, wing_color=METHODS[m][1],
                                   position=self.positions[m])
-            self.airplanes[m] = self.viewer.add(plane)
+            self.airplanes[m] = viewer.add(plane)
             x, _, z = self.positions[m]
-            self.viewer.add(label_sprite(f"race-{m}-label", METHODS[m][0].split(" (")[0],
-                                         (x, 0.08, z + 0.75), METHODS[m][1]))
-        self.samples = race_samples(times, Q, methods, self.fps, order)
-        self.player = ClipPlayer(self.viewer, self._tracks(), autoplay=autoplay)
-        self.figure = angular_speed_figure(times, Q, methods, order)
-        self.plot = ipw.Image(value=_png(self.figure), format="png",
-                              layout=ipw.Layout(width=f"{min(width, 860)}px"))
+            viewer.add(label_sprite(f"race-{m}-label", METHODS[m][0].split(" (")[0],
+                                    (x, 0.08, z + 0.75), METHODS[m][1]))
+        self.plot = ipw.Image(format="png", layout=ipw.Layout(width=f"{min(width, 860)}px"))
         self.plot.add_class("anima-race-plot")
-        self._keys = (np.array(times, dtype=float), np.array(Q, dtype=float))
-        self.children = [self.player.widget, self.message.widget, self.plot]
-        self.add_class("anima-race")
+        self._keys = (times, Q)  # what the next compute flies through
+        self._start_clip(viewer, [], autoplay=autoplay, below=[self.plot], css_class="anima-race")
 
-    def _tracks(self) -> dict:
+    @property
+    def samples(self) -> dict[str, tuple[np.ndarray, ...]]:
+        """Method -> (t, Q_t, scale) of the clip shown."""
+        return self.state["samples"]
+
+    @property
+    def figure(self) -> StaticFigure:
+        """The angular-speed figure of the keys shown."""
+        return self.state["figure"]
+
+    def compute(self) -> dict:
+        """Sample every method through the keys, and draw their angular speeds (the core
+        validates the keys)."""
+        times, Q = self._keys
+        samples = race_samples(times, Q, self.methods, self.fps, self.order)
+        figure = angular_speed_figure(times, Q, self.methods, self.order)
+        t = samples[self.methods[0]][0]
+        return {"times": np.array(times, dtype=float), "Q": np.array(Q, dtype=float),
+                "samples": samples, "figure": figure, "duration": float(t[-1])}
+
+    def tracks(self, state: dict) -> dict:
         tracks = {}
-        for m, (t, q, scale) in self.samples.items():
+        for m, (t, q, scale) in state["samples"].items():
             tracks[self.airplanes[m]] = {"quaternion": (t, q)}
             if m == "matrix":
                 tracks[self.airplanes[m]]["scale"] = (t, scale)
         return tracks
 
+    def redraw(self, state: dict) -> None:
+        self.plot.value = _png(state["figure"])
+
     def set_keys(self, times: npt.ArrayLike, Q: npt.ArrayLike) -> None:
-        """Fly through new keys (a bad key set is explained in the message line)."""
-        with self.message.catching():
-            samples = race_samples(times, Q, self.methods, self.fps, self.order)
-            figure = angular_speed_figure(times, Q, self.methods, self.order)
-            self.samples, self.figure = samples, figure
-            self.player.set_tracks(self._tracks())
-            self.plot.value = _png(figure)
-            self._keys = (np.array(times, dtype=float), np.array(Q, dtype=float))
+        """Fly through new keys (a bad key set is explained in the message line, and the
+        race keeps the keys it shows)."""
+        self._keys = (times, Q)
+        self.update()
+        self._keys = (self.state["times"], self.state["Q"])
 
 
 # -- the collapsing object ------------------------------------------------------------------
@@ -361,7 +381,7 @@ def _edge_lines(name: str, points: np.ndarray, colour: str, position) -> p3.Line
                            position=tuple(float(v) for v in position))
 
 
-class MatrixLerpDemo(ipw.VBox):
+class MatrixLerpDemo(Lab):
     """The element-wise blend (1 - u) R0 + u R1 applied to an airplane's vertices, beside slerp.
 
     Left: every vertex p of the airplane is drawn at M(u) p with M from the core's
@@ -386,6 +406,9 @@ class MatrixLerpDemo(ipw.VBox):
     readout : ipywidgets.HTML
         M(u) and its determinant (the factor by which volumes shrink).
     message : MessageLine
+    state : dict
+        ``u``, the blend ``M`` (3, 3), its determinant ``det`` and the slerped ``q`` (4,)
+        [s, x, y, z] shown.
 
     Taught in: chapters/04_rotations.ipynb
     """
@@ -401,7 +424,6 @@ class MatrixLerpDemo(ipw.VBox):
         self.q0, self.q1 = quat_from_matrix(self.R0), quat_from_matrix(self.R1)
         self.points, parts = airplane_triangles(1.3)
         self.edges = airplane_edges(1.3)
-        self.message = MessageLine()
         self.viewer = Viewer3D(width=width, height=height, camera_position=(2.3, 2.1, 3.4),
                                target=(0.0, 0.8, 0.0), grid_size=6.0)
         left, right = (-1.0, 0.95, 0.0), (1.0, 0.95, 0.0)
@@ -422,32 +444,35 @@ class MatrixLerpDemo(ipw.VBox):
                              width="420px", label_width="")
         self.slider.add_class("anima-matrix-u")
         self.readout = ipw.HTML()
-        self.slider.observe(lambda change: self.update(), "value")
-        self.children = [self.viewer.widget, self.slider, self.readout, self.message.widget]
-        self.add_class("anima-matrix-lerp")
-        self.update()
+        self._start([self.viewer.widget], [self.slider], below=[self.readout],
+                    css_class="anima-matrix-lerp")
 
     def blend(self) -> np.ndarray:
         """M(u) = (1 - u) R0 + u R1 at the slider's u (from the core)."""
         return matrix_lerp(self.R0, self.R1, self.slider.value)
 
-    def update(self) -> None:
-        with self.message.catching():
-            M = self.blend()
-            q = quat_slerp(self.q0, self.q1, self.slider.value)
-            self.blended.geometry.attributes["position"].array = float32_array(
-                "points", self.points @ M.T)
-            self.blended_edges.geometry.attributes["position"].array = float32_array(
-                "edges", self.edges @ M.T)
-            self.rigid.quaternion = self.rigid_edges.quaternion = threejs_quat_tuple(q)
-            rows = "".join("<tr>" + "".join(f"<td style='padding:0 6px'>{v:+.2f}</td>"
-                                            for v in row + 0.0) + "</tr>" for row in M)
-            det = float(np.linalg.det(M))
-            self.readout.value = (
-                f"<div style='display:flex;gap:18px;align-items:center'><div>M(u) =</div>"
-                f"<table style='font-family:monospace;border-left:1px solid #888;"
-                f"border-right:1px solid #888'>{rows}</table><div>det M = {det:+.3f}: volumes "
-                f"scaled by {abs(det):.3f}{' (flattened)' if abs(det) < 1e-9 else ''}</div></div>")
+    def compute(self) -> dict:
+        """The blend and the slerp at the slider's u (from the core)."""
+        u = float(self.slider.value)
+        M = matrix_lerp(self.R0, self.R1, u)
+        return {"u": u, "M": M, "det": float(np.linalg.det(M)),
+                "q": quat_slerp(self.q0, self.q1, u)}
+
+    def show(self, state: dict) -> None:
+        """Blend the left airplane's vertices, turn the right one, write M(u) and det M."""
+        M, det = state["M"], state["det"]
+        self.blended.geometry.attributes["position"].array = float32_array(
+            "points", self.points @ M.T)
+        self.blended_edges.geometry.attributes["position"].array = float32_array(
+            "edges", self.edges @ M.T)
+        self.rigid.quaternion = self.rigid_edges.quaternion = threejs_quat_tuple(state["q"])
+        rows = "".join("<tr>" + "".join(f"<td style='padding:0 6px'>{v:+.2f}</td>"
+                                        for v in row + 0.0) + "</tr>" for row in M)
+        self.readout.value = (
+            f"<div style='display:flex;gap:18px;align-items:center'><div>M(u) =</div>"
+            f"<table style='font-family:monospace;border-left:1px solid #888;"
+            f"border-right:1px solid #888'>{rows}</table><div>det M = {det:+.3f}: volumes "
+            f"scaled by {abs(det):.3f}{' (flattened)' if abs(det) < 1e-9 else ''}</div></div>")
 
 
 # -- static figures --------------------------------------------------------------------------

@@ -9,14 +9,19 @@ import itertools
 import numpy as np
 import pytest
 
-from sandbox.rotations import EULER_ORDERS, euler_rates_jacobian, quat_from_euler
-from sandbox.rotations import quat_angle_between
-from sandbox.rotations import matrix_from_quat
+from sandbox.rotations import (
+    EULER_ORDERS,
+    euler_rates_jacobian,
+    matrix_from_quat,
+    quat_angle_between,
+    quat_from_euler,
+)
 from widgets.base.convert import quat_from_threejs_quat, threejs_quat_tuple
 from widgets.gimbal import (
     AXIS_COLORS,
     NEAR_LOCK_SIGMA,
     GimbalLab,
+    GimbalState,
     make_airplane,
     orders_gallery,
     ring_quaternions,
@@ -60,7 +65,7 @@ def test_sliders_set_ring_quaternions_to_the_core_conversion(lab, order, intrins
     reset(lab, order, intrinsic, (35, -40, 125))
     theta = np.deg2rad([35.0, -40.0, 125.0])
     expected = ring_quaternions(theta, order, intrinsic)
-    for ring, q in zip(lab.rings, expected):
+    for ring, q in zip(lab.rings, expected, strict=True):
         assert tuple(ring.quaternion) == threejs_quat_tuple(q)
     full = quat_from_euler(theta, order, intrinsic)
     assert tuple(lab.airplane.quaternion) == threejs_quat_tuple(full)
@@ -88,7 +93,7 @@ def test_moving_one_slider_moves_the_expected_rings(lab):
     after = [tuple(r.quaternion) for r in lab.rings]
     assert after[:2] == before[:2] and after[2] != before[2]
     lab.sliders[0].value = -10.0  # θ1 turns everything
-    assert all(tuple(r.quaternion) != a for r, a in zip(lab.rings, after))
+    assert all(tuple(r.quaternion) != a for r, a in zip(lab.rings, after, strict=True))
 
 
 def test_nesting_and_colours_follow_the_convention(lab):
@@ -222,3 +227,84 @@ def test_airplane_parts_are_named_after_it():
     assert plane.name == "jet" and all(c.name.startswith("jet-") for c in plane.children)
     with pytest.raises(ValueError, match="object `name`"):
         make_airplane("bad.name")
+
+
+# -- the lab contract: compute -> show, the state kept on a refusal --------------------------
+def test_the_state_is_the_core_result_and_the_layout_comes_from_the_lab_base():
+    lab = GimbalLab(angles=(15, -35, 70), order="ZYX", intrinsic=False)
+    state = lab.state
+    theta = np.deg2rad([15.0, -35.0, 70.0])
+    assert isinstance(state, GimbalState) and (state.order, state.intrinsic) == ("ZYX", False)
+    np.testing.assert_array_equal(state.angles_deg, [15.0, -35.0, 70.0])
+    assert quat_angle_between(state.quaternion, quat_from_euler(theta, "ZYX", False)) < TOL
+    J = euler_rates_jacobian(theta, "ZYX", False)
+    np.testing.assert_allclose(state.jacobian, J, atol=1e-12)
+    np.testing.assert_allclose(state.singular_values, np.linalg.svd(J, compute_uv=False))
+    np.testing.assert_allclose(state.lost_direction, lab.lost_direction(), atol=1e-12)
+    assert state.lock == lab.lock_state == "free"
+    x, sigma = lab.sweep()
+    np.testing.assert_allclose(state.sweep, sigma, atol=1e-12)  # θ1, θ3 do not change it
+    np.testing.assert_allclose(state.sweep[:, -1], np.sqrt(1 - np.abs(np.sin(np.deg2rad(x)))),
+                               atol=1e-7)
+    # the view, the order row and one row per slider, the message, then the readouts
+    view, *rows, message, status, readback, plot = lab.children
+    assert view is lab.viewer.widget and (status, readback, plot) == (lab.status, lab.readback,
+                                                                      lab.plot)
+    assert [list(row.children) for row in rows] == [[lab.order, lab.frame],
+                                                     *[[s] for s in lab.sliders]]
+    assert message is lab.message.widget and "anima-gimbal" in lab._dom_classes
+
+
+def test_every_control_recomputes_and_set_angles_computes_once(monkeypatch):
+    lab = GimbalLab(angles=(10, 20, 30), order="XYZ")
+    calls = []
+    compute = lab.compute
+    monkeypatch.setattr(lab, "compute", lambda: calls.append(1) or compute())
+    for k, w in enumerate(lab.sliders):
+        w.value = 40.0 + k
+        assert lab.state.angles_deg[k] == 40.0 + k
+    lab.order.value = "ZXZ"
+    assert lab.state.order == "ZXZ"
+    lab.frame.value = False
+    assert lab.state.intrinsic is False
+    assert len(calls) == 5
+    lab.set_angles(-20, None, 65)
+    assert len(calls) == 6
+    np.testing.assert_array_equal(lab.state.angles_deg, [-20.0, 41.0, 65.0])
+
+
+def test_a_refused_setting_keeps_what_is_shown_and_names_the_parameter(monkeypatch):
+    import widgets.gimbal as gimbal
+
+    lab = GimbalLab(angles=(30, 50, 20), order="XYZ")
+    state, shown = lab.state, [tuple(r.quaternion) for r in lab.rings]
+    status, png = lab.status.value, lab.plot.value
+
+    def refuse(*args, **kwargs):
+        raise ValueError("`angles` must be finite; got nan")
+
+    monkeypatch.setattr(gimbal, "ring_quaternions", refuse)
+    lab.sliders[1].value = 90.0
+    assert lab.message.level == "error" and "`angles`" in lab.message.text
+    assert lab.state is state and [tuple(r.quaternion) for r in lab.rings] == shown
+    assert lab.status.value == status and lab.plot.value is png
+    monkeypatch.undo()
+    lab.sliders[1].value = 60.0
+    assert lab.message.text == "" and lab.state.angles_deg[1] == 60.0
+
+
+def test_the_convention_is_redrawn_only_when_it_changes():
+    lab = GimbalLab(angles=(30, 50, 20), order="XYZ")
+    geometries = [align.children[0].geometry for align in lab._aligners]
+    background = lab._background
+    lab.sliders[0].value = 75.0  # an angle: rings turn, nothing is rebuilt
+    assert [align.children[0].geometry for align in lab._aligners] == geometries
+    assert lab._background is background
+    lab.order.value = "ZXZ"  # same nesting: new colours and curves, same ring geometry
+    assert [align.children[0].geometry for align in lab._aligners] == geometries
+    assert lab._background is not background
+    closed = np.sqrt(1 - np.abs(np.cos(np.deg2rad(lab.sweep()[0]))))
+    np.testing.assert_allclose(lab._sigma_lines[2].get_ydata(), closed, atol=1e-7)
+    lab.frame.value = False  # fixed angles: the outer and inner rings swap sizes
+    assert [torus_radius(lab, k) for k in range(3)] == sorted(GimbalLab.RADII)
+    assert lab._aligners[0].children[2].position == (GimbalLab.RADII[2], 0.0, 0.0)

@@ -8,13 +8,21 @@ import numpy as np
 import pytest
 import pythreejs as p3
 
-from sandbox.rotations import euler_from_quat, quat_from_euler
 from sandbox.keyframing import Track
-from sandbox.rotations import quat_angle_between, quat_from_axis_angle, random_quat
-from sandbox.rotations import quat_de_casteljau, quat_slerp
-from sandbox.rotations import QuaternionTrack
-from sandbox.rotations import matrix_from_quat, matrix_lerp
+from sandbox.rotations import (
+    QuaternionTrack,
+    euler_from_quat,
+    matrix_from_quat,
+    matrix_lerp,
+    quat_angle_between,
+    quat_de_casteljau,
+    quat_from_axis_angle,
+    quat_from_euler,
+    quat_slerp,
+    random_quat,
+)
 from widgets.base.convert import threejs_quat_from_quat, threejs_quat_tuple
+from widgets.base.static_figure import StaticFigure
 from widgets.rotation_views import (
     DEFAULT_METHODS,
     METHODS,
@@ -30,7 +38,6 @@ from widgets.rotation_views import (
     sample_method,
     slerp_nlerp_figure,
 )
-from widgets.base.static_figure import StaticFigure
 
 TIMES, KEYS = default_race_keys()
 
@@ -58,7 +65,7 @@ def test_one_player_one_airplane_per_method_spaced_along_x(race):
 
 def test_tracks_shipped_equal_the_core_samples(race):
     by_name = {track.name: track for track in race.player.tracks}
-    for method, (t, q, scale) in race.samples.items():
+    for method, (t, q, _scale) in race.samples.items():
         track = by_name[f"race-{method}.quaternion"]
         assert isinstance(track, p3.QuaternionKeyframeTrack)
         np.testing.assert_array_equal(track.times, t.astype(np.float32))
@@ -213,3 +220,48 @@ def test_slerp_nlerp_and_chord_figures_build():
     assert len(slerp_nlerp_figure().axes) == 2
     fig = chord_projection_figure(steps=4)
     assert isinstance(fig, StaticFigure) and fig._repr_png_()[:4] == b"\x89PNG"
+
+
+# -- the lab contract: compute -> show, the state kept on a refusal --------------------------
+def test_the_race_is_a_clip_lab_over_its_keys():
+    race = InterpolationRace(methods=("slerp", "squad"))
+    assert race.children == (race.player.widget, race.message.widget, race.plot)
+    assert "anima-race" in race._dom_classes
+    np.testing.assert_array_equal(race.state["times"], TIMES)
+    assert race.samples is race.state["samples"] and race.figure is race.state["figure"]
+    assert race.state["duration"] == race.player.duration == pytest.approx(TIMES[-1] - TIMES[0])
+
+
+def test_a_refused_key_set_keeps_the_keys_that_are_shown():
+    race = InterpolationRace(methods=("slerp", "matrix"))
+    state = race.state
+    race.set_keys([0.0, 1.0, 2.0], random_quat(np.random.default_rng(1), 3))
+    assert race.state is state and race.message.level == "error"
+    race.update()  # recomputes the keys still shown, not the refused ones
+    assert race.message.text == "" and race.state is not state
+    np.testing.assert_array_equal(race.state["times"], TIMES)
+    for method, (_t, q, _scale) in state["samples"].items():
+        np.testing.assert_array_equal(race.samples[method][1], q)
+
+
+def test_matrix_demo_is_a_lab_whose_refused_blend_keeps_the_shape(monkeypatch):
+    import widgets.rotation_views as views
+
+    demo = MatrixLerpDemo(u=0.25)
+    view, row, message, readout = demo.children
+    assert (view, list(row.children), message, readout) == (
+        demo.viewer.widget, [demo.slider], demo.message.widget, demo.readout)
+    assert demo.state["u"] == 0.25 and demo.state["det"] == pytest.approx(0.25)  # (1 - 2u)^2
+    positions = demo.blended.geometry.attributes["position"].array
+
+    def refuse(*args, **kwargs):
+        raise ValueError("`u` must lie in [0, 1]; got 2")
+
+    monkeypatch.setattr(views, "matrix_lerp", refuse)
+    demo.slider.value = 0.5
+    assert demo.message.level == "error" and "`u`" in demo.message.text
+    assert demo.state["u"] == 0.25
+    assert demo.blended.geometry.attributes["position"].array is positions
+    monkeypatch.undo()
+    demo.slider.value = 0.6
+    assert demo.message.text == "" and demo.state["det"] == pytest.approx(0.04)
