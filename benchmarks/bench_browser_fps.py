@@ -61,7 +61,7 @@ def particle_cells(capacity: int) -> list[str]:
         "from browser_streaming import stream_particles\n"
         f"lab = ParticleLab(0, 'fountain', capacity={capacity})\n"
         f"lab.rate.value = {rate}\n"
-        "lab.recompute()\n"
+        "lab.update()\n"
         "display(lab)\n"
         f"stream = stream_particles(lab.clip, {FOUNTAIN_VIEW!r}, fps=1 / lab.dt)\n"
         "display(stream)",

@@ -1,10 +1,11 @@
 """Distance-time functions s(t) as controls (§17.2.1): pick or edit one, see s, v and a.
 
-:class:`TimingPicker` turns a menu and a few sliders into one :mod:`sandbox.motion.distance_time` object
-covering a distance D in a duration T: constant speed, constant acceleration, ease in/out,
-an s(t) edited through keys, or a velocity or an acceleration given by keys and integrated.
-:class:`DistanceTimeLab` plots the picked s(t), v(t) and a(t) together;
-:func:`distance_time_figure` does the same for fixed motions.
+:class:`TimingPicker` turns a menu and a few sliders into one
+:mod:`sandbox.motion.distance_time` object covering a distance D in a duration T: constant
+speed, constant acceleration, ease in/out, an s(t) edited through keys, or a velocity or an
+acceleration given by keys and integrated. :class:`DistanceTimeLab` plots the picked s(t),
+v(t) and a(t) together; :func:`distance_time_figure` does the same for fixed motions. Both
+labs are :class:`~widgets.base.lab.Lab` subclasses.
 
 Taught in: chapters/03_motion_control.ipynb
 """
@@ -29,7 +30,7 @@ from sandbox.motion import (
 )
 
 from .base.controls import slider
-from .base.messages import MessageLine
+from .base.lab import Lab
 from .base.static_figure import StaticFigure
 from .base.style import BLUE, DARK_GRAY, GREEN, OCHRE, PURPLE, RUST
 from .base.view_parts import FigureImage
@@ -49,8 +50,12 @@ KEY_FRACTIONS = np.linspace(0.0, 1.0, 5)   # key times of the keyed controls, as
 COLORS = (BLUE, RUST, GREEN, PURPLE, OCHRE, DARK_GRAY)
 
 
-class TimingPicker(ipw.VBox):
+class TimingPicker(Lab):
     """A menu and sliders that build one distance-time function for distance D in time T.
+
+    Every change of the menu, the ramp profile or a slider rebuilds the function in the
+    core (:meth:`compute`) and replaces :attr:`motion` (:meth:`show`); only the sliders of
+    the chosen kind are visible.
 
     Parameters
     ----------
@@ -74,6 +79,8 @@ class TimingPicker(ipw.VBox):
         Ease in/out ramps: "trapezoid" (constant acceleration) or "sine".
     message : MessageLine
         Why a combination was refused (the previous motion then stays).
+    state : tuple
+        ``(motion, key_marks)`` of the last accepted combination.
 
     Taught in: chapters/03_motion_control.ipynb
     """
@@ -86,29 +93,12 @@ class TimingPicker(ipw.VBox):
         if not (self.distance > 0 and self.duration > 0):
             raise ValueError("`distance` and `duration` must be positive; "
                              f"got {distance}, {duration}")
-        self.message = MessageLine()
         self.kind = ipw.Dropdown(options=list(KINDS), value=kind, description="timing",
                                  layout=ipw.Layout(width="360px"))
         self.kind.add_class("anima-timing-kind")
         self.profile = ipw.ToggleButtons(options=PROFILES, value="trapezoid",
                                          style={"button_width": "90px"})
-        s = {}
-        s["start_speed"] = slider("start speed (× D/T)", 0.0, 0.0, 1.98, 0.02,
-                                        "anima-timing-v0")
-        s["accel_fraction"] = slider("accelerate for (× T)", 0.3, 0.0, 1.0, 0.01,
-                                           "anima-timing-accel")
-        s["decel_fraction"] = slider("decelerate for (× T)", 0.3, 0.0, 1.0, 0.01,
-                                           "anima-timing-decel")
-        for i, f in enumerate((0.12, 0.45, 0.8), start=1):  # a slow start, a rush, a slow end
-            s[f"s{i}"] = slider(f"s at t = {KEY_FRACTIONS[i] * self.duration:g} s (× D)", f,
-                                      0.0, 1.0, 0.01, f"anima-timing-s{i}")
-        for i, v in enumerate((0.2, 1.0, 1.6, 1.0, 0.2)):
-            s[f"v{i}"] = slider(f"v at t = {KEY_FRACTIONS[i] * self.duration:g} s", v,
-                                      0.0, 2.0, 0.05, f"anima-timing-v{i}")
-        for i, a in enumerate((1.0, 0.6, 0.0, -0.5, -0.9)):  # ends moving: no rounding to v < 0
-            s[f"a{i}"] = slider(f"a at t = {KEY_FRACTIONS[i] * self.duration:g} s", a,
-                                      -1.0, 1.0, 0.05, f"anima-timing-a{i}")
-        self.sliders = s
+        self.sliders = self._make_sliders()
         self._groups = {
             "speed": [], "acceleration": ["start_speed"],
             "ease": ["accel_fraction", "decel_fraction"],
@@ -116,17 +106,34 @@ class TimingPicker(ipw.VBox):
             "acceleration_keys": [f"a{i}" for i in range(5)],
         }
         self._note = ipw.HTML()
-        for w in (self.kind, self.profile, *s.values()):
-            w.observe(lambda _change: self.rebuild(), names="value")
-        self.children = [self.kind, self.profile, *s.values(), self._note, self.message.widget]
-        self.add_class("anima-timing-picker")
-        self.motion, self.key_marks = None, None
-        self.rebuild()
-        if self.message.text:  # the defaults must be valid
-            raise ValueError(self.message.text)
+        self.key_marks: tuple | None = None
+        self._show_controls()
+        self.kind.observe(lambda _change: self._show_controls(), names="value")  # first
+        self._start([], [self.kind, self.profile, *self.sliders.values(), self._note],
+                    columns=1, css_class="anima-timing-picker")
+
+    def _make_sliders(self) -> dict[str, ipw.FloatSlider]:
+        """Every kind's sliders; :meth:`_show_controls` shows those of the chosen kind."""
+        s = {}
+        s["start_speed"] = slider("start speed (× D/T)", 0.0, 0.0, 1.98, 0.02,
+                                  "anima-timing-v0")
+        s["accel_fraction"] = slider("accelerate for (× T)", 0.3, 0.0, 1.0, 0.01,
+                                     "anima-timing-accel")
+        s["decel_fraction"] = slider("decelerate for (× T)", 0.3, 0.0, 1.0, 0.01,
+                                     "anima-timing-decel")
+        for i, f in enumerate((0.12, 0.45, 0.8), start=1):  # a slow start, a rush, a slow end
+            s[f"s{i}"] = slider(f"s at t = {KEY_FRACTIONS[i] * self.duration:g} s (× D)", f,
+                                0.0, 1.0, 0.01, f"anima-timing-s{i}")
+        for i, v in enumerate((0.2, 1.0, 1.6, 1.0, 0.2)):
+            s[f"v{i}"] = slider(f"v at t = {KEY_FRACTIONS[i] * self.duration:g} s", v,
+                                0.0, 2.0, 0.05, f"anima-timing-v{i}")
+        for i, a in enumerate((1.0, 0.6, 0.0, -0.5, -0.9)):  # ends moving: no rounding to v < 0
+            s[f"a{i}"] = slider(f"a at t = {KEY_FRACTIONS[i] * self.duration:g} s", a,
+                                -1.0, 1.0, 0.05, f"anima-timing-a{i}")
+        return s
 
     # -- the core objects -------------------------------------------------------------------
-    def build(self) -> tuple[DistanceTime, tuple | None]:
+    def compute(self) -> tuple[DistanceTime, tuple | None]:
         """The distance-time function for the current controls, and its keys for plotting
         (``(times, values, panel)`` or None); ValueError if the core refuses them."""
         D, T, v = self.distance, self.duration, {k: w.value for k, w in self.sliders.items()}
@@ -153,15 +160,13 @@ class TimingPicker(ipw.VBox):
         scale = D / reached  # the keys give the shape; scaled so that s(T) = D
         return builder(shape * scale, times), (times, shape * scale, 1 if name == "v" else 2)
 
-    def rebuild(self) -> None:
-        """Rebuild :attr:`motion` from the controls; a refused combination shows a message."""
-        self._show_controls()
-        with self.message.catching():
-            motion, keys = self.build()
-            self.key_marks = keys
-            self.motion = motion
+    def show(self, state: tuple[DistanceTime, tuple | None]) -> None:
+        """Replace :attr:`motion` (its observers find the new :attr:`key_marks` set)."""
+        self.key_marks = state[1]
+        self.motion = state[0]
 
     def _show_controls(self) -> None:
+        """Show the sliders of the chosen kind only, and its note."""
         kind = KINDS[self.kind.value]
         for name, control in self.sliders.items():
             control.layout.display = "" if name in self._groups[kind] else "none"
@@ -181,12 +186,13 @@ class TimingPicker(ipw.VBox):
 def _draw(axes, motion: DistanceTime, color: str, label: str | None, samples: int = 400):
     t = np.linspace(motion.start, motion.end, samples)
     values = (motion(t), motion.derivative(t), motion.derivative(t, order=2))
-    return [ax.plot(t, y, color=color, lw=2, label=label)[0] for ax, y in zip(axes, values)]
+    return [ax.plot(t, y, color=color, lw=2, label=label)[0]
+            for ax, y in zip(axes, values, strict=True)]
 
 
 def _style(axes) -> None:
     titles = ("distance s(t) (m)", "speed v(t) (m/s)", "acceleration a(t) (m/s²)")
-    for ax, name in zip(axes, titles):
+    for ax, name in zip(axes, titles, strict=True):
         ax.set_title(name, fontsize=10)
         ax.set_xlabel("time t (s)")
         ax.grid(True, alpha=0.3)
@@ -207,8 +213,11 @@ def distance_time_figure(motions: Mapping[str, DistanceTime], title: str = "") -
     return fig
 
 
-class DistanceTimeLab(ipw.VBox):
-    """A :class:`TimingPicker` beside the plots of its s(t), v(t) and a(t).
+class DistanceTimeLab(Lab):
+    """A :class:`TimingPicker` under the plots of its s(t), v(t) and a(t).
+
+    Each accepted change of the picker (its :attr:`TimingPicker.motion`) samples the new
+    motion (:meth:`compute`) and redraws the three panels and the readout (:meth:`show`).
 
     Parameters
     ----------
@@ -222,6 +231,8 @@ class DistanceTimeLab(ipw.VBox):
     picker : TimingPicker
     plot : FigureImage
     readout : ipywidgets.HTML
+    state : dict
+        What the plot shows: :meth:`curves` and the picker's ``keys``.
 
     Taught in: chapters/03_motion_control.ipynb
     """
@@ -239,20 +250,25 @@ class DistanceTimeLab(ipw.VBox):
         fig.subplots_adjust(left=0.06, right=0.99, bottom=0.17, top=0.9, wspace=0.28)
         self.plot = FigureImage(fig, "anima-distance-plot")
         self.readout = ipw.HTML()
-        self.picker.observe(lambda _change: self.redraw(), names="motion")
-        self.children = [self.plot.widget, self.readout, self.picker]
-        self.add_class("anima-distance-lab")
-        self.redraw()
+        self.picker.observe(lambda _change: self.update(), names="motion")  # already throttled
+        self._start([self.plot.widget, self.readout], [self.picker], watch=[],
+                    css_class="anima-distance-lab")
 
     def curves(self) -> dict[str, np.ndarray]:
         """What the plot shows: ``t``, ``s``, ``v``, ``a`` (core values of the picked motion)."""
         motion = self.picker.motion
+        assert motion is not None  # the picker's defaults are valid: it always has one
         t = np.linspace(motion.start, motion.end, 400)
         return {"t": t, "s": motion(t), "v": motion.derivative(t), "a": motion.derivative(t, 2)}
 
-    def redraw(self) -> None:
-        c = self.curves()
-        for ax, line, y in zip(self._axes, self._lines, (c["s"], c["v"], c["a"])):
+    def compute(self) -> dict:
+        """:meth:`curves` and the picker's key marks (``keys``, None for closed forms)."""
+        return {**self.curves(), "keys": self.picker.key_marks}
+
+    def show(self, state: dict) -> None:
+        """The three panels, fitted to the curves, with the keys marked; the readout."""
+        c = state
+        for ax, line, y in zip(self._axes, self._lines, (c["s"], c["v"], c["a"]), strict=True):
             line.set_data(c["t"], y)
             low, high = min(float(y.min()), 0.0), max(float(y.max()), 0.0)
             pad = 0.1 * (high - low) + 1e-3
@@ -261,8 +277,8 @@ class DistanceTimeLab(ipw.VBox):
             ax.set_ylim(low - pad, high + pad)
         for mark in self._marks:
             mark.set_data([], [])
-        if self.picker.key_marks is not None:
-            times, values, panel = self.picker.key_marks
+        if c["keys"] is not None:
+            times, values, panel = c["keys"]
             self._marks[panel].set_data(times, values)
         self.plot.refresh()
         self.readout.value = (

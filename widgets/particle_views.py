@@ -6,6 +6,8 @@ pythreejs ``Points`` cloud of that frame's live particles (12 bytes of position 
 normalised uint8 colour each) and plays them as a flipbook (:mod:`widgets.base.flipbook`): all
 frames are shipped once, and a :class:`~widgets.base.playback.ClipPlayer` shows one at a time at
 the display's rate, with no kernel round trip per frame. Recompute ships a new set.
+Both views are :class:`~widgets.base.lab.Lab` subclasses: controls -> compute -> show ->
+message line.
 
 Point size is one value per scene (``PointsMaterial.size``, linked to a slider in the browser
 with no kernel); the core's size-over-life keys are not drawn (r97's PointsMaterial has no
@@ -16,6 +18,7 @@ Taught in: chapters/15_particles.ipynb
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
 from typing import Any
 
@@ -39,7 +42,7 @@ from sandbox.particles import (
 from .base.controls import slider
 from .base.convert import float32_array
 from .base.flipbook import PARKED, Flipbook, flipbook_duration
-from .base.messages import MessageLine
+from .base.lab import Lab
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
 from .base.style import BRICK, CORNFLOWER, MID_GRAY, NIGHT, PAPER, SMOKE_GRAY
@@ -115,8 +118,13 @@ def _box_edges(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return np.array([corners[i] for pair in pairs for i in pair])
 
 
-class ParticleLab(ipw.VBox):
+class ParticleLab(Lab):
     """A scene menu, emitter sliders, Recompute with a progress bar, and a player.
+
+    Change the sliders and press **Recompute** (a progress bar follows the core's run), or
+    pick another scene (it recomputes at once); then Play. Each scene has its own viewer
+    and player, made the first time it is shown; the point size slider is linked to the
+    scene's material in the browser and never recomputes.
 
     Parameters
     ----------
@@ -141,7 +149,11 @@ class ParticleLab(ipw.VBox):
         The system the clip was run from (its state at the clip's end).
     frames : list of pythreejs.Points
         The scene's clip as a flipbook: one cloud of live particles per frame.
-    viewer, player (the scene's ClipPlayer), message
+    state : dict
+        What the lab shows: ``scene``, ``clip``, ``system`` and the slider ``scales``.
+    viewer, player (the scene's ClipPlayer), message, recompute_button, progress, summary
+
+    Taught in: chapters/15_particles.ipynb
     """
 
     def __init__(self, rng: np.random.Generator | int, scene: str = "fountain",
@@ -151,10 +163,26 @@ class ParticleLab(ipw.VBox):
         if scene not in SCENES:
             raise ValueError(f"`scene` must be one of {list(SCENES)}; got {scene!r}")
         self.rng, self.steps, self.dt = rng, steps, dt
+        self._make_controls(scene, capacity)
+        self._views: dict[str, tuple[Viewer3D, Flipbook, Any]] = {}
+        self._players: dict[str, ClipPlayer] = {}
+        self.clip: ParticleClip | None = None
+        self.system: ParticleSystem | None = None
+        self.frames: list[p3.Points] = []
+        self.viewer: Viewer3D | None = None
+        self.player: ClipPlayer | None = None
+        self.scene.observe(lambda _change: self._on_scene(), names="value")
+        self._start(self._scene_widgets,
+                    [[self.scene, self.point_size], self.rate, self.speed, self.lifetime,
+                     self.capacity], recompute="button", below=[self.summary],
+                    css_class="anima-particle-lab")
+
+    def _make_controls(self, scene: str, capacity: int) -> None:
+        """The scene menu, the emitter and capacity sliders, the point size and summary."""
         self.scene = ipw.Dropdown(options=list(SCENES), value=scene, description="scene",
                                   style={"description_width": "120px"})
         self.scene.add_class("anima-scene")
-        size = dict(width="360px", label_width="120px")
+        size: dict[str, Any] = dict(width="360px", label_width="120px")
         self.rate = slider("emission rate ×", 1.0, 0.0, 4.0, 0.1, **size, css_class="anima-rate")
         self.speed = slider("speed ×", 1.0, 0.2, 2.0, 0.05, **size, css_class="anima-speed")
         self.lifetime = slider("lifetime ×", 1.0, 0.2, 3.0, 0.1, **size,
@@ -163,36 +191,13 @@ class ParticleLab(ipw.VBox):
                                css_class="anima-capacity")
         self.point_size = slider("point size", SCENES[scene]["size"], 0.01, 1.0, 0.01, **size,
                                  css_class="anima-point-size")
-        self.recompute_button = ipw.Button(description="Recompute", icon="refresh",
-                                           button_style="primary")
-        self.recompute_button.add_class("anima-recompute")
-        self.progress = ipw.IntProgress(value=0, min=0, max=steps,
-                                        layout=ipw.Layout(width="240px"))
-        self.progress.add_class("anima-progress")
         self.summary = ipw.HTML()
         self.summary.add_class("anima-summary")
-        self.message = MessageLine()
-        self._views: dict[str, tuple[Viewer3D, Flipbook, Any]] = {}
-        self._players: dict[str, ClipPlayer] = {}
-        self.clip: ParticleClip | None = None
-        self.system: ParticleSystem | None = None
-        self.frames: list[p3.Points] = []
-        self.viewer: Viewer3D | None = None
-        self.player: ClipPlayer | None = None
-        self.recompute_button.on_click(lambda _b: self.recompute())
-        self.scene.observe(lambda _c: self._on_scene(), names="value")
-        with self.message.catching(exceptions=()):
-            self.recompute()
-        self._layout()
-        self.add_class("anima-particle-lab")
 
-    def _layout(self) -> None:
-        controls = [self.rate, self.speed, self.lifetime, self.capacity]
-        rows = [ipw.HBox(controls[i:i + 2]) for i in range(0, len(controls), 2)]
-        self.children = [self.viewer.widget, self.player.controls, ipw.HBox([self.scene,
-                         self.point_size]), *rows,
-                         ipw.HBox([self.recompute_button, self.progress]),
-                         self.message.widget, self.summary]
+    def _scene_widgets(self) -> list[ipw.Widget]:
+        """The shown scene's viewer and player controls (the lab's first two children)."""
+        assert self.viewer is not None and self.player is not None  # set by the first show
+        return [self.viewer.widget, self.player.controls]
 
     def _view(self, name: str) -> tuple[Viewer3D, Flipbook, Any]:
         """The scene's viewer, flipbook and point-size link (made once per scene)."""
@@ -242,8 +247,9 @@ class ParticleLab(ipw.VBox):
                                            name=f"wind{k}"))
 
     def _on_scene(self) -> None:
+        """Another scene: its point size, then a run (no Recompute press needed)."""
         self.point_size.value = SCENES[self.scene.value]["size"]
-        self.recompute()
+        self.update()
 
     def build_system(self) -> ParticleSystem:
         """The scene's system with the slider values (not yet run)."""
@@ -251,41 +257,43 @@ class ParticleLab(ipw.VBox):
         return scale_emitters(base, self.rng, self.rate.value, self.speed.value,
                               self.lifetime.value, int(self.capacity.value))
 
-    def recompute(self) -> None:
-        """Run the core with the controls; ship frame 0 of the new clip (errors as a message)."""
-        with self.message.catching():
-            ps = self.build_system()
-            self.progress.value = 0
-            every = max(1, self.steps // 30)
+    def compute(self) -> dict[str, Any]:
+        """Run the scene's system with the slider values for :attr:`steps` steps of ``dt``."""
+        ps = self.build_system()
+        clip = ps.run(self.steps, self.dt, 1, progress=self.progress_callback(self.steps),
+                      fields=("positions", "alive", "colors"))
+        return dict(scene=self.scene.value, clip=clip, system=ps,
+                    scales=(self.rate.value, self.speed.value, self.lifetime.value))
 
-            def progress(done: int, total: int) -> None:
-                if done % every == 0 or done == total:
-                    self.progress.value = done
+    def show(self, state: dict[str, Any]) -> None:
+        """Ship frame 0 of the clip to its scene's player (that scene's view if another one
+        showed) and write the summary line."""
+        clip, ps = state["clip"], state["system"]
+        if self.player is not None:
+            self.player.pause()
+        shown = self.viewer
+        self._ship(state["scene"], clip)
+        self.clip, self.system = clip, ps
+        rate, speed, lifetime = state["scales"]
+        self.summary.value = (
+            f"<span style='font-size:13px'>{state['scene']} (rate ×{rate:g}, "
+            f"speed ×{speed:g}, lifetime ×{lifetime:g}): up to "
+            f"<b>{clip.alive.sum(axis=1).max():,}</b> "
+            f"live particles of {ps.capacity:,} slots, {ps.born:,} born, {ps.died:,} died, "
+            f"{ps.collisions:,} bounces, {ps.dropped:,} births dropped</span>")
+        # then the scene's own viewer and player (the page redraws the lab's children)
+        if self.children and self.viewer is not shown:
+            self.children = [*self._scene_widgets(), *self.children[2:]]
 
-            clip = ps.run(self.steps, self.dt, 1, progress=progress,
-                          fields=("positions", "alive", "colors"))
-            if self.player is not None:
-                self.player.pause()
-            self._ship(self.scene.value, clip)
-            self.clip, self.system = clip, ps
-            live = clip.alive.sum(axis=1)
-            self.summary.value = (
-                f"<span style='font-size:13px'>{self.scene.value} (rate ×{self.rate.value:g}, "
-                f"speed ×{self.speed.value:g}, lifetime ×{self.lifetime.value:g}): up to "
-                f"<b>{live.max():,}</b> "
-                f"live particles of {ps.capacity:,} slots, {ps.born:,} born, {ps.died:,} died, "
-                f"{ps.collisions:,} bounces, {ps.dropped:,} births dropped</span>")
-            if self.children:
-                self._layout()
 
-
-class TunnellingDemo(ipw.VBox):
+class TunnellingDemo(Lab):
     """Particles fired at a small ball: the fraction that ends up behind it, against dt.
 
     The dt slider picks a step; a step longer than the radius R can already tunnel (a
     particle found past the centre is pushed out of the far side), one longer than 2R can
     jump the ball altogether. The plot shows :func:`sandbox.particles.scenes.tunnelled_fraction`
-    for discrete and continuous collisions over a range of steps, with the chosen one marked.
+    for discrete and continuous collisions over a range of steps, with the chosen one marked;
+    the message line warns when the chosen step can tunnel.
 
     Parameters
     ----------
@@ -294,6 +302,19 @@ class TunnellingDemo(ipw.VBox):
         point of the plot the same beam.
     speed, radius : float, optional
         The beam's mean speed and the ball's radius.
+
+    Attributes
+    ----------
+    dt : ipywidgets.SelectionSlider
+        The step (s), one of :attr:`DTS`.
+    discrete, continuous : list of float
+        The tunnelled fraction at each of :attr:`DTS`, without and with swept collisions.
+    state : dict
+        The chosen ``dt`` and its fractions ``through`` (discrete) and ``caught``
+        (continuous).
+    figure, readout, message
+
+    Taught in: chapters/15_particles.ipynb
     """
 
     DTS = (1 / 960, 1 / 480, 1 / 240, 1 / 120, 1 / 60, 1 / 30, 1 / 15)
@@ -309,47 +330,54 @@ class TunnellingDemo(ipw.VBox):
         self.dt.add_class("anima-dt")
         self.readout = ipw.HTML()
         self.readout.add_class("anima-tunnel-readout")
-        self.message = MessageLine()
         self.discrete = [self.fraction(d, False) for d in self.DTS]
         self.continuous = [self.fraction(d, True) for d in self.DTS]
+        self.figure = FigureImage(self._make_figure(), "anima-tunnel-figure")
+        self._start([self.figure.widget], [self.dt], below=[self.readout, caption(
+            "Every particle aims at the ball and should bounce back.")],
+            css_class="anima-tunnel")
+
+    def _make_figure(self) -> StaticFigure:
+        """Both fractions against dt (log scale), the R and 2R reaches, the chosen dt."""
         fig = StaticFigure(figsize=(6.4, 2.6), dpi=96)
         ax = fig.subplots()
         ax.semilogx(self.DTS, self.discrete, "o-", label="discrete (inside test)")
         ax.semilogx(self.DTS, self.continuous, "s--", label="continuous (swept path)")
-        for reach, label in ((radius, "R"), (2 * radius, "2R")):
-            ax.axvline(reach / speed, color=MID_GRAY, lw=1)
-            ax.text(reach / speed, 0.95, f" speed·dt = {label}", fontsize=8, va="top")
+        for reach, label in ((self.radius, "R"), (2 * self.radius, "2R")):
+            ax.axvline(reach / self.speed_value, color=MID_GRAY, lw=1)
+            ax.text(reach / self.speed_value, 0.95, f" speed·dt = {label}", fontsize=8,
+                    va="top")
         self._mark = ax.axvline(self.dt.value, color=BRICK, lw=2)
         ax.set(xlabel="dt (s)", ylabel="fraction through the ball", ylim=(-0.05, 1.05),
                title="tunnelling: particles that pass through a ball")
         ax.legend(fontsize=8, loc="center left")
         ax.grid(alpha=0.3)
         fig.tight_layout()
-        self.figure = FigureImage(fig, "anima-tunnel-figure")
-        self.dt.observe(lambda _c: self.update(), names="value")
-        self.update()
-        self.children = [self.dt, self.readout, self.message.widget, self.figure.widget,
-                         caption("Every particle aims at the ball and should bounce back.")]
-        self.add_class("anima-tunnel")
+        return fig
 
     def fraction(self, dt: float, continuous: bool) -> float:
         """The core's tunnelled fraction for a step dt, with this view's beam and ball."""
         return tunnelled_fraction(self.rng, dt, continuous, self.speed_value, self.radius)
 
-    def update(self) -> None:
+    def compute(self) -> dict[str, float]:
+        """Both fractions at the chosen step; a warning when that step can tunnel."""
         d = float(self.dt.value)
+        state = dict(dt=d, through=self.fraction(d, False), caught=self.fraction(d, True))
         step = self.speed_value * d
-        with self.message.catching():
-            through = self.fraction(d, False)
-            caught = self.fraction(d, True)
-            self.readout.value = (
-                f"<span style='font-size:13px'>a step covers {step:.3f} (the ball is "
-                f"{2 * self.radius:.2f} across): <b>{through:.0%}</b> pass through with discrete "
-                f"collisions, <b>{caught:.0%}</b> with continuous ones</span>")
-            self._mark.set_xdata([d, d])
-            self.figure.refresh()
-        if self.message.level != "error" and step > self.radius:
+        if step > self.radius:
             # past the centre, the discrete test pushes a particle out of the far side
-            self.message.show(f"dt = {d:.4g} s lets a particle at {self.speed_value:g} jump "
-                              f"{step:.3g} per step, more than the ball's radius "
-                              f"{self.radius:g}: it can tunnel through", "warning")
+            warnings.warn(f"dt = {d:.4g} s lets a particle at {self.speed_value:g} jump "
+                          f"{step:.3g} per step, more than the ball's radius "
+                          f"{self.radius:g}: it can tunnel through", stacklevel=2)
+        return state
+
+    def show(self, state: dict[str, float]) -> None:
+        """The readout and the mark of the chosen step on the plot."""
+        d = state["dt"]
+        self.readout.value = (
+            f"<span style='font-size:13px'>a step covers {self.speed_value * d:.3f} (the ball "
+            f"is {2 * self.radius:.2f} across): <b>{state['through']:.0%}</b> pass through "
+            f"with discrete collisions, <b>{state['caught']:.0%}</b> with continuous "
+            "ones</span>")
+        self._mark.set_xdata([d, d])
+        self.figure.refresh()

@@ -63,7 +63,7 @@ def test_frame_geometries_oracle_on_a_tiny_clip():
 def test_sliders_scale_the_top_level_emitters_only():
     base = SCENES["fireworks"]["build"](0, capacity=16)
     scaled = scale_emitters(base, 0, rate=2.0, speed=0.5, lifetime=3.0, capacity=99)
-    for a, b in zip(base.emitters, scaled.emitters):
+    for a, b in zip(base.emitters, scaled.emitters, strict=True):
         assert b.rate == 2 * a.rate and b.speed == 0.5 * a.speed and b.lifetime == 3 * a.lifetime
         assert b.on_death is a.on_death  # sparks keep their own parameters
     assert scaled.capacity == 99
@@ -72,10 +72,10 @@ def test_sliders_scale_the_top_level_emitters_only():
 def test_rate_slider_and_scene_menu_recompute(lab):
     born = lab.system.born
     lab.rate.value = 2.0
-    lab.recompute()
+    lab.update()
     assert lab.system.born > 1.6 * born
     lab.rate.value = 1.0
-    lab.recompute()
+    lab.update()
     assert lab.message.widget.value == ""
     for name in SCENES:
         lab.scene.value = name
@@ -91,14 +91,44 @@ def test_extreme_settings_show_messages(lab):
     lab.scene.value = "fountain"
     lab.capacity.value = 500
     lab.rate.value = 4.0
-    lab.recompute()
+    lab.update()
     assert "capacity 500 is full" in lab.message.widget.value
     assert lab.clip.alive.shape[1] == 500  # it still plays what fitted
     lab.steps = 10**6  # a clip over the memory guard: an error, and the old clip stays
-    before = lab.clip
-    lab.recompute()
-    assert "MiB" in lab.message.widget.value and lab.clip is before
+    before, state = lab.clip, lab.state
+    lab.update()
+    assert "MiB" in lab.message.widget.value and lab.message.level == "error"
+    assert lab.clip is before and lab.state is state and state["clip"] is before
     lab.steps = 20
+
+
+def test_sliders_wait_for_recompute_the_scene_menu_does_not(lab):
+    lab.scene.value = "fountain"
+    lab.rate.value = 1.0
+    lab.capacity.value = 3000
+    lab.update()
+    state = lab.state
+    lab.rate.value = 0.5
+    lab.point_size.value = 0.3  # linked to the material in the browser: no run
+    assert lab.state is state and "rate ×1," in lab.summary.value
+    born = lab.system.born
+    lab.recompute_button.click()
+    assert lab.state is not state and lab.state["scales"] == (0.5, 1.0, 1.0)
+    assert "rate ×0.5" in lab.summary.value and lab.system.born < 0.7 * born
+    assert lab.progress.value == lab.progress.max == 20  # the run moved the bar to its end
+    lab.scene.value = "smoke"  # the menu runs the new scene at once, at its point size
+    assert lab.state["scene"] == "smoke" and lab.point_size.value == SCENES["smoke"]["size"]
+    assert lab.children[0] is lab.viewer.widget and lab.children[1] is lab.player.controls
+    assert "anima-recompute" in lab.recompute_button._dom_classes
+    assert "anima-progress" in lab.progress._dom_classes
+    events = []  # the page redraws every child when the first changes: the summary goes first
+    lab.summary.observe(lambda _c: events.append("summary"), names="value")
+    lab.observe(lambda _c: events.append("children"), names="children")
+    lab.scene.value = "fountain"
+    assert events == ["summary", "children"]
+    lab.rate.value = 1.0
+    lab.update()
+    assert events == ["summary", "children", "summary"]  # same scene: same children
 
 
 def test_tunnelling_demo_view_matches_the_core_and_warns():
@@ -110,6 +140,10 @@ def test_tunnelling_demo_view_matches_the_core_and_warns():
     assert "radius" in view.message.widget.value and view.discrete[3] > 0
     view.dt.value = 1 / 960
     assert view.message.widget.value == "" and "<b>0%</b> pass" in view.readout.value
+    assert view.state == {"dt": 1 / 960, "through": view.discrete[0],
+                          "caught": view.continuous[0]}
+    assert list(view._mark.get_xdata()) == [1 / 960, 1 / 960]  # the plot marks the chosen step
+    assert view.children[0] is view.figure.widget and "anima-tunnel" in view._dom_classes
 
 
 def test_the_views_take_a_seed_or_a_generator_and_refuse_anything_else():
@@ -121,5 +155,5 @@ def test_the_views_take_a_seed_or_a_generator_and_refuse_anything_else():
         scale_emitters(fountain(0, capacity=16), -2)
     lab = ParticleLab(np.random.default_rng(0), "fountain", capacity=600, steps=6)
     first = lab.clip.positions
-    lab.recompute()  # a Generator draws new births on each Recompute
+    lab.update()  # a Generator draws new births on each Recompute
     assert lab.message.widget.value == "" and not np.array_equal(first, lab.clip.positions)
