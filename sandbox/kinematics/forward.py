@@ -64,7 +64,7 @@ class FKStep(NamedTuple):
     matrix: np.ndarray
 
 
-def local_transforms(skeleton: Skeleton, pose: npt.ArrayLike) -> np.ndarray:
+def local_transforms(skeleton: Skeleton, pose: npt.ArrayLike, checked: bool = False) -> np.ndarray:
     """Local transform L_j = T(offset_j) R(rest_j) R_j(theta_j) of every joint.
 
     Parameters
@@ -72,6 +72,9 @@ def local_transforms(skeleton: Skeleton, pose: npt.ArrayLike) -> np.ndarray:
     skeleton : Skeleton
     pose : array-like, shape (..., n_dof)
         Joint parameters in radians (see the module docstring for their order).
+    checked : bool
+        ``skeleton`` is a Skeleton and ``pose`` what ``skeleton.check_pose`` returned (a
+        solver's inner loop): skip the checks.
 
     Returns
     -------
@@ -85,12 +88,14 @@ def local_transforms(skeleton: Skeleton, pose: npt.ArrayLike) -> np.ndarray:
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    R = check_skeleton("skeleton", skeleton).local_rotations(pose)
-    return _homogeneous(R, np.broadcast_to(skeleton.offsets, R.shape[:-1]))
+    if not checked:
+        check_skeleton("skeleton", skeleton)
+    return _homogeneous(skeleton.local_rotations(pose, checked), skeleton.offsets)
 
 
 def _homogeneous(R: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """4x4 matrices [[R, p], [0, 1]] of rotations (..., 3, 3) and translations (..., 3)."""
+    """4x4 matrices [[R, p], [0, 1]] of rotations (..., 3, 3) and translations (..., 3)
+    (``p`` broadcast against ``R``'s leading axes)."""
     out = np.zeros(R.shape[:-2] + (4, 4))
     out[..., :3, :3] = R
     out[..., :3, 3] = p
@@ -199,7 +204,9 @@ def forward_kinematics(
     return (world, steps) if trace else world
 
 
-def forward_kinematics_vectorized(skeleton: Skeleton, pose: npt.ArrayLike) -> np.ndarray:
+def forward_kinematics_vectorized(
+    skeleton: Skeleton, pose: npt.ArrayLike, checked: bool = False
+) -> np.ndarray:
     """World transforms of every joint for one pose or a batch, one tree level at a time.
 
     All local transforms are built at once; then for each depth d = 1, 2, ... every joint at
@@ -211,6 +218,9 @@ def forward_kinematics_vectorized(skeleton: Skeleton, pose: npt.ArrayLike) -> np
     skeleton : Skeleton
     pose : array-like, shape (..., n_dof)
         One pose or a batch of poses (radians).
+    checked : bool
+        As for :func:`local_transforms` (inverse kinematics checks its pose once, then runs
+        this FK at every iteration).
 
     Returns
     -------
@@ -231,7 +241,7 @@ def forward_kinematics_vectorized(skeleton: Skeleton, pose: npt.ArrayLike) -> np
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    local = local_transforms(skeleton, pose)
+    local = local_transforms(skeleton, pose, checked)
     world = np.empty_like(local)
     world[..., skeleton.root, :, :] = local[..., skeleton.root, :, :]
     for joints, parents in skeleton.levels:
@@ -248,7 +258,10 @@ def joint_positions(skeleton: Skeleton, pose: npt.ArrayLike) -> np.ndarray:
 
 
 def dof_axes(
-    skeleton: Skeleton, pose: npt.ArrayLike, world: npt.ArrayLike | None = None
+    skeleton: Skeleton,
+    pose: npt.ArrayLike,
+    world: npt.ArrayLike | None = None,
+    checked: bool = False,
 ) -> np.ndarray:
     """World axis of every parameter's turn, shape (..., n_dof, 3) (unit vectors).
 
@@ -268,6 +281,8 @@ def dof_axes(
     world : array-like, shape (..., n, 4, 4), optional
         The world transforms of ``pose`` if already computed
         (:func:`forward_kinematics_vectorized`); computed here otherwise.
+    checked : bool
+        As for :func:`local_transforms`, and ``world`` is that pose's FK: skip the checks.
 
     Returns
     -------
@@ -287,10 +302,14 @@ def dof_axes(
 
     Taught in: chapters/06_skeletons_ik.ipynb
     """
-    local = check_skeleton("skeleton", skeleton).local_dof_axes(pose)
+    if not checked:
+        check_skeleton("skeleton", skeleton)
+    local = skeleton.local_dof_axes(pose, checked)
     theta_shape = local.shape[:-2]
     if world is None:
-        W = forward_kinematics_vectorized(skeleton, pose)
+        W = forward_kinematics_vectorized(skeleton, pose, checked)
+    elif checked:
+        W = np.asarray(world)
     else:
         W = as_finite_array("world", world)
         want = theta_shape + (skeleton.n_joints, 4, 4)

@@ -473,14 +473,14 @@ class _History(NamedTuple):
 
 def _state(problem: _Problem, theta: np.ndarray) -> _State:
     """Run the chapter's FK at ``theta`` and measure every goal's error there."""
-    world = forward_kinematics_vectorized(problem.skeleton, theta)
+    world = forward_kinematics_vectorized(problem.skeleton, theta, checked=True)
     e, err = _evaluate(problem.goals, world[:, :3, :3], world[:, :3, 3])
     return _State(theta, world, e, err)
 
 
 def _active_axes(problem: _Problem, state: _State) -> np.ndarray:
     """World axes (n_active, 3) of the parameters the goals move, at ``state``."""
-    return dof_axes(problem.skeleton, state.theta, state.world)[problem.active]
+    return dof_axes(problem.skeleton, state.theta, state.world, checked=True)[problem.active]
 
 
 def _ccd_plan(problem: _Problem) -> tuple[np.ndarray, list[list[int]]]:

@@ -683,7 +683,7 @@ class Skeleton:
         )
 
     # -- the joints' own motion ------------------------------------------------------------
-    def local_rotations(self, pose: npt.ArrayLike) -> np.ndarray:
+    def local_rotations(self, pose: npt.ArrayLike, checked: bool = False) -> np.ndarray:
         """Rotation of every joint relative to its parent's frame, shape (..., n, 3, 3).
 
         .. math::
@@ -699,13 +699,16 @@ class Skeleton:
         ----------
         pose : array-like, shape (..., n_dof)
             Joint parameters in radians (one pose or a batch).
+        checked : bool
+            ``pose`` is already what :meth:`check_pose` returned (a solver's inner loop):
+            skip the check.
 
         Raises
         ------
         ValueError
             A pose of the wrong length, NaN or infinity.
         """
-        theta = self.check_pose(pose)
+        theta = np.asarray(pose) if checked else self.check_pose(pose)
         batch = theta.shape[:-1]
         out = np.broadcast_to(self._rest_R, batch + self._rest_R.shape).copy()
         if self._rev.size:
@@ -717,7 +720,7 @@ class Skeleton:
             out[..., self._ball, :, :] = self._rest_R[self._ball] @ matrix_from_euler(angles, "XYZ")
         return out
 
-    def local_dof_axes(self, pose: npt.ArrayLike) -> np.ndarray:
+    def local_dof_axes(self, pose: npt.ArrayLike, checked: bool = False) -> np.ndarray:
         """Axis of every parameter's turn in the frame of its joint, shape (..., n_dof, 3).
 
         The frame is the joint's own, after its turn (the rotation part of its world
@@ -737,13 +740,15 @@ class Skeleton:
         ----------
         pose : array-like, shape (..., n_dof)
             Joint parameters in radians.
+        checked : bool
+            As for :meth:`local_rotations`.
 
         Raises
         ------
         ValueError
             A pose of the wrong length, NaN or infinity.
         """
-        theta = self.check_pose(pose)
+        theta = np.asarray(pose) if checked else self.check_pose(pose)
         local = np.empty(theta.shape[:-1] + (self.n_dof, 3))
         local[..., self._rev_dof, :] = self.axes[self._rev]
         if self._ball.size:

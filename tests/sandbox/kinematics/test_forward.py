@@ -290,3 +290,21 @@ def test_bad_poses_are_named():
         finite_difference_jacobian(fig, np.zeros(43), "l_hand", h=0)
     with pytest.raises(ValueError, match=r"`world` must have shape \(22, 4, 4\)"):
         dof_axes(fig, np.zeros(43), np.zeros((21, 4, 4)))
+
+
+@pytest.mark.parametrize("skeleton", [planar_chain(7), humanoid()], ids=["chain", "humanoid"])
+def test_the_checked_path_gives_the_same_numbers_without_the_checks(skeleton):
+    """A solver checks its pose once and runs the same FK with checked=True at every step."""
+    rng = np.random.default_rng(8)
+    theta = skeleton.check_pose(rng.uniform(-1.0, 1.0, (3, skeleton.n_dof)))
+    world = forward_kinematics_vectorized(skeleton, theta)
+    np.testing.assert_array_equal(forward_kinematics_vectorized(skeleton, theta, checked=True), world)
+    np.testing.assert_array_equal(dof_axes(skeleton, theta, world, checked=True),
+                                  dof_axes(skeleton, theta, world))
+    np.testing.assert_array_equal(dof_axes(skeleton, theta, checked=True), dof_axes(skeleton, theta))
+    np.testing.assert_array_equal(local_transforms(skeleton, theta, checked=True),
+                                  local_transforms(skeleton, theta))
+    bad = theta.copy()
+    bad[0, 0] = np.nan
+    with pytest.raises(ValueError, match="`pose` must be finite"):
+        forward_kinematics_vectorized(skeleton, bad)  # the default still checks
