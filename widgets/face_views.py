@@ -307,8 +307,9 @@ class FaceLab(Lab):
                 for key in keys:
                     label = {"L": "left", "R": "right"}[key[-1]] if au.sided else "intensity"
                     # two to a row inside the tab: narrow labels leave the track its width
-                    s = _slider(label, 0.0, 1.0, css=f"anima-au-{key.lower()}", width="165px",
-                                label_width="34px")
+                    narrow = dict(width="165px", label_width="34px") if au.sided else dict(
+                        width="185px")
+                    s = _slider(label, 0.0, 1.0, css=f"anima-au-{key.lower()}", **narrow)
                     s.observe(self._mirror(key), names="value")
                     self.au_sliders[key] = s
                     row.append(s)

@@ -35,7 +35,7 @@ from sandbox.flocking import FlockClip, SphereObstacle, obstacle_course, turnbac
 
 from .base.controls import slider
 from .base.convert import float32_array
-from .base.lab import Lab
+from .base.lab import ClipView, Lab
 from .base.playback import ClipPlayer
 from .base.static_figure import StaticFigure
 from .base.style import BRICK, CARAMEL, CHARCOAL, DENIM, WHITE
@@ -323,7 +323,7 @@ class FlockLab(Lab):
             self.figure.refresh()
 
 
-class TurnbackComparison(ipw.VBox):
+class TurnbackComparison(ClipView):
     """Plain averaging beside allocation on :func:`sandbox.flocking.scenes.turnback`.
 
     The leader (red) turns back; its followers (blue) feel "follow the leader" and "keep
@@ -341,7 +341,7 @@ class TurnbackComparison(ipw.VBox):
     ----------
     clips : dict of {"average", "allocate"}: FlockClip
     meshes : dict of the same keys: pythreejs.SkinnedMesh
-    viewer, player
+    viewer, player, message
     """
 
     #: Where each run is drawn: its positions shifted along x (scene units).
@@ -352,40 +352,55 @@ class TurnbackComparison(ipw.VBox):
         super().__init__()
         check_rng("rng", rng)
         # one start for both runs: a Generator gives a seed, a seed is used as it is
-        seed = int(rng.integers(2**32)) if isinstance(rng, np.random.Generator) else rng
-        self.clips, self.meshes, tracks = {}, {}, {}
+        self._seed = int(rng.integers(2**32)) if isinstance(rng, np.random.Generator) else rng
+        self._run = (steps, dt, n_followers)
+        self.clips: dict[str, FlockClip] = {}
+        self.meshes: dict[str, p3.SkinnedMesh] = {}
+        self._bones: dict[str, list[p3.Bone]] = {}
         colors = np.tile([0.2, 0.4, 0.8], (n_followers + 1, 1))
         colors[0] = (0.85, 0.15, 0.1)
         labels = {"average": "plain averaging", "allocate": "allocation, leader first"}
-        self.viewer = Viewer3D(720, 300, camera_position=(0.0, 14.0, 17.0),
-                               target=(0.0, 4.0, 0.0), grid_size=48, grid_divisions=24,
-                               axes_size=0, antialias=False)
+        viewer = Viewer3D(720, 300, camera_position=(0.0, 14.0, 17.0),
+                          target=(0.0, 4.0, 0.0), grid_size=48, grid_divisions=24,
+                          axes_size=0, antialias=False)
         for combine in ("average", "allocate"):
-            flock = turnback(seed, combine, n_followers)
-            clip = flock.run(steps, dt, 1, forward=FORWARD, body_up=BODY_UP)
-            self.clips[combine] = clip
             mesh, bones = skinned_flock(f"turnback-{combine}", n_followers + 1, 0.7, 0.22,
                                         colors=colors)
-            self.meshes[combine] = self.viewer.add(mesh)
-            self.viewer.add_group(f"turnback-{combine}-bones", bones)
-            tracks.update(flock_tracks(bones, clip, self.OFFSETS[combine]))
+            self.meshes[combine] = viewer.add(mesh)
+            self._bones[combine] = bones
+            viewer.add_group(f"turnback-{combine}-bones", bones)
             x = self.OFFSETS[combine][0]
-            self.viewer.add(label_sprite(f"label-{combine}", labels[combine], (x, 8.5, 0.0),
-                                         height=0.7))
-        self.player = ClipPlayer(self.viewer, tracks)
-        speed = {k: np.linalg.norm(c.velocities[:, 1:], axis=-1).mean(axis=1)
-                 for k, c in self.clips.items()}
+            viewer.add(label_sprite(f"label-{combine}", labels[combine], (x, 8.5, 0.0),
+                                    height=0.7))
+        self.figure: FigureImage | None = None
+        self._start_clip(viewer, [], below=lambda: [caption(
+            "Left, plain averaging: the followers hover, moving nowhere. Right, allocation "
+            "with the leader first: they turn and follow."), self.figure.widget],
+            css_class="anima-turnback")
+
+    def compute(self) -> dict:
+        """Run the scene once per combiner from the same start."""
+        steps, dt, n_followers = self._run
+        clips = {combine: turnback(self._seed, combine, n_followers).run(
+                     steps, dt, 1, forward=FORWARD, body_up=BODY_UP)
+                 for combine in ("average", "allocate")}
+        return {"clips": clips, "duration": float(clips["allocate"].t[-1])}
+
+    def tracks(self, state: dict) -> dict:
+        tracks: dict = {}
+        for combine, clip in state["clips"].items():
+            tracks.update(flock_tracks(self._bones[combine], clip, self.OFFSETS[combine]))
+        return tracks
+
+    def redraw(self, state: dict) -> None:
+        """The followers' mean speed under each combiner."""
+        self.clips = state["clips"]
         fig = StaticFigure(figsize=(7.2, 2.2), dpi=96)
         ax = fig.subplots()
-        for k, s in speed.items():
-            ax.plot(self.clips[k].t, s, label=k)
+        for k, clip in self.clips.items():
+            ax.plot(clip.t, np.linalg.norm(clip.velocities[:, 1:], axis=-1).mean(axis=1), label=k)
         ax.set(xlabel="t (s)", ylabel="mean follower speed", title="followers' speed")
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
         fig.tight_layout()
         self.figure = FigureImage(fig, "anima-turnback-speed")
-        self.children = [self.viewer.widget, self.player.controls,
-                         caption("Left, plain averaging: the followers hover, moving nowhere. "
-                                 "Right, allocation with the leader first: they turn and "
-                                 "follow."), self.figure.widget]
-        self.add_class("anima-turnback")

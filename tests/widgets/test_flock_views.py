@@ -122,6 +122,7 @@ def test_turnback_comparison_shows_the_cancellation():
     # allocation: the followers turn west after the leader; averaging: they keep drifting east
     vx = {k: c.velocities[-1, 1:, 0].mean() for k, c in view.clips.items()}
     assert vx["allocate"] < 0 < vx["average"]
+    assert view.children[0] is view.player.widget and view.figure.widget in view.children
 
 
 def test_figures_draw_each_clip_and_each_urge():
