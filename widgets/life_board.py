@@ -1,12 +1,13 @@
 """The Game of Life board a student draws on, static Life figures, and a 3D cloud view.
 
-:class:`LifeBoard` is an ipympl figure built without pyplot (as :mod:`widgets.key_editor`):
-click or drag on the board to toggle cells; Play/Pause/Step run the automaton from a
-kernel timer (one whole-board step per frame through :func:`sandbox.automata.life.run`, then one
-blitted image; never a message per cell); a speed slider, Clear and Random; a rule menu
-and a typed rule; the boundary; a pattern menu; an RLE text box to paste a pattern from the
-web or export the board; and the population over time under the board. Refused input
-(a malformed rule or RLE, a pattern that does not fit) shows as a one-line message.
+:class:`LifeBoard` is a :class:`~widgets.base.lab.Lab` around an ipympl figure built without
+pyplot (as :mod:`widgets.key_editor`): click or drag on the board to toggle cells;
+Play/Pause/Step run the automaton from a kernel timer (one whole-board step per frame
+through :func:`sandbox.automata.life.run`, then one blitted image; never a message per
+cell); a speed slider, Clear and Random; a rule menu and a typed rule; the boundary; a
+pattern menu; an RLE text box to paste a pattern from the web or export the board; and the
+population over time under the board. Refused input (a malformed rule or RLE, a pattern that
+does not fit) shows as a one-line message and leaves the board as it was.
 
 :func:`board_figure` and :func:`population_figure` are static figures (PNG);
 :class:`CloudView` shows frames of :mod:`sandbox.automata.clouds` as point clouds in a
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import asyncio
 import math
+from dataclasses import dataclass
 
 import ipywidgets as ipw
 import numpy as np
@@ -25,8 +27,10 @@ from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap
 
 from sandbox.automata import (
+    BOUNDARIES,
     PATTERNS,
     RULES,
+    Rule,
     check_board,
     parse_rle,
     parse_rule,
@@ -36,16 +40,17 @@ from sandbox.automata import (
     to_rle,
     voxel_points,
 )
+from sandbox.checks import check_choice, check_positive
 
 from .base.blit_canvas import BlitCanvas
 from .base.convert import float32_array
-from .base.messages import MessageLine
-from .base.playback import ClipPlayer
+from .base.lab import ClipView, Lab
 from .base.static_figure import StaticFigure
 from .base.style import DARK_TEAL, IVORY, POWDER_BLUE, RUST, STONE
 from .base.viewer import Viewer3D
 
-__all__ = ["CloudView", "LifeBoard", "board_figure", "population_figure", "show_life"]
+__all__ = ["CloudView", "LifeBoard", "LifeState", "board_figure", "population_figure",
+           "show_life"]
 
 DEAD, LIVE = IVORY, DARK_TEAL
 CELLS = ListedColormap([DEAD, LIVE])
@@ -72,8 +77,56 @@ def _draw_board(ax, board: np.ndarray, animated: bool = False):
     return image, lines
 
 
-class LifeBoard(ipw.VBox):
+@dataclass(frozen=True)
+class LifeState:
+    """What a :class:`LifeBoard` shows: one generation and the populations that led to it.
+
+    Attributes
+    ----------
+    board : ndarray of bool, shape (h, w)
+        The generation shown.
+    rule : sandbox.automata.Rule
+    boundary : {"dead", "torus"}
+    generation : int
+        Generations run since the last Clear, Random, pattern or RLE load.
+    populations : tuple of int
+        Live cells of every one of those generations; the last is ``board``'s.
+    """
+
+    board: np.ndarray
+    rule: Rule
+    boundary: str
+    generation: int
+    populations: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class _Edit:
+    """What the next compute starts from: a new ``board`` (None: the shown one), kept in
+    the history or starting it afresh, and how many ``generations`` to run from it."""
+
+    board: np.ndarray | None = None
+    keep_history: bool = True
+    generations: int = 0
+
+
+#: The named rules by rule (the first name of a rule that has several).
+_RULE_NAMES = {parse_rule(RULES[name]): name for name in reversed(RULES)}
+
+
+def _rule_name(rule: Rule) -> str:
+    """The name of ``rule`` in :data:`sandbox.automata.RULES`, or ``"custom"``."""
+    return _RULE_NAMES.get(rule, "custom")
+
+
+class LifeBoard(Lab):
     """A Game of Life board in the browser: draw cells with the mouse, then play.
+
+    A :class:`~widgets.base.lab.Lab`: every change (a drawn cell, a Step, a timer tick, a
+    placed or loaded pattern, the typed rule, the boundary) goes through :meth:`compute`,
+    which parses the typed rule and runs the pending generations with the core, and
+    :meth:`show`, which blits the cells and the population line. The rule menu writes its
+    rule into the text box; the speed slider only sets the timer's pace.
 
     Parameters
     ----------
@@ -89,13 +142,22 @@ class LifeBoard(ipw.VBox):
 
     Attributes
     ----------
+    state : LifeState
+        What the board shows (replaced, never mutated, on every change).
     board : ndarray of bool, shape (h, w)
-        The current generation (replaced, never mutated, on every change).
+        The current generation (``state.board``).
+    rule : sandbox.automata.Rule
+        The rule of the current generation (``state.rule``).
     generation : int
     populations : list of int
         Population of every generation since the last Clear/Random/pattern.
     playing : bool
     message : MessageLine
+    canvas : ipympl Canvas
+        The board above the population line (CSS class ``anima-life-canvas``).
+    status : ipywidgets.HTML
+        Generation, population, rule and boundary (``anima-life-status``).
+    rule_menu, rule_text, boundary, speed, pattern_menu, rle : ipywidgets controls
 
     Taught in: chapters/12_cellular_automata.ipynb
     """
@@ -105,34 +167,28 @@ class LifeBoard(ipw.VBox):
         super().__init__()
         if board is None:
             board = place(pattern("glider"), (48, 72), at=(2, 2))
-        self.board = check_board(board)
-        self.rule = parse_rule(rule)
-        self.generation = 0
-        self.populations = [int(self.board.sum())]
+        board = check_board(board)
         self.playing = False
-        self._handle = None
+        self._handle: asyncio.TimerHandle | None = None
         self._paint: bool | None = None
         self._last_cell: tuple[int, int] | None = None
         self._rng = np.random.default_rng(seed)
-        self.message = MessageLine()
-        self._make_controls(speed, boundary)
+        self._naming_rule = False  # set while show() writes the menu's name of the rule
+        self._make_controls(parse_rule(rule), check_choice("boundary", boundary, BOUNDARIES), speed)
         self._connect_controls()
-        self._make_figure(figsize)
-        self.children = [
-            ipw.HBox([self.play_button, self.pause_button, self.step_button, self.speed,
-                      self.clear_button, self.random_button]),
-            ipw.HBox([self.rule_menu, self.rule_text, self.boundary]),
-            self.canvas,
-            self.status,
-            ipw.HBox([self.pattern_menu, self.place_button]),
-            ipw.HBox([self.rle, ipw.VBox([self.load_button, self.export_button])]),
-            self.message.widget,
-        ]
-        self.add_class("anima-life-board")
-        self._redraw(full=True)
+        self._make_figure(board, figsize)
+        self._edit = _Edit(board, keep_history=False)  # the first compute starts from it
+        self._start([self.canvas, self.status],
+                    [[self.play_button, self.pause_button, self.step_button, self.speed,
+                      self.clear_button, self.random_button],
+                     [self.rule_menu, self.rule_text, self.boundary],
+                     [self.pattern_menu, self.place_button],
+                     [self.rle, ipw.VBox([self.load_button, self.export_button])]],
+                    watch=[self.rule_text, self.boundary], css_class="anima-life-board")
+        self._edit = _Edit()
 
     # -- building the board ----------------------------------------------------------------------
-    def _make_controls(self, speed: float, boundary: str) -> None:
+    def _make_controls(self, rule: Rule, boundary: str, speed: float) -> None:
         """Buttons, the speed slider, the rule menu and text, the boundary, patterns and RLE."""
         button = dict(layout=ipw.Layout(width="auto"))
         self.play_button = ipw.Button(description="Play", icon="play", **button)
@@ -146,14 +202,12 @@ class LifeBoard(ipw.VBox):
         self.speed = ipw.FloatLogSlider(value=speed, base=10, min=0, max=2, step=0.1,
                                         description="gen/s", readout_format=".0f",
                                         layout=ipw.Layout(width="260px"))
-        names = list(RULES)
-        current = next((n for n in names if parse_rule(RULES[n]) == self.rule), "custom")
-        self.rule_menu = ipw.Dropdown(options=names + ["custom"], value=current, description="rule",
-                                      layout=ipw.Layout(width="230px"))
-        self.rule_text = ipw.Text(value=str(self.rule), description="B/S", continuous_update=False,
+        self.rule_menu = ipw.Dropdown(options=[*RULES, "custom"], value=_rule_name(rule),
+                                      description="rule", layout=ipw.Layout(width="230px"))
+        self.rule_text = ipw.Text(value=str(rule), description="B/S", continuous_update=False,
                                   layout=ipw.Layout(width="190px"))
         self.rule_text.add_class("anima-life-rule")
-        self.boundary = ipw.ToggleButtons(options=["dead", "torus"], value=boundary,
+        self.boundary = ipw.ToggleButtons(options=list(BOUNDARIES), value=boundary,
                                           style={"button_width": "60px"})
         self.pattern_menu = ipw.Dropdown(options=list(PATTERNS), value="glider", description="pattern",
                                          layout=ipw.Layout(width="260px"))
@@ -167,6 +221,8 @@ class LifeBoard(ipw.VBox):
         self.status.add_class("anima-life-status")
 
     def _connect_controls(self) -> None:
+        """The buttons and the rule menu; the rule text and the boundary are watched by the
+        base (each change recomputes)."""
         self.play_button.on_click(lambda _b: self.play())
         self.pause_button.on_click(lambda _b: self.pause())
         self.step_button.on_click(lambda _b: self.advance(1))
@@ -176,15 +232,14 @@ class LifeBoard(ipw.VBox):
         self.load_button.on_click(lambda _b: self.load_rle(self.rle.value))
         self.export_button.on_click(lambda _b: self.export_rle())
         self.rule_menu.observe(self._on_rule_menu, "value")
-        self.rule_text.observe(self._on_rule_text, "value")
-        self.boundary.observe(lambda _c: self._show_status(), "value")
 
-    def _make_figure(self, figsize) -> None:
+    def _make_figure(self, board: np.ndarray, figsize) -> None:
         """The board above, the population below; the mouse draws on the board."""
         fig = StaticFigure(figsize=figsize, dpi=100)
         self._ax_board, self._ax_pop = fig.subplots(2, 1, gridspec_kw={"height_ratios": [4, 1]})
-        self._image, self._cell_lines = _draw_board(self._ax_board, self.board, animated=True)
-        self._pop_line, = self._ax_pop.plot([0], self.populations, color=POP_COLOR, lw=1.4, animated=True)
+        self._image, self._cell_lines = _draw_board(self._ax_board, board, animated=True)
+        self._pop_line, = self._ax_pop.plot([0], [int(board.sum())], color=POP_COLOR, lw=1.4,
+                                            animated=True)
         self._ax_pop.set_xlabel("generation")
         self._ax_pop.set_ylabel("population")
         self._ax_pop.grid(True, alpha=0.3)
@@ -198,15 +253,88 @@ class LifeBoard(ipw.VBox):
         self.canvas.mpl_connect("motion_notify_event", self._on_motion)
         self.canvas.mpl_connect("button_release_event", self._on_release)
 
+    # -- what is shown ---------------------------------------------------------------------------
+    @property
+    def board(self) -> np.ndarray:
+        """The generation shown (``state.board``)."""
+        return self.state.board
+
+    @property
+    def rule(self) -> Rule:
+        """The rule of the generation shown (``state.rule``)."""
+        return self.state.rule
+
+    @property
+    def generation(self) -> int:
+        return self.state.generation
+
+    @property
+    def populations(self) -> list[int]:
+        """Live cells of every generation since the last Clear/Random/pattern (a copy)."""
+        return list(self.state.populations)
+
+    # -- the core call and the view --------------------------------------------------------------
+    def compute(self) -> LifeState:
+        """Parse the typed rule and run the pending generations (none for an edit or a
+        control change) from the board to start from: the shown one, or the one just drawn,
+        set, placed or loaded. Raises ValueError on a refused rule."""
+        rule = parse_rule(self.rule_text.value)
+        boundary = self.boundary.value
+        edit, shown = self._edit, self.state
+        start = shown.board if edit.board is None else edit.board
+        if edit.keep_history:
+            generation, earlier = shown.generation, shown.populations[:-1]
+        else:
+            generation, earlier = 0, ()
+        if edit.generations:
+            board, counts = run(start, edit.generations, rule, boundary, population=True)
+            counted = counts.tolist()
+        else:  # an edit or a control change: nothing to step
+            board, counted = start, [int(start.sum())]
+        return LifeState(board, rule, boundary, generation + edit.generations, (*earlier, *counted))
+
+    def show(self, state: LifeState) -> None:
+        """Write the status line and the menu's name of the rule; blit the cells and the
+        population line (or redraw the whole figure when the population axes must grow)."""
+        self.status.value = (f"generation <b>{state.generation}</b> · population "
+                             f"<b>{state.populations[-1]}</b> · rule {state.rule} · boundary "
+                             f"{state.boundary}")
+        name = _rule_name(state.rule)
+        if self.rule_menu.value != name:
+            self._naming_rule = True
+            try:
+                self.rule_menu.value = name
+            finally:
+                self._naming_rule = False
+        self._image.set_data(state.board.astype(np.uint8))
+        populations = state.populations
+        x = np.arange(len(populations)) + (state.generation - len(populations) + 1)
+        self._pop_line.set_data(x, populations)
+        top = max(populations)
+        xlo, xhi = self._ax_pop.get_xlim()
+        _ylo, yhi = self._ax_pop.get_ylim()
+        if x[-1] > xhi or x[0] < xlo or top > yhi or not self._frames.has_background:
+            self._ax_pop.set_xlim(x[0], max(x[0] + 50, x[0] + 1.5 * (x[-1] - x[0])))
+            self._ax_pop.set_ylim(0, max(10, 1.4 * top))
+            self._frames.full_redraw()
+        else:
+            self._frames.update(diff=False)  # whole frames: playback sends one per generation
+
+    def _update_with(self, edit: _Edit) -> None:
+        """Compute and show from ``edit`` (a refused one leaves the state and shows why)."""
+        self._edit = edit
+        try:
+            self.update()
+        finally:
+            self._edit = _Edit()
+
+    def _animated(self):
+        return [a for a in (self._image, self._cell_lines, self._pop_line) if a is not None]
+
     # -- the automaton -------------------------------------------------------------------------
     def advance(self, generations: int = 1) -> None:
         """Run ``generations`` steps with the current rule and boundary, then redraw."""
-        with self.message.catching():
-            board, pop = run(self.board, int(generations), self.rule, self.boundary.value, population=True)
-            self.board = board
-            self.generation += int(generations)
-            self.populations.extend(int(p) for p in pop[1:])
-            self._redraw()
+        self._update_with(_Edit(generations=int(generations)))
 
     def play(self) -> None:
         """Start the kernel timer (a frame every 1/20 s at most)."""
@@ -238,6 +366,7 @@ class LifeBoard(ipw.VBox):
         self._handle = loop.call_later(self.frame_plan()[0], self._tick)
 
     def _tick(self) -> None:
+        """One frame of play: advance (compute -> show), then the next frame, unless refused."""
         self._handle = None
         if not self.playing:
             return
@@ -254,13 +383,7 @@ class LifeBoard(ipw.VBox):
         if board.shape != self.board.shape:
             raise ValueError(f"the board is {self.board.shape[0]} x {self.board.shape[1]}; got a "
                              f"{board.shape[0]} x {board.shape[1]} one (make a new LifeBoard to change its size)")
-        self.board = board
-        if not keep_history:
-            self.generation = 0
-            self.populations = [int(self.board.sum())]
-        else:
-            self.populations[-1] = int(self.board.sum())
-        self._redraw()
+        self._update_with(_Edit(board, keep_history=keep_history))
 
     def toggle(self, row: int, col: int, value: bool | None = None) -> None:
         """Flip cell (row, col), or set it to ``value``."""
@@ -277,16 +400,22 @@ class LifeBoard(ipw.VBox):
 
     def place_pattern(self, name: str) -> None:
         """Clear the board and put library pattern ``name`` in the middle."""
+        board = None
         with self.message.catching():
-            self.set_board(place(pattern(name), self.board.shape))
+            board = place(pattern(name), self.board.shape)
+        if board is not None:
+            self.set_board(board)
 
     def load_rle(self, text: str) -> None:
         """Put the pattern of an RLE text in the middle of a cleared board (and its rule)."""
+        loaded = None
         with self.message.catching():
             cells, info = parse_rle(text, metadata=True)
-            board = place(cells, self.board.shape)
-            if info["rule"] is not None:
-                self.rule_text.value = str(info["rule"])
+            loaded = place(cells, self.board.shape), info["rule"]
+        if loaded is not None:
+            board, rule = loaded
+            if rule is not None:
+                self.rule_text.value = str(rule)
             self.set_board(board)
 
     def export_rle(self) -> str:
@@ -296,16 +425,9 @@ class LifeBoard(ipw.VBox):
         return text
 
     def _on_rule_menu(self, change) -> None:
-        if change["new"] != "custom":
+        """A name picked from the menu writes its rule into the text box (which recomputes)."""
+        if change["new"] != "custom" and not self._naming_rule:
             self.rule_text.value = RULES[change["new"]]
-
-    def _on_rule_text(self, change) -> None:
-        with self.message.catching():
-            self.rule = parse_rule(change["new"])
-            name = next((n for n in RULES if parse_rule(RULES[n]) == self.rule), "custom")
-            if self.rule_menu.value != name:
-                self.rule_menu.value = name
-            self._show_status()
 
     # -- mouse ------------------------------------------------------------------------------------
     def _cell(self, event) -> tuple[int, int] | None:
@@ -327,7 +449,7 @@ class LifeBoard(ipw.VBox):
         if self._paint is None:
             return
         cell = self._cell(event)
-        if cell is None or cell == self._last_cell:
+        if cell is None or self._last_cell is None or cell == self._last_cell:
             return
         # paint every cell on the straight line from the last one (mouse events skip cells)
         (r0, c0), (r1, c1) = self._last_cell, cell
@@ -343,30 +465,6 @@ class LifeBoard(ipw.VBox):
     def _on_release(self, _event) -> None:
         self._paint = None
 
-    # -- drawing ----------------------------------------------------------------------------------
-    def _show_status(self) -> None:
-        self.status.value = (f"generation <b>{self.generation}</b> · population "
-                             f"<b>{self.populations[-1]}</b> · rule {self.rule} · boundary "
-                             f"{self.boundary.value}")
-
-    def _redraw(self, full: bool = False) -> None:
-        self._show_status()
-        self._image.set_data(self.board.astype(np.uint8))
-        x = np.arange(len(self.populations)) + (self.generation - len(self.populations) + 1)
-        self._pop_line.set_data(x, self.populations)
-        top = max(self.populations) if self.populations else 1
-        xlo, xhi = self._ax_pop.get_xlim()
-        ylo, yhi = self._ax_pop.get_ylim()
-        if full or x[-1] > xhi or x[0] < xlo or top > yhi or not self._frames.has_background:
-            self._ax_pop.set_xlim(x[0], max(x[0] + 50, x[0] + 1.5 * (x[-1] - x[0])))
-            self._ax_pop.set_ylim(0, max(10, 1.4 * top))
-            self._frames.full_redraw()
-        else:
-            self._frames.update(diff=False)  # playback: whole frames
-
-    def _animated(self):
-        return [a for a in (self._image, self._cell_lines, self._pop_line) if a is not None]
-
 
 def show_life(board=None, **kwargs) -> LifeBoard:
     """One call: a :class:`LifeBoard` (display it as the cell's last value)."""
@@ -379,9 +477,11 @@ def board_figure(boards, titles=None, figsize=None, crop: bool = False) -> Stati
     boards = [boards] if isinstance(boards, np.ndarray) and boards.ndim == 2 else list(boards)
     titles = list(titles) if titles is not None else [""] * len(boards)
     n = len(boards)
+    if len(titles) != n:
+        raise ValueError(f"`titles` must hold one title per board ({n}); got {len(titles)}")
     fig = StaticFigure(figsize=figsize or (2.6 * n, 2.8), dpi=100)
     axes = fig.subplots(1, n, squeeze=False)[0]
-    for ax, b, title in zip(axes, boards, titles):
+    for ax, b, title in zip(axes, boards, titles, strict=True):
         b = check_board(b)
         if crop and b.any():
             rows, cols = np.flatnonzero(b.any(1)), np.flatnonzero(b.any(0))
@@ -429,8 +529,12 @@ def cloud_points(grid: np.ndarray, name: str, threshold: float = 0.03, spacing: 
     return p3.Points(geometry=geometry, material=material, name=name)
 
 
-class CloudView:
+class CloudView(ClipView):
     """Frames of the cloud automaton as point clouds, played as an animation in the browser.
+
+    A :class:`~widgets.base.lab.ClipView` with no controls: :meth:`compute` schedules the
+    frames (one opacity track per frame, switching the frames on in turn) and the player
+    ships them once.
 
     Parameters
     ----------
@@ -444,9 +548,16 @@ class CloudView:
     Attributes
     ----------
     viewer : Viewer3D
+    clouds : list of pythreejs.Points
+        One point cloud per frame, named ``cloud-<i>``.
     player : ClipPlayer
-        One opacity track per frame switches the frames on in turn ("step" interpolation).
-    widget : ipywidgets.VBox
+        Plays the opacity tracks with "step" interpolation (a frame shows whole, never
+        blended with the next), looping.
+    state : dict
+        ``t`` (k + 1,) key times (s), ``opacity`` (k, k + 1) each frame's opacity at those
+        times, ``duration`` (s).
+
+    Taught in: chapters/12_cellular_automata.ipynb
     """
 
     def __init__(self, frames: np.ndarray, seconds_per_frame: float = 0.6, threshold: float = 0.03,
@@ -454,23 +565,29 @@ class CloudView:
         frames = np.asarray(frames, dtype=float)
         if frames.ndim != 4 or frames.shape[0] < 2:
             raise ValueError(f"`frames` must have shape (k >= 2, nx, ny, nz); got {frames.shape}")
-        k, nx, ny, nz = frames.shape
+        seconds_per_frame = check_positive("seconds_per_frame", seconds_per_frame)
+        super().__init__()
+        self.seconds_per_frame = seconds_per_frame
+        _k, nx, ny, nz = frames.shape
         top = float(frames.max()) or 1.0
-        self.viewer = Viewer3D(width, height, camera_position=(nx * spacing * 0.75, ny * spacing * 1.1,
-                                                               nz * spacing * 0.95),
-                               target=(0.0, ny * spacing * 0.55, 0.0), grid_size=max(nx, nz) * spacing,
-                               background=POWDER_BLUE, axes_size=0)
-        self.clouds = [self.viewer.add(cloud_points(f, f"cloud-{i}", threshold, spacing, scale=top))
+        viewer = Viewer3D(width, height, camera_position=(nx * spacing * 0.75, ny * spacing * 1.1,
+                                                          nz * spacing * 0.95),
+                          target=(0.0, ny * spacing * 0.55, 0.0), grid_size=max(nx, nz) * spacing,
+                          background=POWDER_BLUE, axes_size=0)
+        self.clouds = [viewer.add(cloud_points(f, f"cloud-{i}", threshold, spacing, scale=top))
                        for i, f in enumerate(frames)]
-        t = np.arange(k + 1) * seconds_per_frame
-        tracks = {}
-        for i, cloud in enumerate(self.clouds):
-            visible = (np.arange(k + 1) == i).astype(float)
-            visible[-1] = 1.0 if i == k - 1 else 0.0  # hold the last frame at the end
-            tracks[cloud] = {"opacity": (t, visible)}
-        self.player = ClipPlayer(self.viewer, tracks, interpolation="step", loop=True)
-        self.widget = self.player.widget
-        self.widget.add_class("anima-cloud-view")
+        self._start_clip(viewer, [], interpolation="step", css_class="anima-cloud-view")
 
-    def _repr_mimebundle_(self, **kwargs):
-        return self.widget._repr_mimebundle_(**kwargs)
+    def compute(self) -> dict:
+        """Frame i at full opacity from ``t[i]`` to ``t[i + 1]`` and hidden otherwise; the
+        last frame holds at the end."""
+        k = len(self.clouds)
+        t = np.arange(k + 1) * self.seconds_per_frame
+        opacity = np.eye(k, k + 1)
+        opacity[-1, -1] = 1.0
+        return {"t": t, "opacity": opacity, "duration": float(t[-1])}
+
+    def tracks(self, state: dict) -> dict:
+        return {cloud: {"opacity": (state["t"], row)}
+                for cloud, row in zip(self.clouds, state["opacity"], strict=True)}
+

@@ -1,15 +1,21 @@
-"""LifeBoard headless: mouse edits, stepping through the core, menus, RLE, messages;
-static Life figures; the cloud view's point clouds and opacity tracks."""
+"""LifeBoard headless: mouse edits, stepping through the core, menus, RLE, messages, the
+lab's compute -> show path; static Life figures; the cloud view's point clouds and opacity
+tracks."""
 
 import numpy as np
 import pytest
 from matplotlib.backend_bases import MouseEvent
 
-from sandbox.automata import voxel_points
-from sandbox.automata import run
-from sandbox.automata import pattern, place
-from sandbox.automata import to_rle
-from widgets.life_board import CloudView, LifeBoard, board_figure, cloud_points, population_figure
+from sandbox.automata import pattern, place, run, to_rle, voxel_points
+from widgets.base.lab import ClipView, Lab
+from widgets.life_board import (
+    CloudView,
+    LifeBoard,
+    LifeState,
+    board_figure,
+    cloud_points,
+    population_figure,
+)
 
 
 @pytest.fixture
@@ -141,3 +147,92 @@ def test_cloud_view_points_and_tracks():
     assert colours.min() >= 0.55 - 1e-6 and colours.max() <= 1.0 + 1e-6
     with pytest.raises(ValueError, match="k >= 2"):
         CloudView(frames[:1])
+
+
+def test_the_board_is_a_lab_laid_out_by_the_base(board):
+    assert isinstance(board, Lab) and isinstance(board.state, LifeState)
+    assert board.children[:2] == (board.canvas, board.status)
+    assert board.message.widget in board.children
+    assert "anima-life-board" in board._dom_classes
+    shown = (board.canvas, board.status, board.message.widget)
+    rows = [c for c in board.children if c not in shown]
+    assert [len(r.children) for r in rows] == [6, 3, 2, 2]
+    assert rows[0].children[0] is board.play_button and rows[1].children[1] is board.rule_text
+
+
+def test_every_change_replaces_the_state(board):
+    start = place(pattern("r-pentomino"), (20, 30))
+    board.set_board(start)
+    first = board.state
+    board.toggle(0, 0)
+    assert board.state is not first and not first.board[0, 0] and board.board[0, 0]
+    assert board.generation == 0 and board.populations == [6]  # an edit keeps the history
+    board.set_board(start)
+    board.advance(12)
+    # the slow obvious oracle: count the cells of every generation stepped one at a time
+    expected = [int(run(start, g).sum()) for g in range(13)]
+    assert board.populations == expected and board.generation == 12
+    assert board.state.populations == tuple(expected)
+    board.toggle(5, 5)
+    assert board.generation == 12 and board.populations[:-1] == expected[:-1]
+    assert board.populations[-1] == int(board.board.sum())
+
+
+def test_a_refused_rule_keeps_the_state_and_names_the_rule(board):
+    board.set_board(place(pattern("glider"), (20, 30), at=(2, 2)))
+    shown = board.state
+    board.rule_text.value = "B3/S2x"
+    assert "`rule`" in board.message.text and "'x'" in board.message.text
+    assert board.state is shown and str(board.rule) == "B3/S23"
+    board.advance(3)  # no step while the typed rule is refused
+    assert board.state is shown and "`rule`" in board.message.text
+    board.play_button.click()
+    board._tick()
+    assert not board.playing and board.generation == 0  # the timer stops on the refusal
+    board.rule_text.value = "B3/S23"
+    assert board.message.text == "" and board.state is not shown
+    board.advance(3)
+    assert board.generation == 3
+
+
+def test_watched_controls_recompute_and_the_others_do_not(board):
+    shown = board.state
+    board.speed.value = 40.0  # the pace of the timer, not the state
+    board.pattern_menu.value = "pulsar"  # chosen, not placed until Place
+    assert board.state is shown
+    board.boundary.value = "torus"
+    assert board.state is not shown and board.state.boundary == "torus"
+    assert "boundary torus" in board.status.value
+    board.rule_text.value = "b36/s23"  # any spelling; the menu names it, the text stays
+    assert board.rule_menu.value == "HighLife" and board.rule_text.value == "b36/s23"
+    board.rule_menu.value = "custom"  # picking "custom" changes nothing
+    assert board.rule_text.value == "b36/s23" and str(board.rule) == "B36/S23"
+    board.place_button.click()
+    assert board.board.sum() == 48
+
+
+def test_bad_arguments_raise_naming_them(board):
+    with pytest.raises(ValueError, match="the board is 20 x 30; got a 5 x 5 one"):
+        board.set_board(np.zeros((5, 5), bool))
+    with pytest.raises(ValueError, match="`boundary`"):
+        LifeBoard(np.zeros((5, 5), bool), boundary="klein")
+    with pytest.raises(ValueError, match="`rule`"):
+        LifeBoard(np.zeros((5, 5), bool), rule="B9/S23")
+    with pytest.raises(ValueError, match="`titles` must hold one title per board"):
+        board_figure([np.eye(3, dtype=bool)] * 2, ["only one"])
+
+
+def test_cloud_view_is_a_clip_view_without_controls():
+    frames = np.random.default_rng(1).random((4, 5, 5, 5))
+    view = CloudView(frames, seconds_per_frame=0.25)
+    assert isinstance(view, ClipView) and not hasattr(view, "widget")
+    assert view.children[0] is view.player.widget and "anima-cloud-view" in view._dom_classes
+    assert view.player.interpolation == "step" and view.player.loop
+    np.testing.assert_allclose(view.state["t"], [0.0, 0.25, 0.5, 0.75, 1.0])
+    opacity = view.state["opacity"]
+    assert opacity.shape == (4, 5) and view.state["duration"] == pytest.approx(1.0)
+    for j in range(4):  # exactly one frame on at every key time
+        assert opacity[:, j].tolist() == [1.0 if i == j else 0.0 for i in range(4)]
+    assert opacity[:, 4].tolist() == [0.0, 0.0, 0.0, 1.0]  # the last frame holds
+    with pytest.raises(ValueError, match="`seconds_per_frame`"):
+        CloudView(frames, seconds_per_frame=0.0)

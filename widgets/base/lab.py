@@ -200,14 +200,20 @@ class ClipView(Lab):
     """
 
     def _start_clip(self, viewer: Viewer3D, controls: Controls, *, autoplay: bool = False,
-                    throttle: float = 0.05, below: Sequence[ipw.Widget] = (),
+                    interpolation: str = "linear", throttle: float = 0.05,
+                    below: Sequence[ipw.Widget] | Callable[[], Sequence[ipw.Widget]] = (),
                     css_class: str = "") -> None:
-        """Build the player from the default state; see :meth:`Lab._start` for the rest."""
+        """Build the player from the default state (``autoplay`` and ``interpolation`` as
+        for :class:`ClipPlayer`); see :meth:`Lab._start` for the rest."""
         self.viewer = viewer
         self.player: ClipPlayer | None = None
-        self._autoplay = autoplay
-        self._start(lambda: [self.player.widget], controls, throttle=throttle, below=below,
+        self._autoplay, self._interpolation = autoplay, interpolation
+        self._start(self._player_widgets, controls, throttle=throttle, below=below,
                     css_class=css_class)
+
+    def _player_widgets(self) -> list[ipw.Widget]:
+        assert self.player is not None  # made by the first show
+        return [self.player.widget]
 
     def tracks(self, state: dict) -> dict:
         """ClipPlayer tracks ``{object: {property: (t, values)}}`` for ``state``."""
@@ -220,7 +226,7 @@ class ClipView(Lab):
         tracks = self.tracks(state)
         if self.player is None:
             self.player = ClipPlayer(self.viewer, tracks, state["duration"],
-                                     autoplay=self._autoplay)
+                                     autoplay=self._autoplay, interpolation=self._interpolation)
         else:
             self.player.set_tracks(tracks, state["duration"])
         self.redraw(state)
