@@ -1,12 +1,12 @@
-"""Game of Life on a random board: the bit-packed engine against the plain np.roll version.
+"""Game of Life on a random board: the bit-packed run() against the plain np.roll version.
 
 Usage: python benchmarks/bench_life.py [--size 4096] [--generations 20] [--plot scaling.png]
 
 Both run Conway's B3/S23 with a dead boundary on the same random board (density 0.3) in
 this process, on one core. "cell updates per second" is cells x generations / time.
-``run`` is the public call (packs the board, steps, unpacks); "engine" is the stepping alone
-(what a long run costs per generation), measured through the same call as the extra time of
-``2 g`` generations over ``g``, so packing and unpacking cancel. The baseline is
+``run`` is the public call (packs the board, steps, unpacks); "long run" is the same call for
+``8 g`` generations, per generation: the packing is then spread over eight times as many
+steps, so it shows what stepping costs once a run is long. The baseline is
 ``sandbox.automata.life.reference_step``: eight ``np.roll`` shifts summed in uint8, then the rule, once per generation.
 """
 
@@ -43,8 +43,7 @@ def main(argv=None):
         assert np.array_equal(run(board, 3), check), "engines disagree"
 
         per_run = best_time(lambda: run(board, g), repeat=3) / g
-        per_run_twice = best_time(lambda: run(board, 2 * g), repeat=3) / g
-        per_engine = max(per_run_twice - per_run, 1e-12)  # the g extra generations, each
+        per_engine = best_time(lambda: run(board, 8 * g), repeat=2) / (8 * g)
         per_roll = best_time(lambda: reference_step(board), repeat=3 if n >= 4096 else 5)
         t_run.append(per_run)
         t_engine.append(per_engine)
@@ -57,15 +56,15 @@ def main(argv=None):
     print(f"Life B3/S23, dead boundary, random board (density 0.3), {g} generations per timing,"
           " one core; times per generation\n")
     print(markdown_table(
-        ["board", "engine (ms)", "run (ms)", "np.roll (ms)", "engine Gcell/s", "run Gcell/s",
+        ["board", "long run (ms)", "run (ms)", "np.roll (ms)", "long run Gcell/s", "run Gcell/s",
          "np.roll Gcell/s", "run / np.roll speed-up"], rows))
     n = sizes[-1]
     print(f"\ntarget at {n} x {n}: >= 1e9 cell updates/s and >= 8x np.roll; got "
-          f"{n * n / t_run[-1]:.3g} cell updates/s through run() ({n * n / t_engine[-1]:.3g} in the "
-          f"engine) and {t_roll[-1] / t_run[-1]:.1f}x")
+          f"{n * n / t_run[-1]:.3g} cell updates/s through run() ({n * n / t_engine[-1]:.3g} in a "
+          f"long run) and {t_roll[-1] / t_run[-1]:.1f}x")
     if args.plot:
         plot_scaling(args.plot, [s * s for s in sizes],
-                     {"bit-packed engine": t_engine, "run() incl. packing": t_run,
+                     {"run(), 8x the generations": t_engine, "run()": t_run,
                       "np.roll reference": t_roll},
                      "cells on the board", "Life: time per generation")
 
