@@ -64,3 +64,24 @@ def test_labs_do_not_shadow_what_a_widget_already_means():
                             and leaf.attr not in ("children",)):
                         clashes.append(f"{cls.__name__}.{leaf.attr}")
     assert clashes == []
+
+
+def test_every_view_is_a_lab():
+    """One way to build a view: every widget class of widgets/ is a Lab (or a ClipView)."""
+    import importlib
+    import inspect
+
+    import ipywidgets as ipw
+
+    from widgets.base.lab import Lab
+
+    others = []
+    for path in sorted((ROOT / "widgets").glob("*.py")):
+        module = importlib.import_module(f"widgets.{path.stem}")
+        for name, cls in inspect.getmembers(module, inspect.isclass):
+            if cls.__module__ != module.__name__:
+                continue
+            composite = "_repr_mimebundle_" in vars(cls)  # a widget by hand, around .widget
+            if (issubclass(cls, ipw.Widget) or composite) and not issubclass(cls, Lab):
+                others.append(f"{path.stem}.{name}")
+    assert others == []

@@ -101,3 +101,102 @@ def test_a_track_with_hand_set_tangents_is_edited_as_tcb_keys():
     editor.move_key(1, value=2.0)
     np.testing.assert_allclose(editor.track(np.linspace(0, 2, 9)),
                                Track(times, [0.0, 2.0, 0.0])(np.linspace(0, 2, 9)))
+
+
+def test_a_refused_edit_keeps_the_state_and_names_the_parameter(editor):
+    state, shown = editor.state, editor._curve.get_ydata().copy()
+    editor.move_key(1, t=float("nan"))
+    assert "`t` must be finite" in editor.message.text
+    editor.set_tcb(1, tension=3.0)
+    assert "`tension` must lie in [-1, 1]" in editor.message.text
+    assert editor.state is state and editor.track is state["track"]
+    np.testing.assert_array_equal(editor._curve.get_ydata(), shown)
+    editor.tension.value = 0.5  # the next good edit starts from the kept keys
+    assert editor.message.text == ""
+    assert editor.track.keys.tension.tolist() == [0, 0, 0.5, 0]
+    assert editor.track.keys.times.tolist() == [0.0, 1.0, 2.0, 3.0]
+
+
+def test_the_ends_menu_rebuilds_and_the_component_menu_only_redraws():
+    times = [0.0, 1.0, 2.0, 3.0]
+    values = np.array([[0, 0, 0], [1, 2, 3], [2, 0, 1], [0, 1, 0]], dtype=float)
+    editor = KeyEditor(Track(times, values), throttle=0.0)
+    editor.ends.value = "zero"
+    assert editor.track.ends == "zero" and editor.state["ends"] == "zero"
+    t = editor.curve_data()["t"]
+    np.testing.assert_allclose(editor.track(t), Track(times, values, ends="zero")(t))
+    assert not np.allclose(editor.track(t), Track(times, values)(t))
+    state = editor.state
+    editor.component.value = 2
+    assert editor.state is state and editor.track is state["track"]
+    np.testing.assert_allclose(editor._curve.get_ydata(), state["track"](t)[:, 2])
+    np.testing.assert_allclose(editor._key_marks.get_ydata(), values[:, 2])
+
+
+def test_selecting_a_key_shows_its_tcb_and_rebuilds_nothing():
+    track = Track([0.0, 1.0, 2.0, 3.0], [0.0, 2.0, 0.5, 1.5], tension=[0, 0.5, 0, -0.25],
+                  bias=[0, 0, 0.75, 0])
+    editor = KeyEditor(track, throttle=0.0)
+    assert editor.track is track  # shown as given until the first edit
+    editor.canvas.draw()
+    _mouse(editor, "button_press_event", 1.0, 2.0)
+    _mouse(editor, "button_release_event", 1.0, 2.0)
+    assert editor.selected == 1 and editor.tension.value == 0.5 and editor.bias.value == 0.0
+    editor._select(2)
+    assert editor.tension.value == 0.0 and editor.bias.value == 0.75
+    assert "key 2" in editor.key_label.value and "t = 2.000 s" in editor.key_label.value
+    assert editor.track is track
+
+
+def test_a_drag_is_throttled_and_ends_where_the_key_is_let_go():
+    import asyncio
+
+    editor = KeyEditor(Track([0.0, 1.0, 2.0, 3.0], [0.0, 2.0, 0.5, 1.5]), throttle=0.2)
+    editor.canvas.draw()
+    built = []
+    editor.observe(lambda change: built.append(change["new"]), "track")
+
+    async def drag():
+        _mouse(editor, "button_press_event", 1.0, 2.0)
+        for k in range(1, 6):  # five moves well inside one throttle interval
+            _mouse(editor, "motion_notify_event", 1.0 + 0.05 * k, 2.0 - 0.2 * k)
+        assert len(built) == 1  # the first move at once, the others held
+        _mouse(editor, "button_release_event", 1.25, 1.0)
+        assert len(built) == 2  # letting go applies the last move held
+        await asyncio.sleep(0.3)  # the held call then finds nothing left to do
+
+    asyncio.run(drag())
+    assert len(built) == 2
+    keys = built[-1].keys
+    assert keys.times[1] == pytest.approx(1.25, abs=1e-6)
+    assert keys.values[1] == pytest.approx(1.0, abs=1e-6)
+    assert "t = 1.250 s" in editor.key_label.value
+
+
+def test_a_slider_change_held_by_the_throttle_goes_to_its_own_key():
+    import asyncio
+
+    editor = KeyEditor(Track([0.0, 1.0, 2.0, 3.0], [0.0, 2.0, 0.5, 1.5]), throttle=10.0)
+    editor.canvas.draw()
+
+    async def slide_then_pick():
+        editor._select(1)
+        editor.tension.value = 0.5  # at once
+        editor.tension.value = 0.75  # held by the throttle
+        assert editor.track.keys.tension.tolist() == [0, 0.5, 0, 0]
+        _mouse(editor, "button_press_event", 2.0, 0.5)  # another key
+        _mouse(editor, "button_release_event", 2.0, 0.5)
+
+    asyncio.run(slide_then_pick())
+    assert editor.track.keys.tension.tolist() == [0, 0.75, 0, 0]
+    assert editor.selected == 2 and editor.tension.value == 0.0
+
+
+def test_the_layout_is_the_labs(editor):
+    canvas, menus, tcb, message = editor.children
+    assert canvas is editor.canvas and message is editor.message.widget
+    assert list(menus.children) == [editor.interpolation, editor.ends, editor.component,
+                                    editor.delete_button]
+    assert tcb.children[1] is editor.key_label
+    assert list(tcb.children[0].children) == [editor.tension, editor.continuity, editor.bias]
+    assert "anima-key-editor" in editor._dom_classes
