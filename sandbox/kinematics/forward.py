@@ -26,6 +26,7 @@ import numpy.typing as npt
 
 from ..checks import as_finite_array, check_flag, check_positive
 from ..rotations.conversions import rotvec_from_matrix
+from . import _fast
 from .skeleton import Skeleton, check_skeleton
 
 __all__ = [
@@ -212,6 +213,8 @@ def forward_kinematics_vectorized(
     All local transforms are built at once; then for each depth d = 1, 2, ... every joint at
     that depth gets :math:`W_j = W_{\\text{parent}(j)} L_j` in one batched product
     (``skeleton.levels``). The loop runs over the tree's height, not its joints or the batch.
+    For one pose the same products run joint by joint in a private kernel
+    (:mod:`sandbox.kinematics._fast`), where indexing a level would cost more than its product.
 
     Parameters
     ----------
@@ -242,6 +245,8 @@ def forward_kinematics_vectorized(
     Taught in: chapters/06_skeletons_ik.ipynb
     """
     local = local_transforms(skeleton, pose, checked)
+    if local.ndim == 3:  # one pose: the same products, joint by joint (kinematics/_fast.py)
+        return _fast.world_from_local(local, skeleton.order, skeleton.parents.tolist())
     world = np.empty_like(local)
     world[..., skeleton.root, :, :] = local[..., skeleton.root, :, :]
     for joints, parents in skeleton.levels:
