@@ -24,21 +24,23 @@ def test_sliders_come_from_the_factory_only():
     assert found == []
 
 
-def _lab_classes():
-    """Every Lab subclass defined in widgets/ (the kit's own bases excluded)."""
+def _view_classes():
+    """(module stem, class) of every class defined in a view module of widgets/."""
     import importlib
     import inspect
 
-    from widgets.base.lab import ClipView, Lab
-
-    found = []
     for path in sorted((ROOT / "widgets").glob("*.py")):
         module = importlib.import_module(f"widgets.{path.stem}")
         for _name, cls in inspect.getmembers(module, inspect.isclass):
-            if (issubclass(cls, Lab) and cls not in (Lab, ClipView)
-                    and cls.__module__ == module.__name__):
-                found.append(cls)
-    return found
+            if cls.__module__ == module.__name__:
+                yield path.stem, cls
+
+
+def _lab_classes():
+    """Every Lab subclass defined in widgets/ (the kit's own bases live in widgets/base/)."""
+    from widgets.base.lab import Lab
+
+    return [cls for _stem, cls in _view_classes() if issubclass(cls, Lab)]
 
 
 def test_labs_do_not_shadow_what_a_widget_already_means():
@@ -68,20 +70,11 @@ def test_labs_do_not_shadow_what_a_widget_already_means():
 
 def test_every_view_is_a_lab():
     """One way to build a view: every widget class of widgets/ is a Lab (or a ClipView)."""
-    import importlib
-    import inspect
-
     import ipywidgets as ipw
 
     from widgets.base.lab import Lab
 
-    others = []
-    for path in sorted((ROOT / "widgets").glob("*.py")):
-        module = importlib.import_module(f"widgets.{path.stem}")
-        for name, cls in inspect.getmembers(module, inspect.isclass):
-            if cls.__module__ != module.__name__:
-                continue
-            composite = "_repr_mimebundle_" in vars(cls)  # a widget by hand, around .widget
-            if (issubclass(cls, ipw.Widget) or composite) and not issubclass(cls, Lab):
-                others.append(f"{path.stem}.{name}")
+    others = [f"{stem}.{cls.__name__}" for stem, cls in _view_classes()
+              if (issubclass(cls, ipw.Widget) or "_repr_mimebundle_" in vars(cls))  # by hand
+              and not issubclass(cls, Lab)]
     assert others == []
