@@ -11,6 +11,7 @@ SMALL_RUNS = {
     "bench_arclength.py": ["--samples", "3000", "--newton-samples", "2000"],
     "bench_boids.py": ["--sizes", "200", "400", "--brute-limit", "400"],
     "bench_face.py": [],
+    "bench_ffd.py": ["--vertices", "2000", "--loop-vertices", "100"],
     "bench_ik.py": ["--targets", "5", "--joints", "5"],
     "bench_keyframes.py": ["--samples", "20000"],
     "bench_life.py": ["--size", "256", "--generations", "2"],
@@ -18,6 +19,7 @@ SMALL_RUNS = {
     "bench_particles.py": ["--counts", "2000", "5000"],
     "bench_quaternion.py": ["--n", "3000", "--loop-n", "1000", "--call-n", "300", "--repeat", "1"],
     "bench_skinning.py": ["--vertices", "2000"],
+    "bench_surface_distance.py": ["--vertices", "3000", "--naive-limit", "1000"],
 }
 
 
