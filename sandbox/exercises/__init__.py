@@ -2,24 +2,61 @@
 on seeded random inputs and explains the first place they differ.
 """
 
-from .checking import CheckResult
-from .face import check_blend
-from .flocking import check_allocation, check_separation
-from .keyframing import check_hermite_segment, check_tcb_tangents
-from .kinematics import check_blend_vertex, check_fk_two_link, check_jacobian_column
-from .life import check_cell_rule, check_neighbour_counts
-from .lsystem import check_rewrite, check_turtle_end
-from .motion import check_chord_table, check_u_of_s
-from .principles import check_smoothstep, check_squash_scales
-from .rotations import check_quat_multiply, check_slerp
+from .checking import (
+    CheckResult,
+)
+from .deformation import (
+    check_attenuation,
+    check_bernstein_point,
+    check_composition_order,
+    check_twist,
+)
+from .face import (
+    check_blend,
+)
+from .flocking import (
+    check_allocation,
+    check_separation,
+)
+from .keyframing import (
+    check_hermite_segment,
+    check_tcb_tangents,
+)
+from .kinematics import (
+    check_blend_vertex,
+    check_fk_two_link,
+    check_jacobian_column,
+)
+from .life import (
+    check_cell_rule,
+    check_neighbour_counts,
+)
+from .lsystem import (
+    check_rewrite,
+    check_turtle_end,
+)
+from .motion import (
+    check_chord_table,
+    check_u_of_s,
+)
+from .principles import (
+    check_smoothstep,
+    check_squash_scales,
+)
+from .rotations import (
+    check_quat_multiply,
+    check_slerp,
+)
 
 __all__ = [
-    "CheckResult",
     "check_allocation",
+    "check_attenuation",
+    "check_bernstein_point",
     "check_blend",
     "check_blend_vertex",
     "check_cell_rule",
     "check_chord_table",
+    "check_composition_order",
     "check_fk_two_link",
     "check_hermite_segment",
     "check_jacobian_column",
@@ -32,5 +69,7 @@ __all__ = [
     "check_squash_scales",
     "check_tcb_tangents",
     "check_turtle_end",
+    "check_twist",
     "check_u_of_s",
+    "CheckResult",
 ]
