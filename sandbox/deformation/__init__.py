@@ -26,6 +26,7 @@ from .local import (
     METRICS,
     attenuation,
     local_deform,
+    local_weights,
     surface_distances,
 )
 from .meshes import (
@@ -34,27 +35,44 @@ from .meshes import (
     folded_strip,
     grid_mesh,
 )
+from .shapes import (
+    SolidMesh,
+    bar_mesh,
+    cylinder_mesh,
+)
+from .solids import (
+    enclosing_lattice,
+    lattice_edges,
+    uv_sphere,
+)
 
 __all__ = [
     "attenuation",
     "ATTENUATIONS",
     "AXES",
+    "bar_mesh",
     "bend",
     "bernstein",
     "BoundPoints",
     "closed_lips",
     "compose",
+    "cylinder_mesh",
+    "enclosing_lattice",
     "folded_strip",
     "grid_mesh",
     "Lattice",
+    "lattice_edges",
     "local_deform",
+    "local_weights",
     "METRICS",
     "nonuniform_scale",
     "SheetMesh",
+    "SolidMesh",
     "surface_distances",
     "taper",
     "taper_jacobian",
     "travelling_bulge",
     "twist",
     "twist_jacobian",
+    "uv_sphere",
 ]

@@ -40,7 +40,14 @@ from ..checks import check_choice, preview
 from ..principles.easing import smoothstep
 from ..vectors import bounded_positive, check_points, check_vec3, row_norms
 
-__all__ = ["ATTENUATIONS", "METRICS", "attenuation", "local_deform", "surface_distances"]
+__all__ = [
+    "ATTENUATIONS",
+    "METRICS",
+    "attenuation",
+    "local_deform",
+    "local_weights",
+    "surface_distances",
+]
 
 METRICS = ("surface", "euclidean")
 """The two ways :func:`local_deform` measures the distance to the seed."""
@@ -274,6 +281,42 @@ def surface_distances(
     return dist[0] if single else dist
 
 
+def local_weights(
+    vertices: npt.ArrayLike,
+    faces: npt.ArrayLike,
+    seed: int,
+    radius: float,
+    kernel: str = "smoothstep",
+    metric: str = "surface",
+) -> np.ndarray:
+    """How much each vertex follows the seed: a(D(i, s) / r), shape (n,), 1 at the seed and 0
+    from the radius on (the factor of :func:`local_deform`).
+
+    Parameters and errors as for :func:`local_deform` (without the displacement).
+
+    Examples
+    --------
+    >>> line = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [3.0, 0.0, 0.0]]
+    >>> local_weights(line, [[0, 1, 2], [1, 2, 3]], 0, radius=2.0, kernel="linear")
+    array([1. , 0.5, 0. , 0. ])
+
+    Taught in: chapters/05_deformations.ipynb
+    """
+    p = check_points("vertices", vertices)
+    tri = _check_faces(faces, p.shape[0])
+    index, single = _check_seeds("seed", seed, p.shape[0])
+    if not single:
+        raise ValueError(f"`seed` must be one vertex index (an integer); got {seed!r}"[:300])
+    r = bounded_positive("radius", radius)
+    check_choice("kernel", kernel, tuple(ATTENUATIONS))
+    check_choice("metric", metric, METRICS)
+    if metric == "surface":
+        dist = _distances_from(p, tri, index)[0]
+    else:
+        dist = row_norms(p - p[index[0]])
+    return ATTENUATIONS[kernel](dist / r)
+
+
 def local_deform(
     vertices: npt.ArrayLike,
     faces: npt.ArrayLike,
@@ -331,17 +374,6 @@ def local_deform(
 
     Taught in: chapters/05_deformations.ipynb
     """
-    p = check_points("vertices", vertices)
-    tri = _check_faces(faces, p.shape[0])
-    index, single = _check_seeds("seed", seed, p.shape[0])
-    if not single:
-        raise ValueError(f"`seed` must be one vertex index (an integer); got {seed!r}"[:300])
     d = check_vec3("displacement", displacement)
-    r = bounded_positive("radius", radius)
-    check_choice("kernel", kernel, tuple(ATTENUATIONS))
-    check_choice("metric", metric, METRICS)
-    if metric == "surface":
-        dist = _distances_from(p, tri, index)[0]
-    else:
-        dist = row_norms(p - p[index[0]])
-    return p + ATTENUATIONS[kernel](dist / r)[:, None] * d
+    weights = local_weights(vertices, faces, seed, radius, kernel, metric)
+    return check_points("vertices", vertices) + weights[:, None] * d

@@ -15,6 +15,7 @@ from sandbox.deformation.local import (
     METRICS,
     attenuation,
     local_deform,
+    local_weights,
     surface_distances,
 )
 from sandbox.deformation.meshes import closed_lips, folded_strip, grid_mesh
@@ -309,3 +310,13 @@ def test_bad_seeds_are_refused_by_name(seeds, message):
 def test_bad_attenuation_arguments_are_refused_by_name(distance, radius, kernel, name):
     with pytest.raises(ValueError, match=f"`{name}`"):
         attenuation(distance, radius, kernel)
+
+
+@pytest.mark.parametrize("metric", ["surface", "euclidean"])
+def test_the_weights_are_the_factor_of_the_pull(metric):
+    strip = folded_strip(cells=12)
+    v, f = strip.vertices, strip.faces
+    w = local_weights(v, f, 5, 0.5, "gaussian", metric)
+    moved = local_deform(v, f, 5, (0.0, 0.3, -0.1), 0.5, "gaussian", metric)
+    np.testing.assert_allclose(moved - v, w[:, None] * np.array([0.0, 0.3, -0.1]), atol=1e-15)
+    assert w[5] == 1.0 and w.min() >= 0.0
