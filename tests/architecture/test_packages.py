@@ -114,3 +114,11 @@ def test_no_module_is_shadowed_by_a_name_of_its_package():
         pkg = importlib.import_module(f"sandbox.{package}")
         for module in pkgutil.iter_modules(pkg.__path__):
             assert module.name not in getattr(pkg, "__all__", ()), f"sandbox.{package}.{module.name}"
+
+
+@pytest.mark.parametrize("chapter", sorted(p.name for p in (ROOT / "chapters").glob("*.ipynb")))
+def test_a_chapter_saves_no_widget_state(chapter):
+    """Saved widget state is restored by JupyterLab before the kernel has imported ipywidgets
+    (the kernel then refuses every comm), and it makes the notebook megabytes long."""
+    metadata = json.loads((ROOT / "chapters" / chapter).read_text())["metadata"]
+    assert "widgets" not in metadata, f"{chapter} carries saved widget state"
