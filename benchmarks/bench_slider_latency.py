@@ -1,6 +1,7 @@
 """From a TCB slider change to the new curve and 3D scene on screen, in a real browser.
 
-Usage: python benchmarks/bench_slider_latency.py [--changes 30] [--plot latency.png]
+Usage: python benchmarks/bench_slider_latency.py [--case tcb|lattice] [--changes 30]
+[--plot latency.png]
 
 Starts JupyterLab on a free loopback port (from a temporary copy of chapters/), opens
 chapters/02_keyframing.ipynb in headless Chromium, runs it, then presses an arrow key on
@@ -10,11 +11,19 @@ canvas (ipympl showing the new figure) and WebGL draw calls (pythreejs rendering
 The latency of one change is the time from the key press to the later of the first figure
 draw and the first scene draw after it. The floor, a kernel round trip, is reported by
 BROWSER_NOTES-style measurements at about 50 ms median here.
+
+``--case lattice`` opens chapters/05_deformations.ipynb instead, appends to the temporary
+copy one cell that shows a lattice lab round a sphere of 20,000 vertices (a
+``LatticeLab(solid=uv_sphere(...))``: the lab takes its object whole), and presses an arrow
+key on that lab's dy slider: each change deforms all the vertices in the kernel and sends
+them to the browser. Its latency is the time from the key press to the first WebGL draw on
+that lab's own canvas (the chapter's other 3D views are not counted).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import tempfile
 from pathlib import Path
@@ -27,9 +36,21 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import harness  # noqa: E402
 from common import machine_load, markdown_table  # noqa: E402
 
+#: The lattice case's sphere: (RINGS - 1) * SEGMENTS + 2 = 20,000 vertices.
+RINGS, SEGMENTS = 100, 202
+LATTICE_MARKER = "lattice latency lab ready"
+LATTICE_CELL = f"""\
+from sandbox.deformation import uv_sphere
+
+latency_lab = LatticeLab(solid=uv_sphere(radius=0.6, center=(0.0, 0.75, 0.0), rings={RINGS},
+                                         segments={SEGMENTS}))
+print("{LATTICE_MARKER}:", latency_lab.solid.vertices.shape[0], "vertices")
+latency_lab"""
+TARGET = "anima-latency-target"  # class the benchmark puts on the lab it measures
+
 PROBE = """
 (() => {
-  window.__anima = {keys: [], figure: [], scene: []};
+  window.__anima = {keys: [], figure: [], scene: [], target: []};
   document.addEventListener('keydown', () => window.__anima.keys.push(performance.now()), true);
   const draw2d = CanvasRenderingContext2D.prototype.drawImage;
   CanvasRenderingContext2D.prototype.drawImage = function (source, ...rest) {
@@ -42,35 +63,60 @@ PROBE = """
     for (const name of ['drawElements', 'drawArrays']) {
       const original = proto[name];
       proto[name] = function (...args) {
-        window.__anima.scene.push(performance.now());
+        const now = performance.now();
+        window.__anima.scene.push(now);
+        const canvas = this.canvas;
+        if (canvas && canvas.closest && canvas.closest('.TARGET')) window.__anima.target.push(now);
         return original.apply(this, args);
       };
     }
   }
 })();
-"""
+""".replace("TARGET", TARGET)
 
 FIRST_AFTER = """
-([t0, timeout]) => new Promise(resolve => {
+([t0, timeout, names]) => new Promise(resolve => {
   const start = performance.now();
   const poll = () => {
-    const a = window.__anima;
-    const fig = a.figure.find(x => x > t0), scn = a.scene.find(x => x > t0);
-    if (fig !== undefined && scn !== undefined) { resolve([fig - t0, scn - t0]); return; }
-    if (performance.now() - start > timeout) { resolve([fig ? fig - t0 : null, scn ? scn - t0 : null]); return; }
+    const first = names.map(name => window.__anima[name].find(x => x > t0));
+    if (first.every(x => x !== undefined)) { resolve(first.map(x => x - t0)); return; }
+    if (performance.now() - start > timeout) {
+      resolve(first.map(x => x === undefined ? null : x - t0)); return;
+    }
     requestAnimationFrame(poll);
   };
   poll();
 })
 """
 
+#: Per case: the notebook, its ready marker, the slider's handle (in the lab measured, the
+#: last one of its class in the notebook) and the draws timed (FIRST_AFTER's names).
+CASES = {
+    "tcb": ("02_keyframing", "chapter 02 ready", ".anima-keyframe-lab",
+            ".anima-tcb-slider .noUi-handle", ["figure", "scene"]),
+    "lattice": ("05_deformations", LATTICE_MARKER, ".anima-lattice",
+                ".anima-lattice-dy .noUi-handle", ["target"]),
+}
 
-def measure(changes: int) -> np.ndarray:
-    """Latencies (ms), shape (changes, 2): columns figure redraw, scene redraw."""
+
+def append_cell(notebook: Path, source: str) -> None:
+    """Append a code cell to the (temporary) notebook file."""
+    nb = json.loads(notebook.read_text(encoding="utf-8"))
+    nb["cells"].append({"cell_type": "code", "execution_count": None, "id": "latency-lab",
+                        "metadata": {}, "outputs": [], "source": source.splitlines(keepends=True)})
+    notebook.write_text(json.dumps(nb, indent=1), encoding="utf-8")
+
+
+def measure(changes: int, case: str = "tcb") -> np.ndarray:
+    """Latencies (ms), shape (changes, k): for "tcb" columns figure redraw, scene redraw;
+    for "lattice" one column, the redraw of the lab's scene."""
     from playwright.sync_api import sync_playwright
 
+    notebook, marker, lab_class, handle_css, names = CASES[case]
     tmp = Path(tempfile.mkdtemp(prefix="anima-bench-"))
     root = harness.copy_chapters(tmp / "chapters")
+    if case == "lattice":
+        append_cell(root / f"{notebook}.ipynb", LATTICE_CELL)
     server = harness.start_jupyter_lab(root, tmp / "state")
     rows = []
     try:
@@ -78,19 +124,23 @@ def measure(changes: int) -> np.ndarray:
             browser = harness.launch_browser(playwright)
             page = harness.new_page(browser, server)
             page.add_init_script(PROBE)
-            harness.open_notebook(page, "02_keyframing")
-            harness.run_all_cells(page, marker="chapter 02 ready", timeout=120)
-            lab = f"{harness.VISIBLE_PANEL} .anima-keyframe-lab"
-            handle = page.locator(f"{lab} .anima-tcb-slider .noUi-handle").first
+            harness.open_notebook(page, notebook)
+            harness.run_all_cells(page, marker=marker, timeout=120 if case == "tcb" else 240)
+            if case == "tcb":
+                handle = page.locator(f"{harness.VISIBLE_PANEL} {lab_class} {handle_css}").first
+            else:
+                lab = page.locator(f"{harness.VISIBLE_PANEL} {lab_class}").last
+                lab.evaluate(f"el => el.classList.add('{TARGET}')")
+                handle = lab.locator(handle_css).first
             handle.scroll_into_view_if_needed()
             page.wait_for_timeout(1500)
             handle.focus()
             for i in range(changes):
-                key = "ArrowRight" if (i // 10) % 2 == 0 else "ArrowLeft"  # stay inside [-1, 1]
+                key = "ArrowRight" if (i // 10) % 2 == 0 else "ArrowLeft"  # stay inside the range
                 page.keyboard.press(key)
                 t0 = page.evaluate("window.__anima.keys[window.__anima.keys.length - 1]")
-                fig, scene = page.evaluate(FIRST_AFTER, [t0, 3000])
-                rows.append((np.nan if fig is None else fig, np.nan if scene is None else scene))
+                first = page.evaluate(FIRST_AFTER, [t0, 3000, names])
+                rows.append([np.nan if x is None else x for x in first])
                 page.wait_for_timeout(500)  # let the change (and its whole-frame resend) settle
             browser.close()
     finally:
@@ -98,8 +148,20 @@ def measure(changes: int) -> np.ndarray:
     return np.array(rows, dtype=float)
 
 
+def stats(label: str, col: np.ndarray) -> tuple[str, float, float, float, float]:
+    """A table row: median, p95, min and max of the latencies that arrived (ms)."""
+    col = col[~np.isnan(col)]
+    if col.size == 0:
+        return (label, np.nan, np.nan, np.nan, np.nan)
+    return (label, float(np.median(col)), float(np.percentile(col, 95)), float(col.min()),
+            float(col.max()))
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--case", choices=sorted(CASES), default="tcb",
+                        help="tcb: chapter 02's key editor (default); lattice: chapter 05's "
+                             f"lattice lab on a {(RINGS - 1) * SEGMENTS + 2:,}-vertex sphere")
     parser.add_argument("--changes", type=int, default=30)
     parser.add_argument("--plot", help="write the latency distribution to this PNG")
     args = parser.parse_args(argv)
@@ -107,17 +169,32 @@ def main(argv=None):
     if reason:
         sys.exit(f"cannot run: {reason}")
     loaded_before = machine_load().split(" on ")[0]
-    lat = measure(args.changes)
-    both = np.nanmax(lat, axis=1)
+    lat = measure(args.changes, args.case)
     missing = int(np.isnan(lat).any(axis=1).sum())
-    rows = []
-    for label, col in (("figure (ipympl)", lat[:, 0]), ("3D scene (pythreejs)", lat[:, 1]), ("both on screen", both)):
-        col = col[~np.isnan(col)]
-        rows.append((label, float(np.median(col)), float(np.percentile(col, 95)), float(col.min()), float(col.max())))
-    print(f"TCB slider change -> redraw, {args.changes} changes ({missing} without a redraw within 3 s)\n")
-    print(markdown_table(["what", "median (ms)", "p95 (ms)", "min (ms)", "max (ms)"], rows))
-    print(f"\ntarget: p95 under 100 ms for both; got {rows[2][2]:.0f} ms ({machine_load()}; "
-          f"{loaded_before} before the run)")
+    headers = ["what", "median (ms)", "p95 (ms)", "min (ms)", "max (ms)"]
+    if args.case == "tcb":
+        both = np.nanmax(lat, axis=1)
+        series = [("figure", lat[:, 0]), ("3D scene", lat[:, 1]), ("both", both)]
+        rows = [stats(label, col) for label, col in
+                (("figure (ipympl)", lat[:, 0]), ("3D scene (pythreejs)", lat[:, 1]),
+                 ("both on screen", both))]
+        print(f"TCB slider change -> redraw, {args.changes} changes "
+              f"({missing} without a redraw within 3 s)\n")
+        print(markdown_table(headers, rows))
+        print(f"\ntarget: p95 under 100 ms for both; got {rows[2][2]:.0f} ms ({machine_load()}; "
+              f"{loaded_before} before the run)")
+    else:
+        vertices = (RINGS - 1) * SEGMENTS + 2
+        series = [("3D scene", lat[:, 0])]
+        rows = [stats(f"lattice scene, {vertices:,} vertices (pythreejs)", lat[:, 0])]
+        print(f"lattice dy slider change -> redraw of the lab's scene, {args.changes} changes "
+              f"({missing} without a redraw within 3 s)\n")
+        print(markdown_table(headers, rows))
+        median = rows[0][1]
+        verdict = "interactive" if median < 100 else "not interactive"
+        print(f"\ntarget: interactive = median under 100 ms; got {median:.0f} ms median, "
+              f"{rows[0][2]:.0f} ms p95: {verdict} ({machine_load()}; "
+              f"{loaded_before} before the run)")
     if args.plot:
         import matplotlib
         matplotlib.use("Agg")
@@ -125,7 +202,7 @@ def main(argv=None):
 
         fig = Figure(figsize=(6, 3.6), dpi=110)
         ax = fig.add_subplot()
-        for label, col in (("figure", lat[:, 0]), ("3D scene", lat[:, 1]), ("both", both)):
+        for label, col in series:
             col = np.sort(col[~np.isnan(col)])
             ax.step(col, np.arange(1, col.size + 1) / col.size, where="post", label=label)
         ax.axvline(100, color="0.5", ls="--", lw=1)

@@ -1,5 +1,6 @@
-"""The two browser benchmarks run from a clean clone: a few slider changes and a short
-frame count each, printing their tables and drawing their figures (no rate is asserted)."""
+"""The two browser benchmarks (and the lattice case of the latency one) run from a clean
+clone: a few slider changes and a short frame count each, printing their tables and drawing
+their figures (no rate is asserted)."""
 
 from __future__ import annotations
 
@@ -24,3 +25,14 @@ def test_browser_benchmark_prints_its_table_and_draws_its_figure(name, browser, 
     out = run_benchmark(name, SMALL_RUNS[name] + ["--plot", str(plot)], tmp_path, timeout=600)
     assert "|---" in out, f"{name} printed no table:\n{out}"
     assert plot.stat().st_size > 5000, f"{name} drew no figure"
+
+
+def test_lattice_latency_case_prints_its_table_and_target(browser, tmp_path):
+    plot = tmp_path / "figure.png"
+    out = run_benchmark("bench_slider_latency.py",
+                        ["--case", "lattice", "--changes", "3", "--plot", str(plot)], tmp_path,
+                        timeout=600)
+    assert "| lattice scene, 20,000 vertices (pythreejs) |" in out, out
+    assert "(3 without a redraw within 3 s)" not in out, f"the lab's scene never redrew:\n{out}"
+    assert "target: interactive = median under 100 ms" in out, out
+    assert plot.stat().st_size > 5000, "the lattice case drew no figure"
