@@ -375,5 +375,5 @@ def local_deform(
     Taught in: chapters/05_deformations.ipynb
     """
     d = check_vec3("displacement", displacement)
-    weights = local_weights(vertices, faces, seed, radius, kernel, metric)
-    return check_points("vertices", vertices) + weights[:, None] * d
+    weights = local_weights(vertices, faces, seed, radius, kernel, metric)  # checks the rest
+    return np.asarray(vertices, dtype=float) + weights[:, None] * d  # a new array
