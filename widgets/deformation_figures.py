@@ -16,14 +16,11 @@ import numpy as np
 from sandbox.deformation import (
     ATTENUATIONS,
     attenuation,
-    bend,
     bernstein,
     compose,
+    deformer,
     folded_strip,
     local_deform,
-    nonuniform_scale,
-    taper,
-    twist,
 )
 
 from .base.static_figure import StaticFigure
@@ -65,12 +62,12 @@ def deformer_gallery_figure(figsize=(8.4, 3.4)) -> StaticFigure:
     seen from the front: what each deformer's parameter does along the axis."""
     lines = _bar_outline()
     cases = [
-        ("taper: r(y) = 1 - 0.35 y", lambda p: taper(p, lambda y: 1.0 - 0.35 * y, axis="y")),
-        ("twist: 1.2 rad per unit", lambda p: twist(p, 1.2, axis="y")),
+        ("taper: r(y) = 1 - 0.35 y", deformer("taper", scale=lambda y: 1.0 - 0.35 * y, axis="y")),
+        ("twist: 1.2 rad per unit", deformer("twist", angle=1.2, axis="y")),
         ("bend: k = 0.8 over y in [0, 1.5]",
-         lambda p: bend(p, 0.8, center=0.0, region=(0.0, 1.5), axis="y", toward="x")),
+         deformer("bend", rate=0.8, center=0.0, region=(0.0, 1.5), axis="y", toward="x")),
         ("stretch 1.3 along y, volume kept",
-         lambda p: nonuniform_scale(p, 1.3, axis="y", preserve_volume=True)),
+         deformer("scale", scale=1.3, axis="y", preserve_volume=True)),
     ]
     fig = StaticFigure(figsize=figsize, dpi=100)
     for ax, (title, deform) in zip(fig.subplots(1, len(cases)), cases, strict=True):
@@ -83,12 +80,9 @@ def order_figure(rate: float = 1.6, bend_rate: float = 0.9, figsize=(6.0, 3.4)) 
     """The same twist and bend composed in both orders (:func:`sandbox.deformation.compose`):
     the two results differ, so the order is part of the animation."""
     lines = _bar_outline()
-    def twisting(p):
-        return twist(p, rate, axis="y")
-
-    def bending(p):
-        return bend(p, bend_rate, center=0.0, region=(0.0, 1.6), axis="y", toward="x")
-
+    twisting = deformer("twist", angle=rate, axis="y")
+    bending = deformer("bend", rate=bend_rate, center=0.0, region=(0.0, 1.6), axis="y",
+                       toward="x")
     fig = StaticFigure(figsize=figsize, dpi=100)
     ax1, ax2 = fig.subplots(1, 2, sharey=True)
     _draw(ax1, lines, compose([twisting, bending]), BLUE, "twist, then bend")

@@ -1,8 +1,11 @@
-"""Views of global deformations: a bar or a cylinder tapered, twisted and bent, and a keyed twist.
+"""Views of global deformations: a bar, a cylinder or an arm tapered, twisted and bent, and a
+keyed twist.
 
-:class:`GlobalDeformLab` deforms a solid (:func:`sandbox.deformation.shapes.bar_mesh` or
-:func:`sandbox.deformation.shapes.cylinder_mesh`) with Barr's taper, twist and bend
-(:mod:`sandbox.deformation.global_deform`), one after another in the order the menu names,
+:class:`GlobalDeformLab` deforms a solid (:func:`sandbox.deformation.shapes.bar_mesh`,
+:func:`sandbox.deformation.shapes.cylinder_mesh`, or the character part
+:func:`sandbox.deformation.shapes.arm_mesh`, chapter 07's arm stood up) with Barr's taper,
+twist and bend (:mod:`sandbox.deformation.global_deform`, each bound to its slider by
+:func:`sandbox.deformation.deformer`), one after another in the order the menu names,
 through :func:`sandbox.deformation.compose`. Sliders set the three parameters and a menu the
 axis they act along; a faint wireframe keeps the undeformed shape in view, and a readout says
 how far the same deformers applied in the reverse order would put the vertices (order
@@ -35,11 +38,11 @@ from sandbox.checks import check_choice, check_in_range
 from sandbox.deformation import (
     AXES,
     SolidMesh,
+    arm_mesh,
     bar_mesh,
-    bend,
     compose,
     cylinder_mesh,
-    taper,
+    deformer,
     twist,
 )
 from sandbox.keyframing import TRACK_INTERPOLATIONS, Track, frame_times
@@ -69,6 +72,7 @@ __all__ = [
 SOLIDS: dict[str, Callable[[], SolidMesh]] = {
     "bar": partial(bar_mesh, (0.4, 1.6, 0.4), (4, 16, 4)),
     "cylinder": partial(cylinder_mesh, 0.22, 1.6, 28, 16),
+    "arm": arm_mesh,
 }
 #: The deformers of the lab, in their default order.
 DEFORMERS = ("taper", "twist", "bend")
@@ -142,7 +146,7 @@ def _degrees_slider(description: str, value: float, bound: float, step: float,
 
 
 class GlobalDeformLab(Lab):
-    """A bar or a cylinder tapered, twisted and bent by sliders, in an order from a menu.
+    """A bar, a cylinder or an arm tapered, twisted and bent by sliders, in an order from a menu.
 
     A :class:`~widgets.base.lab.Lab`: a change of any control (throttled) builds the three
     deformers from the sliders, composes them in the chosen order
@@ -151,8 +155,9 @@ class GlobalDeformLab(Lab):
 
     Parameters
     ----------
-    mesh : {"bar", "cylinder"}
-        The solid shown first (:data:`SOLIDS`).
+    mesh : {"bar", "cylinder", "arm"}
+        The solid shown first (:data:`SOLIDS`; all three stand 1.6 tall along y, so the
+        slider ranges suit each).
     taper, twist, bend : float
         Starting taper rate k (1/unit; the profile is r(c) = 1 + k c, c the axis
         coordinate, in [-0.6, 0.6]), twist rate (degrees per unit length, within ±180) and
@@ -225,13 +230,15 @@ class GlobalDeformLab(Lab):
                     columns=1, below=[self.readout], css_class="anima-global-deform")
 
     def deformers(self, order: Sequence[str]) -> list[Callable[[np.ndarray], np.ndarray]]:
-        """The slider values as deformers of points (n, 3), in ``order``."""
+        """The slider values bound as deformers of points (n, 3)
+        (:func:`sandbox.deformation.deformer`), in ``order``."""
         axis = self.axis_menu.value
         made = {
-            "taper": partial(taper, scale=taper_profile(float(self.taper_slider.value)),
-                             axis=axis),
-            "twist": partial(twist, angle=float(np.deg2rad(self.twist_slider.value)), axis=axis),
-            "bend": partial(bend, rate=float(np.deg2rad(self.bend_slider.value)), axis=axis),
+            "taper": deformer("taper", scale=taper_profile(float(self.taper_slider.value)),
+                              axis=axis),
+            "twist": deformer("twist", angle=float(np.deg2rad(self.twist_slider.value)),
+                              axis=axis),
+            "bend": deformer("bend", rate=float(np.deg2rad(self.bend_slider.value)), axis=axis),
         }
         return [made[name] for name in order]
 
@@ -264,7 +271,7 @@ class GlobalDeformLab(Lab):
 
 
 class KeyedTwistView(ClipView):
-    """A twist angle keyed in time (chapter 02's Track), played on a bar or a cylinder.
+    """A twist angle keyed in time (chapter 02's Track), played on a bar, a cylinder or an arm.
 
     The angle θ(t) the top of the solid turns by is a :class:`sandbox.keyframing.Track`
     through 0 at t = 0 and the three keys of the sliders at :data:`KEY_TIMES`; sampled at
@@ -274,7 +281,7 @@ class KeyedTwistView(ClipView):
 
     Parameters
     ----------
-    mesh : {"bar", "cylinder"}
+    mesh : {"bar", "cylinder", "arm"}
     angles : sequence of 3 float
         The keyed angles at 1, 2 and 3 s (degrees, within ±360).
     interpolation : str

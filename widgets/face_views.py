@@ -67,9 +67,9 @@ from sandbox.face import (
     lip_sync_track,
     mix_emotions,
     pose,
-    vertex_normals,
 )
 from sandbox.keyframing import Track
+from sandbox.mesh_normals import vertex_normals
 
 from .base.controls import slider
 from .base.convert import float32_array, threejs_quat_tuple

@@ -4,12 +4,13 @@
 closed lips: :mod:`sandbox.deformation.meshes`) in a 3D view. A student picks the seed vertex
 by double-clicking the mesh (or with the seed slider), pulls it along its normal or by
 (dx, dy, dz), and sets the radius, the attenuation kernel and the metric. Every vertex is
-moved by :func:`sandbox.deformation.local_deform`; its colour is its weight
-(:func:`sandbox.deformation.attenuation` of its distance to the seed), on a ramp from pale
-grey (0, it stays) through gold to crimson (1, it moves with the seed). A "spike" toggle
-moves the seed alone, the naive version for contrast; on the folded strip and the closed
-lips, the straight-line metric drags the far sheet while the metric over the surface leaves
-it in place (the readout counts the far sheet's vertices that move).
+moved by :func:`sandbox.deformation.local_pull`, which returns with the moved mesh the
+weight of each vertex (:func:`sandbox.deformation.attenuation` of its distance to the seed);
+a vertex's colour is its weight, on a ramp from pale grey (0, it stays) through gold to
+crimson (1, it moves with the seed). A "spike" toggle moves the seed alone, the naive
+version for contrast; on the folded strip and the closed lips, the straight-line metric
+drags the far sheet while the metric over the surface leaves it in place (the readout counts
+the far sheet's vertices that move).
 
 Each change replaces the position and colour buffers in place; a new geometry is made only
 when the menu picks another mesh. Every number comes from the core; this module only
@@ -37,10 +38,9 @@ from sandbox.deformation import (
     closed_lips,
     folded_strip,
     grid_mesh,
-    local_deform,
-    local_weights,
+    local_pull,
 )
-from sandbox.face import vertex_normals
+from sandbox.mesh_normals import vertex_normals
 from sandbox.vectors import row_norms
 
 from .base.controls import slider
@@ -121,10 +121,9 @@ class LocalDeformLab(Lab):
     """Pick a vertex, pull it, and watch the attenuation spread the pull over the mesh.
 
     A :class:`~widgets.base.lab.Lab`: a change of any control (throttled) calls
-    :func:`sandbox.deformation.local_deform` for the positions and
-    :func:`sandbox.deformation.attenuation` for the weights the colours show, then replaces
-    the buffers in place. A double-click on the mesh picks the corner of the clicked triangle
-    nearest the click as the new seed.
+    :func:`sandbox.deformation.local_pull` once, for the positions and the weights the
+    colours show, then replaces the buffers in place. A double-click on the mesh picks the
+    corner of the clicked triangle nearest the click as the new seed.
 
     Parameters
     ----------
@@ -133,7 +132,7 @@ class LocalDeformLab(Lab):
     meshes : mapping of str to SheetMesh, optional
         The menu (default :func:`chapter_meshes`).
     pull : {"normal", "xyz"}
-        Pull the seed along its rest normal (:func:`sandbox.face.vertex_normals`) by one
+        Pull the seed along its rest normal (:func:`sandbox.mesh_normals.vertex_normals`) by one
         amount, or by (dx, dy, dz).
     amount : float
         Pull along the normal, in [-1, 1] scene units.
@@ -355,12 +354,11 @@ class LocalDeformLab(Lab):
         radius = SPIKE_RADIUS if spike else float(self.radius_slider.value)
         kernel, metric = self.kernel_menu.value, self.metric_menu.value
         d = self.displacement(name, seed)
-        moved = local_deform(m.vertices, m.faces, seed, d, radius, kernel, metric)
-        weights = local_weights(m.vertices, m.faces, seed, radius, kernel, metric)
+        pull = local_pull(m.vertices, m.faces, seed, d, radius, kernel, metric)
         self._seeds[name] = seed
         return {"mesh": name, "seed": seed, "displacement": d, "radius": radius,
                 "kernel": kernel, "metric": metric, "pull": self.pull_toggle.value,
-                "spike": spike, "weights": weights, "vertices": moved}
+                "spike": spike, "weights": pull.weights, "vertices": pull.vertices}
 
     def show(self, state: dict) -> None:
         """Replace the buffers in place (a new geometry for a new mesh), move the seed marker

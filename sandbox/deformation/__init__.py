@@ -7,8 +7,10 @@ Taught in: chapters/05_deformations.ipynb.
 
 from .global_deform import (
     AXES,
+    DEFORMER_KINDS,
     bend,
     compose,
+    deformer,
     nonuniform_scale,
     taper,
     taper_jacobian,
@@ -21,11 +23,17 @@ from .lattice import (
     bernstein,
     travelling_bulge,
 )
+from .lattice_keys import (
+    KeyedLattice,
+    squash_lean_pose,
+)
 from .local import (
     ATTENUATIONS,
     METRICS,
+    LocalPull,
     attenuation,
     local_deform,
+    local_pull,
     local_weights,
     surface_distances,
 )
@@ -37,6 +45,7 @@ from .meshes import (
 )
 from .shapes import (
     SolidMesh,
+    arm_mesh,
     bar_mesh,
     cylinder_mesh,
 )
@@ -47,6 +56,7 @@ from .solids import (
 )
 
 __all__ = [
+    "arm_mesh",
     "attenuation",
     "ATTENUATIONS",
     "AXES",
@@ -57,17 +67,23 @@ __all__ = [
     "closed_lips",
     "compose",
     "cylinder_mesh",
+    "deformer",
+    "DEFORMER_KINDS",
     "enclosing_lattice",
     "folded_strip",
     "grid_mesh",
+    "KeyedLattice",
     "Lattice",
     "lattice_edges",
     "local_deform",
+    "local_pull",
     "local_weights",
+    "LocalPull",
     "METRICS",
     "nonuniform_scale",
     "SheetMesh",
     "SolidMesh",
+    "squash_lean_pose",
     "surface_distances",
     "taper",
     "taper_jacobian",

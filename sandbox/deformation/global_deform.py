@@ -7,7 +7,8 @@ by r(c), a twist turns it by an angle θ(c), a bend wraps a region of the axis r
 Because the parameters are functions of c, each slice of the object gets its own scale or
 angle; a scalar gives the simplest such function (see each entry). :func:`compose` applies
 several deformers one after another, and the order matters: a twisted bar bent is not a
-bent bar twisted.
+bent bar twisted. :func:`deformer` binds one of them to its parameters, the form
+:func:`compose` takes (``deformer("twist", angle=1.6, axis="y")``).
 
 The seed section names two drawbacks, both visible here: the whole object changes (a twist
 turns every slice, there is no "only this part"), and for a shape that is not a taper, a
@@ -32,6 +33,7 @@ Taught in: chapters/05_deformations.ipynb
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -42,8 +44,10 @@ from ..vectors import bounded_array, bounded_real, check_points
 
 __all__ = [
     "AXES",
+    "DEFORMER_KINDS",
     "bend",
     "compose",
+    "deformer",
     "nonuniform_scale",
     "taper",
     "taper_jacobian",
@@ -59,6 +63,10 @@ Profile = Callable[[np.ndarray], npt.ArrayLike]
 it returns one value per point, shape (n,) (or one scalar for all)."""
 
 Deformer = Callable[[np.ndarray], npt.ArrayLike]
+
+DEFORMER_KINDS = ("taper", "twist", "bend", "scale")
+"""The kinds :func:`deformer` binds: :func:`taper`, :func:`twist`, :func:`bend` and
+:func:`nonuniform_scale` ("scale")."""
 
 
 def _axes(name: str, axis: str) -> tuple[int, int, int]:
@@ -546,9 +554,9 @@ def compose(deformers: Sequence[Deformer]) -> Callable[[npt.ArrayLike], np.ndarr
     Parameters
     ----------
     deformers : sequence of callable
-        Each takes points, shape (n, 3), and returns the moved points, shape (n, 3) (fix the
-        parameters with ``functools.partial`` or a lambda). An empty sequence gives the
-        identity.
+        Each takes points, shape (n, 3), and returns the moved points, shape (n, 3): one of
+        the core's deformers bound to its parameters by :func:`deformer`, or any such
+        callable. An empty sequence gives the identity.
 
     Returns
     -------
@@ -564,8 +572,8 @@ def compose(deformers: Sequence[Deformer]) -> Callable[[npt.ArrayLike], np.ndarr
 
     Examples
     --------
-    >>> taper_z = lambda p: taper(p, lambda c: 1 + c, axis="z")
-    >>> stretch_z = lambda p: nonuniform_scale(p, 2.0, axis="z")
+    >>> taper_z = deformer("taper", scale=lambda c: 1 + c, axis="z")
+    >>> stretch_z = deformer("scale", scale=2.0, axis="z")
     >>> compose([taper_z, stretch_z])([[1.0, 0.0, 1.0]])
     array([[2., 0., 2.]])
     >>> compose([stretch_z, taper_z])([[1.0, 0.0, 1.0]])  # tapered at z = 2, not 1
@@ -593,3 +601,116 @@ def compose(deformers: Sequence[Deformer]) -> Callable[[npt.ArrayLike], np.ndarr
         return p
 
     return composed
+
+
+_KIND_FUNCTIONS: dict[str, Callable[..., np.ndarray]] = {
+    "taper": taper,
+    "twist": twist,
+    "bend": bend,
+    "scale": nonuniform_scale,
+}
+
+
+def _parameters_of(kind: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The parameter names of ``kind``'s function after ``points``, and those without a default."""
+    signature = inspect.signature(_KIND_FUNCTIONS[kind]).parameters.values()
+    names = tuple(p.name for p in signature)[1:]
+    required = tuple(p.name for p in signature if p.default is inspect.Parameter.empty)[1:]
+    return names, required
+
+
+def _shown(value: object) -> str:
+    """A parameter value as the repr of a bound deformer writes it: a function by its name."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    if inspect.isfunction(value):
+        return value.__qualname__
+    return repr(value)
+
+
+class _BoundDeformer:
+    """One global deformer with its parameters fixed (what :func:`deformer` returns)."""
+
+    __slots__ = ("_parameters", "kind")
+
+    def __init__(self, kind: str, parameters: dict[str, object]) -> None:
+        self.kind = kind
+        self._parameters = parameters
+
+    @property
+    def parameters(self) -> dict[str, object]:
+        """The bound parameters by name (a copy)."""
+        return dict(self._parameters)
+
+    def __call__(self, points: npt.ArrayLike) -> np.ndarray:
+        return _KIND_FUNCTIONS[self.kind](points, **self._parameters)
+
+    def __repr__(self) -> str:
+        names, _ = _parameters_of(self.kind)
+        given = ", ".join(
+            f"{name}={_shown(self._parameters[name])}" for name in names if name in self._parameters
+        )
+        return f"{self.kind}({given})"
+
+
+def deformer(kind: str, **parameters: object) -> Callable[[npt.ArrayLike], np.ndarray]:
+    """Bind a global deformer to its parameters: a callable of points for :func:`compose`.
+
+    ``deformer("twist", angle=1.6, axis="y")(p)`` is ``twist(p, angle=1.6, axis="y")``, and
+    likewise for the other kinds, "scale" being :func:`nonuniform_scale`. The keywords are
+    the parameters of that function after ``points``, with the same meaning and defaults.
+
+    Parameters
+    ----------
+    kind : {"taper", "twist", "bend", "scale"}
+        One of :data:`DEFORMER_KINDS`.
+    **parameters
+        The function's parameters by name: ``scale`` and ``axis`` for a taper; ``angle``
+        and ``axis`` for a twist; ``rate``, ``center``, ``region``, ``axis`` and ``toward``
+        for a bend; ``scale``, ``axis`` and ``preserve_volume`` for a scale. The first of
+        each (``scale``, ``angle``, ``rate``) has no default and must be given. The names
+        are checked here, at once; the values when the deformer is called, by the function
+        itself, with its messages.
+
+    Returns
+    -------
+    callable
+        ``points (n, 3) -> ndarray (n, 3)``, with attributes ``kind`` and ``parameters`` (a
+        dict of the given keywords) and a repr that reads as the call it makes, the given
+        parameters in the function's order, a function by its name:
+        ``twist(angle=1.6, axis='y')``.
+
+    Raises
+    ------
+    ValueError
+        An unknown ``kind``, a parameter the kind does not take, or a missing required
+        one; the message names it and lists the kind's parameters.
+
+    Examples
+    --------
+    >>> twisting = deformer("twist", angle=np.pi, axis="z")
+    >>> twisting
+    twist(angle=3.141592653589793, axis='z')
+    >>> twisting([[1.0, 0.0, 0.5]]).round(12)  # a quarter turn at z = 0.5, as twist() gives
+    array([[0. , 1. , 0.5]])
+    >>> bending = deformer("bend", rate=1.0)
+    >>> compose([twisting, bending])([[1.0, 0.0, 0.5]]).round(3)
+    array([[0.   , 0.421, 0.73 ]])
+
+    Taught in: chapters/05_deformations.ipynb
+    """
+    check_choice("kind", kind, DEFORMER_KINDS)
+    names, required = _parameters_of(kind)
+    expected = ", ".join(names)
+    for name in parameters:
+        if name not in names:
+            raise ValueError(
+                f"a {kind} takes the parameters {expected}; got an unknown parameter `{name}`"
+            )
+    for name in required:
+        if name not in parameters:
+            raise ValueError(
+                f"a {kind} needs the parameter `{name}` (its parameters: {expected}); "
+                "it was not given"
+            )
+    return _BoundDeformer(kind, dict(parameters))

@@ -19,6 +19,10 @@ Where two sheets lie close in space but far apart over the surface (a folded str
 lips: see :mod:`sandbox.deformation.meshes`), only the surface distance leaves the far sheet
 in place.
 
+:func:`local_deform` returns the moved vertices; :func:`local_pull` returns them together
+with the weights, from one computation of the distances (a view that shows both calls it
+once per change); :func:`local_weights` returns the weights alone.
+
 Conventions: vertices (n, 3) in scene units, y up; faces (m, 3) of vertex indices; a
 distance to a vertex that no path of edges reaches is ``inf``, and its attenuation is 0.
 
@@ -30,6 +34,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -42,15 +47,23 @@ from ..vectors import bounded_positive, check_points, check_vec3, row_norms
 
 __all__ = [
     "ATTENUATIONS",
+    "MAX_DISTANCE_ENTRIES",
     "METRICS",
+    "LocalPull",
     "attenuation",
     "local_deform",
+    "local_pull",
     "local_weights",
     "surface_distances",
 ]
 
 METRICS = ("surface", "euclidean")
 """The two ways :func:`local_deform` measures the distance to the seed."""
+
+MAX_DISTANCE_ENTRIES = 25_000_000
+"""Most distances :func:`surface_distances` returns at once: k seeds on a mesh of n vertices
+give a (k, n) array, 8 bytes an entry (the default is 200 MB). Raise it
+(``sandbox.deformation.local.MAX_DISTANCE_ENTRIES``) on purpose."""
 
 _GAUSSIAN_FALL = 4.5
 """exp(-4.5 x^2) is the Gaussian whose standard deviation is a third of the radius."""
@@ -259,7 +272,9 @@ def surface_distances(
     ------
     ValueError
         Vertices of the wrong shape or with NaN, faces that are not integer triangles or
-        index a vertex that does not exist, seeds that are not vertex indices.
+        index a vertex that does not exist, seeds that are not vertex indices, or more
+        seeds than the limit allows: k seeds times n vertices above
+        :data:`MAX_DISTANCE_ENTRIES`.
 
     References
     ----------
@@ -277,8 +292,54 @@ def surface_distances(
     p = check_points("vertices", vertices)
     tri = _check_faces(faces, p.shape[0])
     index, single = _check_seeds("seeds", seeds, p.shape[0])
+    entries = index.size * p.shape[0]
+    if entries > MAX_DISTANCE_ENTRIES:
+        raise ValueError(
+            f"`seeds` has {index.size:,} seed{'s' if index.size > 1 else ''} on a mesh of "
+            f"{p.shape[0]:,} vertices, {entries:,} distances, more than the limit "
+            f"MAX_DISTANCE_ENTRIES = {MAX_DISTANCE_ENTRIES:,}; pass fewer seeds or raise "
+            "sandbox.deformation.local.MAX_DISTANCE_ENTRIES"
+        )
     dist = _distances_from(p, tri, index)
     return dist[0] if single else dist
+
+
+class LocalPull(NamedTuple):
+    """The result of :func:`local_pull`: the moved vertices and how much each followed.
+
+    Attributes
+    ----------
+    vertices : ndarray, shape (n, 3)
+        The moved vertices p' = p + w d.
+    weights : ndarray, shape (n,)
+        The weights w = a(D(i, s) / r) in [0, 1]: 1 at the seed, 0 from the radius on.
+    """
+
+    vertices: np.ndarray
+    weights: np.ndarray
+
+
+def _weights(
+    p: np.ndarray,
+    faces: npt.ArrayLike,
+    seed: int,
+    radius: float,
+    kernel: str,
+    metric: str,
+) -> np.ndarray:
+    """The weights (n,) of checked vertices ``p``; checks every other argument."""
+    tri = _check_faces(faces, p.shape[0])
+    index, single = _check_seeds("seed", seed, p.shape[0])
+    if not single:
+        raise ValueError(f"`seed` must be one vertex index (an integer); got {seed!r}"[:300])
+    r = bounded_positive("radius", radius)
+    check_choice("kernel", kernel, tuple(ATTENUATIONS))
+    check_choice("metric", metric, METRICS)
+    if metric == "surface":
+        dist = _distances_from(p, tri, index)[0]
+    else:
+        dist = row_norms(p - p[index[0]])
+    return ATTENUATIONS[kernel](dist / r)
 
 
 def local_weights(
@@ -292,7 +353,9 @@ def local_weights(
     """How much each vertex follows the seed: a(D(i, s) / r), shape (n,), 1 at the seed and 0
     from the radius on (the factor of :func:`local_deform`).
 
-    Parameters and errors as for :func:`local_deform` (without the displacement).
+    Parameters and errors as for :func:`local_deform` (without the displacement). To have
+    the moved vertices as well, call :func:`local_pull`: it finds the distances once for
+    both.
 
     Examples
     --------
@@ -302,19 +365,50 @@ def local_weights(
 
     Taught in: chapters/05_deformations.ipynb
     """
+    return _weights(check_points("vertices", vertices), faces, seed, radius, kernel, metric)
+
+
+def local_pull(
+    vertices: npt.ArrayLike,
+    faces: npt.ArrayLike,
+    seed: int,
+    displacement: npt.ArrayLike,
+    radius: float,
+    kernel: str = "smoothstep",
+    metric: str = "surface",
+) -> LocalPull:
+    """:func:`local_deform` and :func:`local_weights` in one call: the moved vertices and the
+    weights, from one computation of the distances.
+
+    .. math::
+
+        w_i = a\\!\\left(\\frac{D(i, s)}{r}\\right), \\qquad
+        \\mathbf{p}_i' = \\mathbf{p}_i + w_i \\mathbf{d}
+
+    Parameters and errors as for :func:`local_deform`.
+
+    Returns
+    -------
+    LocalPull
+        ``vertices`` (n, 3), the moved vertices, and ``weights`` (n,), the factor each
+        vertex moved by (1 at the seed, 0 from the radius on).
+
+    Examples
+    --------
+    >>> line = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [3.0, 0.0, 0.0]]
+    >>> pull = local_pull(line, [[0, 1, 2], [1, 2, 3]], 0, [0.0, 1.0, 0.0], radius=2.0,
+    ...                   kernel="linear")
+    >>> pull.weights
+    array([1. , 0.5, 0. , 0. ])
+    >>> pull.vertices[:, 1]
+    array([1. , 0.5, 0. , 0. ])
+
+    Taught in: chapters/05_deformations.ipynb
+    """
+    d = check_vec3("displacement", displacement)
     p = check_points("vertices", vertices)
-    tri = _check_faces(faces, p.shape[0])
-    index, single = _check_seeds("seed", seed, p.shape[0])
-    if not single:
-        raise ValueError(f"`seed` must be one vertex index (an integer); got {seed!r}"[:300])
-    r = bounded_positive("radius", radius)
-    check_choice("kernel", kernel, tuple(ATTENUATIONS))
-    check_choice("metric", metric, METRICS)
-    if metric == "surface":
-        dist = _distances_from(p, tri, index)[0]
-    else:
-        dist = row_norms(p - p[index[0]])
-    return ATTENUATIONS[kernel](dist / r)
+    weights = _weights(p, faces, seed, radius, kernel, metric)  # checks the rest
+    return LocalPull(p + weights[:, None] * d, weights)  # a new array; the input is kept
 
 
 def local_deform(
@@ -334,7 +428,8 @@ def local_deform(
 
     with D the distance over the surface (:func:`surface_distances`) or in a straight line,
     and a the kernel (:data:`ATTENUATIONS`). The seed moves by exactly d; vertices at
-    distance r or more do not move. The input is not changed.
+    distance r or more do not move. The input is not changed. To have the weights as well,
+    call :func:`local_pull`.
 
     Parameters
     ----------
@@ -374,6 +469,4 @@ def local_deform(
 
     Taught in: chapters/05_deformations.ipynb
     """
-    d = check_vec3("displacement", displacement)
-    weights = local_weights(vertices, faces, seed, radius, kernel, metric)  # checks the rest
-    return np.asarray(vertices, dtype=float) + weights[:, None] * d  # a new array
+    return local_pull(vertices, faces, seed, displacement, radius, kernel, metric).vertices

@@ -1,12 +1,15 @@
-"""Closed solids for the global deformations of chapter 05: a subdivided bar and a cylinder.
+"""Closed solids for the global deformations of chapter 05: a subdivided bar, a cylinder and
+an arm.
 
 A taper, twist or bend moves each vertex by a function of its coordinate along an axis, so
 the shape must have vertices all along that axis: a box of 8 corners twisted stays a box
 with straight edges. These builders subdivide the surface evenly along every direction.
 
-Both solids stand on the floor with their axis the y axis through the origin: the bar spans
+All three stand on the floor with their axis the y axis through the origin: the bar spans
 x in [-w/2, w/2], y in [0, h], z in [-d/2, d/2]; the cylinder has radius r about the y axis
-and spans y in [0, h]. That is the frame the deformers of
+and spans y in [0, h]; the arm, a character part, is chapter 07's tube over an upper arm, a
+forearm and a hand (:func:`sandbox.kinematics.tube_arm`) stood up with its shoulder on the
+floor and its hand, flattened, at the top. That is the frame the deformers of
 :mod:`sandbox.deformation.global_deform` act in (about the axis through the origin), with
 the base slice at y = 0 left in place by a twist or a bend centred there.
 
@@ -27,11 +30,13 @@ from typing import NamedTuple
 import numpy as np
 
 from ..checks import check_int
+from ..kinematics.skinning import tube_arm
+from ..principles.easing import smoothstep
 from ..vectors import bounded_positive
 from . import meshes
 from .meshes import grid_mesh
 
-__all__ = ["SolidMesh", "bar_mesh", "cylinder_mesh"]
+__all__ = ["SolidMesh", "arm_mesh", "bar_mesh", "cylinder_mesh"]
 
 
 class SolidMesh(NamedTuple):
@@ -212,3 +217,85 @@ def cylinder_mesh(
     )
     vertices = np.concatenate([side, [[0.0, 0.0, 0.0], [0.0, height, 0.0]]])
     return SolidMesh(vertices, np.concatenate([side_faces, caps]))
+
+
+def arm_mesh(
+    lengths: Sequence[float] = (0.72, 0.64, 0.24),
+    radius: float = 0.12,
+    sides: int = 24,
+    spacing: float = 0.04,
+    hand_depth: float = 0.4,
+) -> SolidMesh:
+    """Chapter 07's arm stood up along y, a capped tube over an upper arm, a forearm and a hand.
+
+    :func:`sandbox.kinematics.tube_arm` builds the tube along +x from the shoulder; here it
+    is turned a quarter turn about z, :math:`(x, y, z) \\mapsto (-y, x, z)`, so that the
+    shoulder's cap sits on the floor at the origin and the arm rises along +y: a bend curls
+    the arm, a twist about y turns the forearm about its length. A round tube looks the same
+    however far it is turned, so the hand is flattened across z to ``hand_depth`` of its
+    width, easing in from the wrist to the middle of the hand (smoothstep): it is the hand
+    turning that shows the twist. Its z coordinates are scaled by
+
+    .. math::
+
+        \\sigma(y) = 1 - (1 - d)\\,
+        \\mathrm{smoothstep}\\!\\left(\\frac{y - y_w}{l_h / 2}\\right),
+
+    with d = ``hand_depth``, :math:`y_w` the wrist's height and :math:`l_h` the hand's
+    length. The turn and a positive scale keep the tube's outward triangles outward. The
+    defaults keep chapter 07's proportions (its arm is 0.30, 0.27 and 0.10 long with radius
+    0.05) at the height of the other solids, 1.6.
+
+    Parameters
+    ----------
+    lengths : (float, float, float), optional
+        Upper arm, forearm and hand, bottom to top; the elbow is at y = lengths[0] and the
+        wrist at lengths[0] + lengths[1].
+    radius : float, optional
+        The tube's radius (positive).
+    sides : int, optional
+        Vertices round each ring (at least 3).
+    spacing : float, optional
+        Largest distance between rings along the arm (positive); rings fall on the elbow and
+        the wrist.
+    hand_depth : float, optional
+        The hand's thickness across z as a fraction of its width, in (0, 1]; 1 keeps
+        chapter 07's round hand.
+
+    Returns
+    -------
+    SolidMesh
+        Rings of ``sides`` vertices about the y axis, from y = 0 up to y = sum(lengths)
+        (at distance ``radius`` from it up to the wrist), then the centres of the bottom and
+        the top cap; a closed surface whose triangles face outwards.
+
+    Raises
+    ------
+    ValueError
+        Lengths, radius or spacing that are not positive and finite, ``sides`` not an
+        integer >= 3, ``hand_depth`` outside (0, 1], or more vertices than
+        ``sandbox.deformation.meshes.MAX_MESH_VERTICES`` (or than the tube's own limit,
+        checked before anything is built).
+
+    Examples
+    --------
+    >>> arm = arm_mesh()
+    >>> arm.vertices.shape, arm.faces.shape
+    ((986, 3), (1968, 3))
+    >>> arm.vertices.min(axis=0).round(12).tolist(), arm.vertices.max(axis=0).round(12).tolist()
+    ([-0.12, 0.0, -0.12], [0.12, 1.6, 0.12])
+    >>> hand = arm.vertices[:, 1] > 1.5
+    >>> np.abs(arm.vertices[hand]).max(axis=0).round(3).tolist()  # wide in x, thin in z
+    [0.12, 1.6, 0.048]
+
+    Taught in: chapters/05_deformations.ipynb
+    """
+    depth = bounded_positive("hand_depth", hand_depth)
+    if depth > 1.0:
+        raise ValueError(f"`hand_depth` must lie in (0, 1]; got {depth:g}")
+    tube = tube_arm(lengths=lengths, radius=radius, sides=sides, spacing=spacing)
+    _check_vertices(tube.rest_vertices.shape[0], "spacing and sides")
+    upper, forearm, hand = tube.skeleton.offsets[1:, 0]
+    x, y, z = tube.rest_vertices.T
+    flattening = 1.0 - (1.0 - depth) * smoothstep((x - (upper + forearm)) / (0.5 * hand))
+    return SolidMesh(np.stack([-y, x, z * flattening], axis=1), tube.faces)

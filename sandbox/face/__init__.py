@@ -29,7 +29,6 @@ from .head_mesh import (
     conform,
     generic_face,
     mesh_report,
-    vertex_normals,
 )
 from .visemes import (
     COMPONENTS,
@@ -75,7 +74,6 @@ __all__ = [
     "Pose",
     "pose",
     "PRESETS",
-    "vertex_normals",
     "Viseme",
     "viseme_action_units",
     "VISEME_NAMES",

@@ -11,11 +11,11 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..mesh_normals import vertex_normals
 from ..rotations.conversions import matrix_from_quat
 from ..rotations.quaternion import quat_from_axis_angle
 from ..vectors import row_norms
 from . import _sculpt as sc
-from ._sculpt import vertex_normals
 from .head_mesh import Generic
 
 

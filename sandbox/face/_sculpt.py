@@ -6,8 +6,9 @@ with a polynomial smooth minimum, after Quilez) and sampled along rays from the 
 through a latitude-longitude grid: every grid direction (azimuth ``u``, latitude ``w``) is
 pushed out to the outermost zero of the field. The head is star-shaped from the origin, so
 each ray meets the skin once. Here live the sculpture, the grid, the chart functions of
-lids, lips and hair, the pocket rings, the eyeball mesh, two mesh utilities (re-exported by
-``sandbox.face.head_mesh``) and the conformation warp.
+lids, lips and hair, the pocket rings, the eyeball mesh, the mesh report (re-exported by
+``sandbox.face.head_mesh``) and the conformation warp. Vertex normals are the shared
+:func:`sandbox.mesh_normals.vertex_normals`.
 
 Design units: the head is about 2.2 tall, the eyes at y = 0.05, the lip line at y = -0.63.
 """
@@ -21,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..checks import as_finite_array
+from ..mesh_normals import check_faces, mesh_scale
 from ..principles.easing import smoothstep
 from ..vectors import row_norms, unit_rows
 
@@ -382,71 +384,7 @@ def eye_mesh(rows=18, cols=32):
     return v, faces, colors
 
 
-# -- mesh utilities (re-exported by sandbox.face.head_mesh) -----------------------------------
-def vertex_normals(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> np.ndarray:
-    """Area-weighted unit vertex normals of a triangle mesh.
-
-    .. math::
-
-        \\mathbf{n}_i \\propto \\sum_{f \\ni i} (\\mathbf{p}_b - \\mathbf{p}_a)
-        \\times (\\mathbf{p}_c - \\mathbf{p}_a)
-
-    (the cross product is twice the triangle's area times its unit normal).
-
-    Parameters
-    ----------
-    vertices : array-like, shape (V, 3)
-    faces : array-like, shape (F, 3), int
-        Counter-clockwise triangles seen from the side the normals should point to.
-
-    Returns
-    -------
-    ndarray, shape (V, 3)
-        Unit normals; a vertex used by no triangle (or only by triangles of no area) gets
-        (0, 0, 0). The mesh is divided by its largest coordinate first, so the normals of
-        huge and tiny meshes are exact; a sum of cross products at most
-        :data:`sandbox.vectors.EPS` times the largest one counts as zero.
-
-    Examples
-    --------
-    >>> v = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
-    >>> vertex_normals(v, [[0, 1, 2]])[0]
-    array([0., 0., 1.])
-
-    Taught in: chapters/08_facial_animation.ipynb
-    """
-    p = as_finite_array("vertices", vertices, ndim=2, last_axis=3)
-    tri = _check_faces(faces, p.shape[0])
-    p = p / _mesh_scale(p)  # directions do not depend on scale; products stay finite
-    a, b, c = p[tri[:, 0]], p[tri[:, 1]], p[tri[:, 2]]
-    cross = np.cross(b - a, c - a)
-    n = np.zeros_like(p)
-    for k in range(3):
-        np.add.at(n, tri[:, k], cross)
-    n /= _mesh_scale(n)  # a tiny mesh: sums of tiny products, brought back to order one
-    return unit_rows(n)
-
-
-def _mesh_scale(p: np.ndarray) -> float:
-    """Largest absolute coordinate (1 for an empty or all-zero array)."""
-    big = float(np.abs(p).max(initial=0.0))
-    return big if big > 0 else 1.0
-
-
-def _check_faces(faces: npt.ArrayLike, n_vertices: int) -> np.ndarray:
-    tri = np.asarray(faces)
-    if tri.ndim != 2 or tri.shape[1] != 3 or not np.issubdtype(tri.dtype, np.integer):
-        raise ValueError(
-            f"`faces` must be an integer array of shape (F, 3); got "
-            f"{tri.dtype} with shape {tri.shape}"
-        )
-    if tri.size and (tri.min() < 0 or tri.max() >= n_vertices):
-        raise ValueError(
-            f"`faces` must index vertices 0..{n_vertices - 1}; got indices {tri.min()}..{tri.max()}"
-        )
-    return tri
-
-
+# -- the mesh report (re-exported by sandbox.face.head_mesh) ---------------------------------
 def mesh_report(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> dict:
     """Topology and quality of a triangle mesh, for checking a generated surface.
 
@@ -476,8 +414,8 @@ def mesh_report(vertices: npt.ArrayLike, faces: npt.ArrayLike) -> dict:
     Taught in: chapters/08_facial_animation.ipynb
     """
     p = as_finite_array("vertices", vertices, ndim=2, last_axis=3)
-    tri = _check_faces(faces, p.shape[0])
-    scale = _mesh_scale(p)
+    tri = check_faces(faces, p.shape[0])
+    scale = mesh_scale(p)
     if scale > 1e100:
         raise ValueError(
             f"`vertices` must have coordinates of at most 1e100 in size: the "

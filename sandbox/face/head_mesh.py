@@ -32,6 +32,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..checks import as_finite_array, check_in_range, check_positive
+from ..mesh_normals import vertex_normals
 from ..vectors import row_norms
 from . import _sculpt as sculpt
 from ._sculpt import (
@@ -64,7 +65,6 @@ from ._sculpt import (
     ramp,
     surface_points,
     upper_side,
-    vertex_normals,
 )
 
 __all__ = [
@@ -75,7 +75,6 @@ __all__ = [
     "conform",
     "generic_face",
     "mesh_report",
-    "vertex_normals",
 ]
 
 # -- conformational parameters ---------------------------------------------------------
@@ -161,7 +160,8 @@ class Face:
     faces : ndarray, shape (F, 3), int
         Triangles, counter-clockwise seen from outside; the mesh is closed.
     normals : ndarray, shape (V, 3)
-        Unit vertex normals (area-weighted, outward).
+        Unit vertex normals (area-weighted, outward:
+        :func:`sandbox.mesh_normals.vertex_normals`).
     colors : ndarray, shape (V, 3)
         RGB in [0, 1]: skin, lips, brows, hair, mouth cavity, teeth.
     regions : mapping of str to ndarray, shape (V,)

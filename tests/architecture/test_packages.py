@@ -35,7 +35,8 @@ def test_every_chapter_theme_is_a_package():
     assert {"principles", "keyframing", "motion", "rotations", "kinematics", "face", "automata",
             "lsystems", "flocking", "particles", "exercises"} <= set(PACKAGES)
     flat = [m.name for m in pkgutil.iter_modules(sandbox.__path__) if not m.ispkg]
-    assert sorted(flat) == ["checks", "stepping", "vectors"]  # shared; everything else in a theme
+    # shared; everything else in a theme
+    assert sorted(flat) == ["checks", "mesh_normals", "stepping", "vectors"]
 
 
 @pytest.mark.parametrize("package", PACKAGES)

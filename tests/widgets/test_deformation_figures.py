@@ -4,7 +4,7 @@ attenuation, the two composition orders differ, the surface falloff leaves the f
 import numpy as np
 import pytest
 
-from sandbox.deformation import ATTENUATIONS, attenuation
+from sandbox.deformation import ATTENUATIONS, attenuation, bend, twist
 from widgets.base.static_figure import StaticFigure
 from widgets.deformation_figures import (
     bernstein_figure,
@@ -35,8 +35,31 @@ def test_the_kernel_curves_are_the_cores_attenuation():
 
 def test_the_two_orders_draw_different_bars():
     left, right = order_figure().axes
-    moved = [np.concatenate([np.c_[line.get_data()] for line in ax.get_lines()]) for ax in (left, right)]
+    moved = [np.concatenate([np.c_[line.get_data()] for line in ax.get_lines()])
+             for ax in (left, right)]
     assert np.abs(moved[0] - moved[1]).max() > 0.5
+
+
+def test_the_order_figure_draws_the_cores_twist_and_bend_in_both_orders():
+    rate, bend_rate = 1.2, 0.7
+    left, right = order_figure(rate, bend_rate).axes
+
+    def twisting(p):
+        return twist(p, rate, axis="y")
+
+    def bending(p):
+        return bend(p, bend_rate, region=(0.0, 1.6), axis="y", toward="x")
+
+    for ax, steps in ((left, (twisting, bending)), (right, (bending, twisting))):
+        lines = ax.get_lines()
+        half = len(lines) // 2  # the rest lines first, then the moved ones
+        for rest, moved in zip(lines[:half], lines[half:], strict=True):
+            # a line of the front face, at z = 0.25: rebuilt from its drawn rest x and y
+            x, y = (np.asarray(a, dtype=float) for a in rest.get_data())
+            p = np.c_[x, y, np.full_like(x, 0.25)]
+            for step in steps:
+                p = step(p)
+            np.testing.assert_allclose(np.c_[moved.get_data()], p[:, :2], atol=1e-12)
 
 
 def test_the_surface_falloff_leaves_the_far_sheet_where_it_was():

@@ -11,7 +11,7 @@ import itertools
 import numpy as np
 import pytest
 
-from sandbox.deformation import bar_mesh, bend, cylinder_mesh, taper, twist
+from sandbox.deformation import arm_mesh, bar_mesh, bend, cylinder_mesh, taper, twist
 from sandbox.keyframing import Track
 from widgets.base.flipbook import PARKED
 from widgets.deformation_views import (
@@ -58,7 +58,12 @@ def test_the_solids_are_the_cores():
     bar = bar_mesh((0.4, 1.6, 0.4), (4, 16, 4))
     np.testing.assert_array_equal(solid("bar").vertices, bar.vertices)
     np.testing.assert_array_equal(solid("cylinder").faces, cylinder_mesh(0.22, 1.6, 28, 16).faces)
-    assert set(SOLIDS) == {"bar", "cylinder"}
+    np.testing.assert_array_equal(solid("arm").vertices, arm_mesh().vertices)
+    assert set(SOLIDS) == {"bar", "cylinder", "arm"}
+    # every solid stands on the floor, 1.6 tall along y, so the slider ranges suit each
+    for name in SOLIDS:
+        low, high = solid(name).vertices.min(axis=0), solid(name).vertices.max(axis=0)
+        assert low[1] == 0.0 and high[1] == pytest.approx(1.6, rel=1e-15)
     assert len(ORDERS) == 6 and set(map(frozenset, ORDERS)) == {frozenset(DEFORMERS)}
     assert taper_profile(0.5)(np.array([0.0, 2.0])).tolist() == [1.0, 2.0]
 
@@ -124,6 +129,34 @@ def test_the_mesh_and_axis_menus_reach_the_core_and_the_buffers_stay_in_place(la
     assert lab.meshes["cylinder"].geometry.attributes["position"] is attribute  # in place
     assert lab.meshes["cylinder"].visible and lab.ghosts["cylinder"].visible
     assert not lab.meshes["bar"].visible and not lab.ghosts["bar"].visible
+
+
+def test_the_arm_is_deformed_and_recomputed_when_chosen(lab):
+    lab.mesh_menu.value = "arm"
+    rest = lab.solids["arm"].vertices
+    np.testing.assert_array_equal(rest, arm_mesh().vertices)
+    expected = deformed_by_hand(rest, -0.3, np.deg2rad(60.0), np.deg2rad(35.0), "y", DEFORMERS)
+    np.testing.assert_allclose(buffer(lab.meshes["arm"]), expected, atol=1e-6)
+    assert lab.meshes["arm"].visible and lab.ghosts["arm"].visible
+    assert not any(lab.meshes[name].visible for name in ("bar", "cylinder"))
+    np.testing.assert_allclose(buffer(lab.ghosts["arm"]), rest, atol=1e-7)
+    # a twist alone turns the forearm about its length: heights and radii kept, the hand
+    # (the top ring, at y = 1.6) turned by 90 degrees per unit times 1.6
+    set_sliders(lab, 0.0, 90.0, 0.0)
+    drawn = lab.state["vertices"]
+    np.testing.assert_allclose(drawn[:, 1], rest[:, 1], atol=0)
+    np.testing.assert_allclose(np.hypot(drawn[:, 0], drawn[:, 2]),
+                               np.hypot(rest[:, 0], rest[:, 2]), rtol=1e-13, atol=1e-15)
+    top = np.flatnonzero(np.isclose(rest[:, 1], 1.6))[0]
+    turned = np.arctan2(drawn[top, 0], drawn[top, 2]) - np.arctan2(rest[top, 0], rest[top, 2])
+    assert np.mod(turned, 2 * np.pi) == pytest.approx(np.mod(np.pi / 2 * 1.6, 2 * np.pi))
+    # the largest bend curls it more than a quarter turn
+    set_sliders(lab, 0.0, 0.0, lab.bend_slider.max)
+    k = np.deg2rad(lab.bend_slider.max)
+    hand = buffer(lab.meshes["arm"])[-1]
+    np.testing.assert_allclose(hand, [0.0, np.sin(1.6 * k) / k, (1 - np.cos(1.6 * k)) / k],
+                               atol=1e-6)
+    assert 1.6 * k > np.pi / 2 and lab.message.level != "error"
 
 
 @pytest.mark.parametrize("slider_name, parameter", [("twist_slider", "`angle`"),
@@ -239,6 +272,19 @@ def test_the_mesh_menu_swaps_the_frames_and_the_ghost():
     _, _, frames = expected_frames(rest, (120.0, -120.0, 0.0), "catmull-rom")
     np.testing.assert_allclose(buffer(view.flipbook.frames[30]), frames[30], atol=1e-6)
     assert view.ghosts["cylinder"].visible and not view.ghosts["bar"].visible
+
+
+def test_the_keyed_twist_plays_on_the_arm():
+    view = KeyedTwistView(mesh="arm")
+    rest = view.solids["arm"].vertices
+    _, theta, frames = expected_frames(rest, (120.0, -120.0, 0.0), "catmull-rom")
+    for k in (0, 20, 45):
+        np.testing.assert_allclose(buffer(view.flipbook.frames[k]), frames[k], atol=1e-6)
+    assert view.ghosts["arm"].visible and not view.ghosts["bar"].visible
+    # at the first key the hand has turned 120 degrees, the foot not at all
+    np.testing.assert_allclose(theta[20], np.deg2rad(120.0), atol=1e-12)
+    foot = np.isclose(rest[:, 1], 0.0)
+    np.testing.assert_allclose(buffer(view.flipbook.frames[20])[foot], rest[foot], atol=1e-7)
 
 
 def test_a_bad_key_keeps_the_clip_and_names_the_parameter():

@@ -6,16 +6,20 @@ keeps what is shown, and no slider value raises.
 Headless; the chapter's browser test pulls the mesh in a real browser.
 """
 
+from unittest.mock import Mock
+
 import numpy as np
 import pytest
 from matplotlib.colors import to_rgb
 
+import sandbox.deformation.local as local
 from sandbox.deformation import (
     SheetMesh,
     attenuation,
     folded_strip,
     grid_mesh,
     local_deform,
+    local_weights,
     surface_distances,
 )
 from widgets.base.style import CRIMSON, PALE_SILVER
@@ -77,6 +81,17 @@ def test_the_colours_are_the_core_weights_on_the_ramp(lab):
                                np.tile(to_rgb(PALE_SILVER), (still.sum(), 1)), atol=ATOL)
     # along a grid line the surface distance is the straight one: 0.2 from the seed -> 1 - 0.2/0.45
     assert lab.state["weights"][seed + 2] == pytest.approx(1 - 0.2 / 0.45)
+
+
+def test_one_update_searches_the_mesh_once_for_the_positions_and_the_colours(lab, monkeypatch):
+    search = Mock(wraps=local.dijkstra)
+    monkeypatch.setattr(local, "dijkstra", search)
+    lab.radius_slider.value = 0.6
+    assert search.call_count == 1
+    m, seed = lab.mesh, lab.state["seed"]
+    np.testing.assert_allclose(buffer(lab), core_pull(lab), atol=ATOL)
+    np.testing.assert_array_equal(lab.state["weights"],
+                                  local_weights(m.vertices, m.faces, seed, 0.6))
 
 
 def test_the_pull_by_dx_dy_dz_and_every_kernel_match_the_core(lab):

@@ -1,8 +1,10 @@
 """Tests for sandbox.deformation.global_deform: Barr's taper, twist and bend, the non-uniform
-scale and composition, against closed forms, Barr's piecewise bend written out, finite
-differences of the analytic Jacobians, scipy.integrate for the volume of a taper, and bad input.
+scale, composition and the deformers bound by `deformer`, against closed forms, Barr's
+piecewise bend written out, finite differences of the analytic Jacobians, scipy.integrate for
+the volume of a taper, and bad input.
 """
 
+import re
 from functools import partial
 
 import numpy as np
@@ -11,8 +13,10 @@ from scipy import integrate
 
 from sandbox.deformation.global_deform import (
     AXES,
+    DEFORMER_KINDS,
     bend,
     compose,
+    deformer,
     nonuniform_scale,
     taper,
     taper_jacobian,
@@ -412,3 +416,113 @@ def test_bad_deformers_are_named():
         compose([lambda q: q * np.nan])(p)
     with pytest.raises(ValueError, match=r"`points` must have shape \(\.\.\., 3\)"):
         compose([partial(twist, angle=1.0)])(p[:, :2])
+
+
+# -- deformer(): one way to bind a deformer to its parameters ----------------------------------
+
+def wave(c):
+    return 1.0 + 0.2 * np.sin(c)
+
+
+BINDINGS = [
+    ("taper", {"scale": 0.7}, lambda p: taper(p, 0.7)),
+    ("taper", {"scale": wave, "axis": "x"}, lambda p: taper(p, wave, axis="x")),
+    ("twist", {"angle": 1.6, "axis": "y"}, lambda p: twist(p, 1.6, axis="y")),
+    ("twist", {"angle": np.cos}, lambda p: twist(p, np.cos)),
+    ("bend", {"rate": 0.9}, lambda p: bend(p, 0.9)),
+    ("bend", {"rate": 0.9, "center": 0.2, "region": (0.0, 1.6), "axis": "y", "toward": "x"},
+     lambda p: bend(p, 0.9, center=0.2, region=(0.0, 1.6), axis="y", toward="x")),
+    ("scale", {"scale": 1.3, "axis": "z", "preserve_volume": True},
+     lambda p: nonuniform_scale(p, 1.3, axis="z", preserve_volume=True)),
+    ("scale", {"scale": wave}, lambda p: nonuniform_scale(p, wave)),
+]
+
+# the parameters of each kind after `points`, written out (not read from the signatures)
+PARAMETERS = {
+    "taper": ("scale", "axis"),
+    "twist": ("angle", "axis"),
+    "bend": ("rate", "center", "region", "axis", "toward"),
+    "scale": ("scale", "axis", "preserve_volume"),
+}
+
+
+@pytest.mark.parametrize("kind, parameters, direct", BINDINGS)
+def test_a_bound_deformer_is_the_direct_call_exactly(kind, parameters, direct):
+    p = cloud(30, n=300)
+    bound = deformer(kind, **parameters)
+    np.testing.assert_array_equal(bound(p), direct(p))
+    assert bound.kind == kind and bound.parameters == parameters
+    assert np.abs(bound(p) - p).max() > 0.01  # each binding really deforms
+
+
+def test_every_kind_is_bound_and_composes_in_order():
+    assert DEFORMER_KINDS == ("taper", "twist", "bend", "scale")
+    assert {kind for kind, _, _ in BINDINGS} == set(DEFORMER_KINDS)
+    p = cloud(31, n=100)
+    twisting = deformer("twist", angle=1.6, axis="y")
+    bending = deformer("bend", rate=0.9, region=(0.0, 1.6), axis="y", toward="x")
+    np.testing.assert_array_equal(
+        compose([twisting, bending])(p),
+        bend(twist(p, 1.6, axis="y"), 0.9, region=(0.0, 1.6), axis="y", toward="x"),
+    )
+    assert np.abs(compose([twisting, bending])(p) - compose([bending, twisting])(p)).max() > 0.1
+
+
+def test_the_parameters_are_copied_and_not_shared():
+    bound = deformer("twist", angle=1.0)
+    bound.parameters["angle"] = 5.0
+    p = cloud(32, n=20)
+    np.testing.assert_array_equal(bound(p), twist(p, 1.0))
+
+
+@pytest.mark.parametrize("kind", DEFORMER_KINDS)
+def test_an_unknown_parameter_is_named_with_the_kinds_parameters(kind):
+    first = PARAMETERS[kind][0]
+    expected = ", ".join(PARAMETERS[kind])
+    for unknown in ("k", "points", "derivative"):
+        with pytest.raises(ValueError, match=rf"^a {kind} takes the parameters {expected}; "
+                                             rf"got an unknown parameter `{unknown}`$"):
+            deformer(kind, **{first: 1.0, unknown: 0.5})
+
+
+@pytest.mark.parametrize("kind", DEFORMER_KINDS)
+def test_a_missing_parameter_is_named_with_the_kinds_parameters(kind):
+    expected = ", ".join(PARAMETERS[kind])
+    first = PARAMETERS[kind][0]
+    with pytest.raises(ValueError, match=rf"^a {kind} needs the parameter `{first}` "
+                                         rf"\(its parameters: {expected}\); it was not given$"):
+        deformer(kind, axis="y")
+
+
+@pytest.mark.parametrize("bad", ["shear", "Twist", "nonuniform_scale", 3, None, ["twist"]])
+def test_an_unknown_kind_is_named(bad):
+    with pytest.raises(ValueError, match=r"`kind` must be one of 'taper', 'twist', 'bend', "
+                                         rf"'scale'; got {re.escape(repr(bad))}"):
+        deformer(bad, angle=1.0)
+
+
+def test_the_values_are_checked_by_the_function_when_called():
+    bound = deformer("twist", angle=np.nan, axis="w")  # names are fine, values are not
+    with pytest.raises(ValueError, match="`axis` must be one of 'x', 'y', 'z'; got 'w'"):
+        bound(cloud(33, n=5))
+    with pytest.raises(ValueError, match="`angle` must be"):
+        deformer("twist", angle=np.nan)(cloud(33, n=5))
+
+
+def test_the_repr_reads_as_the_call_it_makes():
+    assert repr(deformer("twist", angle=1.6, axis="y")) == "twist(angle=1.6, axis='y')"
+    # the given parameters in the function's order, whatever order they were passed in
+    assert (repr(deformer("bend", toward="x", region=(0.0, 1.6), rate=0.9))
+            == "bend(rate=0.9, region=(0.0, 1.6), toward='x')")
+    assert repr(deformer("scale", scale=np.float64(1.5))) == "scale(scale=1.5)"
+    assert repr(deformer("taper", scale=wave, axis="z")) == "taper(scale=wave, axis='z')"
+    assert repr(deformer("taper", scale=lambda c: 1 - c)).startswith("taper(scale=")
+    assert "0x" not in repr(deformer("taper", scale=lambda c: 1 - c))  # no memory address
+    # evaluated with each kind bound by deformer, the repr rebuilds the same deformer
+    p = cloud(34, n=50)
+    names = {kind: partial(deformer, kind) for kind in DEFORMER_KINDS}
+    for kind, parameters, _ in BINDINGS:
+        if callable(parameters.get("scale", parameters.get("angle"))):
+            continue
+        bound = deformer(kind, **parameters)
+        np.testing.assert_array_equal(eval(repr(bound), names)(p), bound(p))

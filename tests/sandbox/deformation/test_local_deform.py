@@ -2,19 +2,24 @@
 grid and a plain-Python Bellman-Ford relaxation, the attenuation kernels at their ends and in
 between, the local pull (the seed moves by the displacement, nothing beyond the radius
 moves), the folded strip and the closed lips where only the surface distance leaves the far
-sheet in place, and bad input.
+sheet in place, the one-call pull that finds the distances once, the limit on the size of
+a many-seed distance matrix, and bad input.
 """
 
 import math
+from unittest.mock import Mock
 
 import numpy as np
 import pytest
 
+import sandbox.deformation.local as local
 from sandbox.deformation.local import (
     ATTENUATIONS,
     METRICS,
+    LocalPull,
     attenuation,
     local_deform,
+    local_pull,
     local_weights,
     surface_distances,
 )
@@ -130,6 +135,28 @@ def test_one_seed_gives_a_row_and_a_sequence_gives_a_matrix():
     assert one[5] == 0.0
 
 
+def test_many_seeds_beyond_the_limit_are_refused_before_any_distance_is_found(monkeypatch):
+    mesh = grid_mesh((3, 4))  # 12 vertices
+    search = Mock(wraps=local.dijkstra)
+    monkeypatch.setattr(local, "dijkstra", search)
+    monkeypatch.setattr(local, "MAX_DISTANCE_ENTRIES", 3 * 12)
+    at_limit = surface_distances(mesh.vertices, mesh.faces, [0, 5, 11])
+    assert at_limit.shape == (3, 12) and search.call_count == 1
+    with pytest.raises(ValueError, match=(
+            r"`seeds` has 4 seeds on a mesh of 12 vertices, 48 distances, more than the "
+            r"limit MAX_DISTANCE_ENTRIES = 36; .*sandbox\.deformation\.local\.MAX_DISTANCE")):
+        surface_distances(mesh.vertices, mesh.faces, [0, 5, 11, 2])
+    assert search.call_count == 1  # refused before Dijkstra allocated anything
+    monkeypatch.setattr(local, "MAX_DISTANCE_ENTRIES", 11)
+    with pytest.raises(ValueError, match="`seeds` has 1 seed on a mesh of 12 vertices, 12 dis"):
+        surface_distances(mesh.vertices, mesh.faces, 3)
+
+
+def test_the_default_distance_limit_allows_every_seed_of_a_chapter_mesh():
+    # all-pairs distances on a mesh of a few thousand vertices, as a student may ask for
+    assert local.MAX_DISTANCE_ENTRIES >= 4_000 * 4_000
+
+
 def test_unreachable_vertices_are_infinitely_far_and_coincident_ones_at_zero():
     v = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 0, 0], [6, 0, 0], [5, 1, 0], [9, 9, 9], [0, 0, 0]]
     faces = [[0, 1, 2], [3, 4, 5], [0, 7, 1]]  # vertex 7 sits on vertex 0; 6 is in no face
@@ -208,6 +235,9 @@ def test_the_seed_moves_by_the_displacement_and_far_vertices_stay(kernel, metric
     assert far.sum() > 10 and (~far).sum() > 10
     np.testing.assert_array_equal(out[far], v[far])
     np.testing.assert_allclose(out - v, attenuation(dist, r, kernel)[:, None] * d, atol=TOL)
+    pull = local_pull(v, faces, seed, d, r, kernel, metric)  # the same, with the weights
+    np.testing.assert_array_equal(pull.vertices, out)
+    np.testing.assert_array_equal(pull.weights, local_weights(v, faces, seed, r, kernel, metric))
 
 
 def test_a_radius_shorter_than_every_edge_moves_the_seed_alone():
@@ -320,3 +350,27 @@ def test_the_weights_are_the_factor_of_the_pull(metric):
     moved = local_deform(v, f, 5, (0.0, 0.3, -0.1), 0.5, "gaussian", metric)
     np.testing.assert_allclose(moved - v, w[:, None] * np.array([0.0, 0.3, -0.1]), atol=1e-15)
     assert w[5] == 1.0 and w.min() >= 0.0
+
+
+def test_one_pull_is_a_tuple_of_the_vertices_and_the_weights():
+    pull = local_pull(**GOOD)
+    assert isinstance(pull, LocalPull) and pull.vertices.shape == (9, 3)
+    vertices, weights = pull  # unpacked in order
+    assert vertices is pull.vertices and weights is pull.weights
+
+
+@pytest.mark.parametrize("metric, searches", [("surface", 1), ("euclidean", 0)])
+def test_one_pull_searches_the_mesh_once(monkeypatch, metric, searches):
+    search = Mock(wraps=local.dijkstra)
+    monkeypatch.setattr(local, "dijkstra", search)
+    local_pull(MESH.vertices, MESH.faces, 4, (0.0, 0.0, 1.0), 1.0, metric=metric)
+    assert search.call_count == searches
+
+
+@pytest.mark.parametrize("name, value, message", [
+    ("displacement", [0, np.nan, 0], "finite"), ("seed", 9, "0 ... 8; got 9"),
+    ("vertices", np.zeros((9, 2)), r"\(\.\.\., 3\)"), ("metric", "geodesic", "'surface'"),
+])
+def test_one_pull_refuses_bad_input_by_name(name, value, message):
+    with pytest.raises(ValueError, match=f"`{name}`.*{message}"):
+        local_pull(**{**GOOD, name: value})

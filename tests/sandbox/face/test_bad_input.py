@@ -10,7 +10,7 @@ import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from sandbox.face import conform, generic_face, mesh_report, vertex_normals
+from sandbox.face import conform, generic_face, mesh_report
 from sandbox.face import (
     action_unit_basis, action_unit_displacements, blend, canonical_key, feature_weights,
     mix_emotions, parse_facs, pose,
@@ -84,7 +84,6 @@ COMPLEX_CASES = [
     (lambda face, v: pose(face, feature_moves={"nose_tip": [v, 0, 0]}),
      "feature_moves['nose_tip']"),
     (lambda face, v: feature_weights(face, "nose_tip", radius=v), "radius"),
-    (lambda face, v: vertex_normals(TETRA * v, TETRA_FACES), "vertices"),
     (lambda face, v: mesh_report(TETRA * v, TETRA_FACES), "vertices"),
     (lambda face, v: viseme_action_units(np.eye(len(VISEME_NAMES))[1] * v), "weights"),
     (lambda face, v: track(start=v * 0.0), "phonemes[0]"),
@@ -103,15 +102,6 @@ def test_complex_input_is_refused_by_name(face, call, param, value):
 
 
 # -- finite input never comes back as inf or NaN -------------------------------------------------
-
-@given(st.integers(-300, 300))
-@example(-300)
-@example(300)
-def test_vertex_normals_do_not_depend_on_the_scale(exponent):
-    scale = 10.0 ** exponent
-    np.testing.assert_allclose(vertex_normals(TETRA * scale, TETRA_FACES),
-                               vertex_normals(TETRA, TETRA_FACES), atol=1e-12)
-
 
 @given(st.integers(-100, 100))
 @example(-100)

@@ -4,14 +4,13 @@ import doctest
 
 import numpy as np
 import pytest
-from scipy.spatial import ConvexHull
 
 from sandbox.face import _sculpt as sc
 from sandbox.face import head_mesh as face_module
 from face_meshes import flipped_triangles, mirror_map
 
 from sandbox.face import (
-    conform, CONFORMATION_RANGES, Face, generic_face, mesh_report, PRESETS, vertex_normals,
+    conform, CONFORMATION_RANGES, Face, generic_face, mesh_report, PRESETS,
 )
 
 
@@ -54,36 +53,6 @@ def test_mesh_report_counts_holes_and_flips():
     assert mesh_report(v, flipped)["misoriented_edges"] == 3
     assert mesh_report(v, closed)["volume"] == pytest.approx(1 / 6)
     assert mesh_report(v, closed[:, ::-1])["volume"] == pytest.approx(-1 / 6)
-
-
-def test_vertex_normals_match_scipy_hull_normals_on_a_sphere():
-    rng = np.random.default_rng(3)
-    p = rng.normal(size=(300, 3))
-    p /= np.linalg.norm(p, axis=1, keepdims=True)
-    hull = ConvexHull(p)
-    tri = hull.simplices.copy()
-    outward = np.einsum("ij,ij->i", np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]]),
-                        p[tri].mean(axis=1)) > 0
-    tri[~outward] = tri[~outward][:, ::-1]
-    n = vertex_normals(p, tri)
-    assert np.min(np.einsum("ij,ij->i", n, p)) > 0.97  # nearly radial on a fine sphere
-    np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0)
-
-
-def test_vertex_normals_match_a_slow_loop():
-    rng = np.random.default_rng(4)
-    v = rng.normal(size=(30, 3))
-    tri = rng.integers(0, 30, size=(50, 3))
-    tri = tri[(tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])]
-    slow = np.zeros_like(v)
-    for a, b, c in tri:
-        n = np.cross(v[b] - v[a], v[c] - v[a])
-        for i in (a, b, c):
-            slow[i] += n
-    for i in range(len(v)):
-        length = np.linalg.norm(slow[i])
-        slow[i] = slow[i] / length if length > 0 else 0.0
-    np.testing.assert_allclose(vertex_normals(v, tri), slow, atol=1e-12)
 
 
 def test_face_is_mirror_symmetric(face):
