@@ -5,9 +5,11 @@ deformation tool that travels along a tube.
 cylinder from :func:`sandbox.deformation.cylinder_mesh`) inside an L x M x N lattice
 (:func:`sandbox.deformation.enclosing_lattice`), drawn as small spheres joined by line
 segments (:func:`sandbox.deformation.lattice_edges`). A student selects a control point, by
-double-clicking its sphere in the 3D view or from a menu, and moves it with three sliders; the
-object follows through :meth:`sandbox.deformation.Lattice.bind`, whose Bernstein weights are
-computed once, so each move is one matrix product (:meth:`sandbox.deformation.BoundPoints.deform`).
+clicking its sphere in the 3D view or from a menu, and moves it by dragging it in the view
+(with "drag points" on: the point slides in the plane facing the camera) or with three
+sliders; the object follows through :meth:`sandbox.deformation.Lattice.bind`, whose
+Bernstein weights are computed once, so each move is one matrix product
+(:meth:`sandbox.deformation.BoundPoints.deform`).
 
 :class:`BulgeToolView` keys the position of :func:`sandbox.deformation.travelling_bulge` with a
 chapter 02 :class:`sandbox.keyframing.Track` (an ease in and out over about 3 s), deforms a
@@ -32,24 +34,37 @@ import pythreejs as p3
 
 from sandbox.checks import check_choice, check_in_range, check_int, check_positive
 from sandbox.deformation import (
+    KeyedLattice,
     Lattice,
     SolidMesh,
     cylinder_mesh,
     enclosing_lattice,
     lattice_edges,
+    squash_lean_pose,
     travelling_bulge,
     uv_sphere,
 )
 from sandbox.keyframing import Track, frame_times
+from sandbox.rotations import quat_look_at
 
 from .base.controls import slider
-from .base.convert import float32_array, vector_tuple
+from .base.convert import float32_array, threejs_quat_tuple, vector_tuple
 from .base.flipbook import Flipbook, flipbook_duration
 from .base.lab import ClipView, Lab
 from .base.style import CHARCOAL_GRAY, DARK_GRAY, GRAY, RED, STEEL_BLUE
+from .base.throttle import Throttle
 from .base.viewer import Viewer3D
 
-__all__ = ["SOLIDS", "BulgeToolView", "LatticeLab", "show_bulge_tool", "show_lattice"]
+__all__ = [
+    "DRAG_MODES",
+    "SOLIDS",
+    "BulgeToolView",
+    "KeyedLatticeView",
+    "LatticeLab",
+    "show_bulge_tool",
+    "show_keyed_lattice",
+    "show_lattice",
+]
 
 #: The objects a :class:`LatticeLab` can deform.
 SOLIDS = ("sphere", "tube")
@@ -58,6 +73,14 @@ _POINT_COLOUR = CHARCOAL_GRAY
 _SELECTED_COLOUR = RED
 _EDGE_COLOUR = DARK_GRAY
 _TUBE_RADIUS, _TUBE_HEIGHT = 0.25, 1.8  # the bulge tool's tube
+#: What a press and drag in a :class:`LatticeLab`'s view does: turn the camera, or move the
+#: pressed control point (the camera then stays still).
+DRAG_MODES = (("turn the view", "orbit"), ("drag points", "drag"))
+_UNPICKED = (0.0, -1.0e9, 0.0)  # a picker's point reset after each press or release
+_CAMERA_OFFSET = np.array([1.2, 0.9, 2.7])  # from the lattice's centre, in lattice sizes: room
+# above it for a dragged point
+_DRAG_INTERVAL = 0.03  # least time between two recomputes while a point is dragged (s)
+_ON_PLANE = 1e-4  # a hit this far (relative to the lattice's size) off the drag plane is stale
 
 
 def _solid(solid: str | SolidMesh) -> SolidMesh:
@@ -67,6 +90,31 @@ def _solid(solid: str | SolidMesh) -> SolidMesh:
     if check_choice("solid", solid, SOLIDS) == "sphere":
         return uv_sphere(radius=0.6, center=(0.0, 0.75, 0.0), rings=24, segments=48)
     return cylinder_mesh(radius=0.3, height=1.5, segments=32, rings=30)
+
+
+def _dims(shape: npt.ArrayLike) -> list[int]:
+    """Control points per direction, three integers 2 to 6, checked."""
+    dims = [check_int(f"shape[{a}]", n, low=2, high=6)
+            for a, n in enumerate(np.ravel(np.asarray(shape, dtype=object)))]
+    if len(dims) != 3:
+        raise ValueError(f"`shape` must hold three integers (L+1, M+1, N+1); got {shape!r}")
+    return dims
+
+
+def _framing(lattice: Lattice) -> tuple[float, np.ndarray, float]:
+    """How a view shows a lattice: the lift that puts its lowest grid point just above the
+    floor, the centre of its grid (lifted) and its largest size."""
+    rows = lattice.grid.reshape(-1, 3)
+    low, high = rows.min(axis=0), rows.max(axis=0)
+    size = float((high - low).max())
+    lift = max(0.0, -float(low[1])) + 0.02 * size
+    return lift, 0.5 * (low + high) + [0.0, lift, 0.0], size
+
+
+def _edge_geometry(rows: np.ndarray, edges: np.ndarray) -> p3.BufferGeometry:
+    """The lattice's segments for control points ``rows`` (P, 3): two rows per edge."""
+    return p3.BufferGeometry(attributes={"position": p3.BufferAttribute(
+        float32_array("edges", rows[edges].reshape(-1, 3)))})
 
 
 def _mesh(name: str, vertices: np.ndarray, index: p3.BufferAttribute,
@@ -93,8 +141,14 @@ class LatticeLab(Lab):
     A :class:`~widgets.base.lab.Lab`: a move of the dx, dy, dz sliders (throttled) sets the
     selected control point to its grid place plus (dx, dy, dz), asks the bound points for the
     deformed vertices (one matrix product) and writes them into the object's vertex buffer in
-    place; the lattice's spheres and segments follow. Selecting another point (a double-click on its
+    place; the lattice's spheres and segments follow. Selecting another point (a click on its
     sphere, or the menu) sets the sliders to that point's offset; Reset puts every point back.
+
+    Dragging: with the mode "drag points", pressing a sphere selects it and shows an invisible
+    plane through it facing the camera (the camera's pose as the browser last reported it);
+    moving the mouse slides the point in that plane (three pickers report the press, the moves
+    over the plane and the release; the sliders take the point's new offset, clamped to their
+    range, and recompute throttled). The camera does not turn in that mode.
 
     Parameters
     ----------
@@ -126,8 +180,15 @@ class LatticeLab(Lab):
         The lattice's segments, two rows per edge of :func:`lattice_edges`.
     point_meshes : list of pythreejs.Mesh
         One sphere per control point, in flat order.
-    picker : pythreejs.Picker
-        A double-click on a control point's sphere selects it.
+    press_picker : pythreejs.Picker
+        A press on a control point's sphere selects it (and starts a drag in "drag" mode).
+    drag_plane : pythreejs.Mesh
+        The invisible plane a dragged point slides in; visible to the pickers only during a
+        drag.
+    drag_picker, release_picker : pythreejs.Picker
+        Mouse moves over the drag plane, and the release that ends the drag.
+    mode : ipywidgets.ToggleButtons
+        :data:`DRAG_MODES`, CSS class ``anima-lattice-mode``.
     point_menu : ipywidgets.Dropdown
         CSS class ``anima-lattice-point``; values are flat indices.
     offset_sliders : tuple of ipywidgets.FloatSlider
@@ -136,6 +197,12 @@ class LatticeLab(Lab):
         edge, in 100 steps each way.
     reset_button : ipywidgets.Button
         CSS class ``anima-lattice-reset``.
+    key_button, clear_keys_button : ipywidgets.Button
+        Keep the shown control points as the next key, or forget the keys (CSS classes
+        ``anima-lattice-key``, ``anima-lattice-clear-keys``).
+    keyed_poses : list of ndarray
+        The poses keyed so far, each (L+1, M+1, N+1, 3); a :class:`KeyedLatticeView` made
+        with this lab plays them.
     readout : ipywidgets.HTML
         CSS class ``anima-lattice-readout``.
     message : MessageLine
@@ -150,22 +217,21 @@ class LatticeLab(Lab):
                  margin: float = 0.15, selected: npt.ArrayLike | None = None,
                  width: int = 720, height: int = 440) -> None:
         super().__init__()
-        dims = [check_int(f"shape[{a}]", n, low=2, high=6)
-                for a, n in enumerate(np.ravel(np.asarray(shape, dtype=object)))]
-        if len(dims) != 3:
-            raise ValueError(f"`shape` must hold three integers (L+1, M+1, N+1); got {shape!r}")
+        dims = _dims(shape)
         self.solid = _solid(solid)
         margin = check_positive("margin", margin)
         self.lattice = enclosing_lattice(self.solid.vertices, dims, margin)
         self.bound = self.lattice.bind(self.solid.vertices)
         self.edges = lattice_edges(self.lattice.shape)
         self._syncing = False  # set while the sliders are moved to show a selection
+        self.keyed_poses: list[np.ndarray] = []  # poses keyed with "Key this pose"
         self._pending: npt.ArrayLike | None = None  # control points given whole
         first = (dims[0] // 2, dims[1] - 1, dims[2] // 2) if selected is None else selected
         self._build_scene(width, height)
         self._build_controls(self._flat(first, "selected"))
         self._start([self.viewer.widget],
-                    [self.point_menu, self.reset_button, *self.offset_sliders],
+                    [[self.mode, self.point_menu, self.reset_button],
+                     [self.key_button, self.clear_keys_button], *self.offset_sliders],
                     watch=list(self.offset_sliders), throttle=0.03, below=[self.readout],
                     css_class="anima-lattice")
 
@@ -173,19 +239,15 @@ class LatticeLab(Lab):
     def _build_scene(self, width: int, height: int) -> None:
         """The viewer, the object, the lattice's segments and its control-point spheres."""
         grid = self.lattice.grid
-        low, high = grid.reshape(-1, 3).min(axis=0), grid.reshape(-1, 3).max(axis=0)
-        size = float((high - low).max())
-        lift = max(0.0, -float(low[1])) + 0.02 * size  # the whole lattice above the floor
-        centre = 0.5 * (low + high) + [0.0, lift, 0.0]
+        lift, centre, size = _framing(self.lattice)  # the whole lattice above the floor
         self.viewer = Viewer3D(width=width, height=height, target=centre,
-                               camera_position=centre + size * np.array([1.0, 0.75, 2.2]),
+                               camera_position=centre + size * _CAMERA_OFFSET,
                                grid_size=max(2.0, round(3 * size)), axes_size=0.3 * size)
         self.object_mesh = _mesh("lattice-object", self.solid.vertices, _index(self.solid.faces),
                                  _object_material())
-        self.edge_lines = p3.LineSegments(
-            p3.BufferGeometry(attributes={"position": p3.BufferAttribute(
-                float32_array("edges", grid.reshape(-1, 3)[self.edges].reshape(-1, 3)))}),
-            p3.LineBasicMaterial(color=_EDGE_COLOUR, linewidth=1), name="lattice-edges")
+        self.edge_lines = p3.LineSegments(_edge_geometry(grid.reshape(-1, 3), self.edges),
+                                          p3.LineBasicMaterial(color=_EDGE_COLOUR, linewidth=1),
+                                          name="lattice-edges")
         ball = p3.SphereBufferGeometry(radius=0.028 * size, widthSegments=12, heightSegments=8)
         self._point_material = p3.MeshStandardMaterial(color=_POINT_COLOUR, roughness=0.5)
         self._selected_material = p3.MeshStandardMaterial(color=_SELECTED_COLOUR,
@@ -199,9 +261,25 @@ class LatticeLab(Lab):
         group = self.viewer.add_group("lattice-scene", [self.object_mesh, self.edge_lines,
                                                         points])
         group.position = (0.0, lift, 0.0)
-        self.picker = p3.Picker(controlling=points, event="dblclick")
-        self.viewer.renderer.controls = [*self.viewer.renderer.controls, self.picker]
-        self.picker.observe(self._on_pick, names=["object", "point"])
+        self._lift = np.array([0.0, lift, 0.0])
+        self._size = size
+        self.drag_plane = p3.Mesh(
+            p3.PlaneBufferGeometry(width=60.0 * size, height=60.0 * size),
+            p3.MeshBasicMaterial(transparent=True, opacity=0.0, depthWrite=False,
+                                 side="DoubleSide"),
+            name="lattice-drag-plane", visible=False)
+        group.add(self.drag_plane)
+        self.press_picker = p3.Picker(controlling=points, event="mousedown", point=_UNPICKED)
+        self.drag_picker = p3.Picker(controlling=self.drag_plane, event="mousemove")
+        self.release_picker = p3.Picker(controlling=self.drag_plane, event="mouseup",
+                                        point=_UNPICKED)
+        self.viewer.renderer.controls = [*self.viewer.renderer.controls, self.press_picker,
+                                         self.drag_picker, self.release_picker]
+        self._drag: dict[str, np.ndarray] | None = None  # the grab, while a point is dragged
+        self._drag_update = Throttle(self.update, _DRAG_INTERVAL)
+        self.press_picker.observe(self._on_press, names=["object", "point"])
+        self.drag_picker.observe(self._on_drag, names="point")
+        self.release_picker.observe(self._on_release, names=["object", "point", "distance"])
 
     def _build_controls(self, selected: int) -> None:
         """The point menu, the offset sliders, Reset and the readout."""
@@ -224,9 +302,25 @@ class LatticeLab(Lab):
                                        layout=ipw.Layout(width="auto"))
         self.reset_button.add_class("anima-lattice-reset")
         self.reset_button.on_click(lambda _button: self.reset())
+        self.key_button = ipw.Button(description="Key this pose", icon="key",
+                                     tooltip="Keep the lattice as it is now as the next key "
+                                             "(played by the keyed lattice below)",
+                                     layout=ipw.Layout(width="auto"))
+        self.key_button.add_class("anima-lattice-key")
+        self.key_button.on_click(lambda _button: self.key_pose())
+        self.clear_keys_button = ipw.Button(description="Clear keys", icon="trash",
+                                            layout=ipw.Layout(width="auto"))
+        self.clear_keys_button.add_class("anima-lattice-clear-keys")
+        self.clear_keys_button.on_click(lambda _button: self.clear_keys())
         self.readout = ipw.HTML()
         self.readout.add_class("anima-lattice-readout")
+        self.mode = ipw.ToggleButtons(options=DRAG_MODES, value="orbit",
+                                      tooltips=["Press and drag to turn the camera",
+                                                "Press a sphere and drag it; the camera stays"],
+                                      style={"button_width": "auto"})
+        self.mode.add_class("anima-lattice-mode")
         self.point_menu.observe(lambda _change: self._show_selection(), names="value")
+        self.mode.observe(lambda change: self._set_mode(change["new"]), names="value")
 
     # -- what a student (or a notebook) does -----------------------------------------------------
     @property
@@ -267,6 +361,18 @@ class LatticeLab(Lab):
         finally:
             self._pending = None
         self._sync_sliders()
+
+    def key_pose(self) -> None:
+        """Keep the control points shown as the next key (see :attr:`keys`)."""
+        if self.state is not None:
+            self.keyed_poses.append(np.array(self.state["control_points"], dtype=float))
+            self.readout.value = self._readout(self.state)
+
+    def clear_keys(self) -> None:
+        """Forget the keyed poses."""
+        self.keyed_poses.clear()
+        if self.state is not None:
+            self.readout.value = self._readout(self.state)
 
     def reset(self) -> None:
         """Every control point back on the grid: the object at rest."""
@@ -321,10 +427,13 @@ class LatticeLab(Lab):
         i, j, k = np.unravel_index(state["selected"], self.lattice.shape)
         d = rows[state["selected"]] - grid[state["selected"]]
         L, M, N = self.lattice.degrees
+        keyed = len(self.keyed_poses)
         return (f"<div style='font-size:12px'>control point <b>[{i}, {j}, {k}]</b> of "
                 f"{rows.shape[0]} ({L + 1} x {M + 1} x {N + 1}, degrees {L}, {M}, {N}) moved by "
                 f"({d[0]:+.3f}, {d[1]:+.3f}, {d[2]:+.3f}); {moved} point"
-                f"{'s' if moved != 1 else ''} off the grid. Click a sphere to select it.</div>")
+                f"{'s' if moved != 1 else ''} off the grid; {keyed} pose"
+                f"{'s' if keyed != 1 else ''} keyed. Click a sphere to select it; with "
+                f"<i>drag points</i> on, drag it in the view.</div>")
 
     # -- selection -----------------------------------------------------------------------------
     def _flat(self, index: int | npt.ArrayLike, name: str) -> int:
@@ -357,13 +466,73 @@ class LatticeLab(Lab):
         self._sync_sliders()
         self.update()
 
-    def _on_pick(self, change: dict) -> None:
-        picked = self.picker.object
+    def _point_of(self, picked: object) -> int | None:
+        """The flat index of the control point whose sphere is ``picked``, or None."""
         for n, mesh in enumerate(self.point_meshes):
             if mesh is picked:
-                if n != self.point_menu.value:
-                    self.point_menu.value = n
-                return
+                return n
+        return None
+
+    def _set_mode(self, mode: str) -> None:
+        """Orbit the camera, or drag points with the camera still."""
+        self.viewer.controls.enabled = mode == "orbit"
+        if mode == "orbit":
+            self._end_drag()
+
+    def _on_press(self, change: dict) -> None:
+        """A press on a sphere selects its point; in "drag" mode it also starts a drag."""
+        picker = self.press_picker
+        n = self._point_of(picker.object)
+        if n is None or tuple(picker.point) == _UNPICKED:
+            return
+        if n != self.point_menu.value:
+            self.point_menu.value = n
+        if self.mode.value == "drag" and self.state is not None:
+            self._start_drag(n, np.asarray(picker.point, dtype=float) - self._lift)
+        picker.point = _UNPICKED  # the next press reports a change even at the same pixel
+
+    def _start_drag(self, n: int, hit: np.ndarray) -> None:
+        """Show the drag plane through point ``n``, facing the camera; remember the grab
+        (where the sphere was pressed, relative to its centre)."""
+        centre = self.state["control_points"].reshape(-1, 3)[n]
+        eye = np.asarray(self.viewer.camera.position, dtype=float) - self._lift
+        look = np.asarray(self.viewer.controls.target, dtype=float) - self._lift
+        normal = (eye - look) / np.linalg.norm(eye - look)
+        grab = hit - centre  # on the sphere's surface: keep the part in the plane
+        self._drag = {"point": centre, "normal": normal,
+                      "grab": grab - np.dot(grab, normal) * normal}
+        with self.drag_plane.hold_sync():
+            self.drag_plane.position = vector_tuple("drag plane", centre)
+            self.drag_plane.quaternion = threejs_quat_tuple(quat_look_at(eye, look))
+            self.drag_plane.visible = True
+
+    def _on_drag(self, change: dict) -> None:
+        """A mouse move over the drag plane: the dragged point follows (through the
+        sliders, clamped to their range)."""
+        drag, picker = self._drag, self.drag_picker
+        if drag is None or picker.object is not self.drag_plane or picker.distance is None:
+            return
+        hit = np.asarray(picker.point, dtype=float) - self._lift
+        if abs(float(np.dot(hit - drag["point"], drag["normal"]))) > _ON_PLANE * self._size:
+            return  # reported before the plane reached the browser
+        flat = int(self.point_menu.value)
+        offset = hit - drag["grab"] - self.lattice.grid.reshape(-1, 3)[flat]
+        self._syncing = True  # the three sliders move together: one recompute
+        try:
+            for s, v in zip(self.offset_sliders, offset, strict=True):
+                s.value = float(np.clip(v, s.min, s.max))
+        finally:
+            self._syncing = False
+        self._drag_update()
+
+    def _on_release(self, change: dict) -> None:
+        if tuple(self.release_picker.point) != _UNPICKED:
+            self._end_drag()
+            self.release_picker.point = _UNPICKED
+
+    def _end_drag(self) -> None:
+        self._drag = None
+        self.drag_plane.visible = False
 
 
 def show_lattice(**options) -> LatticeLab:
@@ -497,3 +666,172 @@ class BulgeToolView(ClipView):
 def show_bulge_tool(**options) -> BulgeToolView:
     """One call: a :class:`BulgeToolView` (see its parameters)."""
     return BulgeToolView(**options)
+
+
+class KeyedLatticeView(ClipView):
+    """The lattice keyed in time, played: the object follows the in-between lattices.
+
+    Poses of the lattice are keys of a :class:`sandbox.deformation.KeyedLattice` (every
+    control-point coordinate interpolated by a chapter 02 Catmull-Rom track); at every frame
+    the core gives the interpolated control points and the object deformed by them (the
+    object's Bernstein weights bound once), and the browser plays the frames as two
+    flipbooks, the object and the lattice's segments, with no kernel round trip per frame.
+
+    The keys are either the example (rest, a squash, a stretch that leans, rest again, from
+    :func:`sandbox.deformation.squash_lean_pose`, the extremes set by two sliders), or the poses
+    a student keyed in a :class:`LatticeLab` with "Key this pose" (the button "Play the lab's
+    poses", one key every ``key_spacing`` seconds).
+
+    Parameters
+    ----------
+    lab : LatticeLab, optional
+        Whose keyed poses the button plays (and whose object and lattice are used).
+    solid, shape, margin
+        As for :class:`LatticeLab`, without a lab.
+    squash, lean : float
+        The example's squash (0 to 0.6) and lean (-1 to 1, in units of the lattice's width).
+    key_spacing : float
+        Time between two of the lab's poses (s), 0.2 to 2.
+    fps : float
+        Frames per second of the flipbooks.
+    autoplay : bool
+    width, height : int
+
+    Attributes
+    ----------
+    solid : SolidMesh
+    lattice : Lattice
+    bound : BoundPoints
+    viewer : Viewer3D
+    object_book, lattice_book : Flipbook
+        One object mesh and one set of lattice segments per frame.
+    squash_slider, lean_slider : ipywidgets.FloatSlider
+        CSS classes ``anima-keyed-lattice-squash`` and ``-lean`` (on release; a change plays
+        the example again).
+    lab_button : ipywidgets.Button
+        CSS class ``anima-keyed-lattice-lab``.
+    readout : ipywidgets.HTML
+        CSS class ``anima-keyed-lattice-readout``.
+    message : MessageLine
+    state : dict
+        ``"source"`` ("example" or "lab"), ``"sliders"`` (squash, lean), ``"key_times"``
+        (K,), ``"times"`` (F,),
+        ``"control_points"`` (F, L+1, M+1, N+1, 3), ``"vertices"`` (F, n, 3), ``"duration"``.
+
+    Taught in: chapters/05_deformations.ipynb
+    """
+
+    def __init__(self, lab: LatticeLab | None = None, solid: str | SolidMesh = "sphere",
+                 shape: npt.ArrayLike = (3, 3, 3), margin: float = 0.15, squash: float = 0.35,
+                 lean: float = 0.4, key_spacing: float = 0.6, fps: float = 30.0,
+                 autoplay: bool = False, width: int = 640, height: int = 420) -> None:
+        super().__init__()
+        if lab is not None and not isinstance(lab, LatticeLab):
+            raise ValueError(f"`lab` must be a LatticeLab or None; got {type(lab).__name__}")
+        self.lab = lab
+        if lab is None:
+            self.solid = _solid(solid)
+            self.lattice = enclosing_lattice(self.solid.vertices, _dims(shape),
+                                             check_positive("margin", margin))
+            self.bound = self.lattice.bind(self.solid.vertices)
+        else:
+            self.solid, self.lattice, self.bound = lab.solid, lab.lattice, lab.bound
+        self.key_spacing = check_in_range("key_spacing", key_spacing, 0.2, 2.0).item()
+        self.fps = check_in_range("fps", fps, 5.0, 60.0).item()
+        self._edges = lattice_edges(self.lattice.shape)
+        self._source = "example"
+        lift, centre, size = _framing(self.lattice)
+        self._lift = np.array([0.0, lift, 0.0])
+        self.viewer = Viewer3D(width=width, height=height, target=centre,
+                               camera_position=centre + size * _CAMERA_OFFSET,
+                               grid_size=max(2.0, round(3 * size)), axes_size=0.3 * size)
+        index = _index(self.solid.faces)
+        material, line_material = _object_material(), p3.LineBasicMaterial(color=_EDGE_COLOUR)
+        self._index = index
+        self.object_book = Flipbook(self.viewer, "keyed-lattice-object",
+                                    lambda name, g: p3.Mesh(g, material, name=name))
+        self.lattice_book = Flipbook(self.viewer, "keyed-lattice-edges",
+                                     lambda name, g: p3.LineSegments(g, line_material, name=name))
+        squash = check_in_range("squash", squash, 0.0, 0.6).item()
+        lean = check_in_range("lean", lean, -1.0, 1.0).item()
+        self.squash_slider = slider("squash", squash, 0.0, 0.6, 0.05,
+                                    "anima-keyed-lattice-squash", width="300px", continuous=False)
+        self.lean_slider = slider("lean", lean, -1.0, 1.0, 0.05, "anima-keyed-lattice-lean",
+                                  width="300px", continuous=False)
+        self.lab_button = ipw.Button(description="Play the lab's poses", icon="play-circle",
+                                     tooltip="The poses keyed above with 'Key this pose'",
+                                     layout=ipw.Layout(width="auto"),
+                                     disabled=lab is None)
+        self.lab_button.add_class("anima-keyed-lattice-lab")
+        self.lab_button.on_click(lambda _button: self.play_lab_poses())
+        self.readout = ipw.HTML()
+        self.readout.add_class("anima-keyed-lattice-readout")
+        self._start_clip(self.viewer, [self.squash_slider, self.lean_slider, [self.lab_button]],
+                         autoplay=autoplay, interpolation="step", below=[self.readout],
+                         css_class="anima-keyed-lattice")
+
+    # -- the keys ----------------------------------------------------------------------------
+    def example_keys(self) -> tuple[np.ndarray, list[np.ndarray]]:
+        """The example's key times and poses: rest, squash, a leaning stretch, rest."""
+        squash, lean = float(self.squash_slider.value), float(self.lean_slider.value)
+        grid = self.lattice.grid
+        poses = [grid, squash_lean_pose(self.lattice, squash=squash),
+                 squash_lean_pose(self.lattice, squash=-0.8 * squash, lean=lean), grid]
+        return np.array([0.0, 0.4, 0.8, 1.4]), poses
+
+    def play_lab_poses(self) -> None:
+        """Play the poses keyed in the lab (a message if it has fewer than two); a move of a
+        slider goes back to the example."""
+        self._source = "lab"
+        self.update()
+
+    # -- the core call and the view ------------------------------------------------------------
+    def compute(self) -> dict[str, Any]:
+        """The keyed lattice sampled at every frame and the object deformed by it."""
+        sliders = (float(self.squash_slider.value), float(self.lean_slider.value))
+        if self.state is not None and sliders != self.state["sliders"]:
+            self._source = "example"  # a slider moved: the example again
+        if self._source == "lab":
+            keys = [] if self.lab is None else self.lab.keyed_poses
+            if len(keys) < 2:
+                self._source = "example"
+                raise ValueError("the lattice lab has "
+                                 f"{len(keys)} keyed pose{'s' if len(keys) != 1 else ''}: key at "
+                                 "least two with 'Key this pose', then press the button again")
+            key_times, poses = self.key_spacing * np.arange(len(keys)), list(keys)
+        else:
+            key_times, poses = self.example_keys()
+        keyed = KeyedLattice(self.lattice, key_times, poses)
+        times = frame_times(0.0, keyed.duration, self.fps)
+        control_points = keyed.control_points_at(times)
+        return {"source": self._source, "sliders": sliders, "key_times": keyed.times,
+                "times": times,
+                "control_points": control_points,
+                "vertices": np.stack([self.bound.deform(cp) for cp in control_points]),
+                "duration": flipbook_duration(times)}
+
+    def tracks(self, state: dict[str, Any]) -> dict:
+        """The two flipbooks' step tracks: the object and the lattice at every frame."""
+        lifted = state["vertices"] + self._lift
+        objects = [p3.BufferGeometry(
+            attributes={"position": p3.BufferAttribute(float32_array("vertices", v))},
+            index=self._index) for v in lifted]
+        lattices = [_edge_geometry(cp.reshape(-1, 3) + self._lift, self._edges)
+                    for cp in state["control_points"]]
+        tracks = self.object_book.load(objects, state["times"])
+        tracks.update(self.lattice_book.load(lattices, state["times"]))
+        return tracks
+
+    def redraw(self, state: dict[str, Any]) -> None:
+        where = ("the example: rest, squash, a leaning stretch, rest" if state["source"] ==
+                 "example" else "the poses keyed in the lattice lab")
+        times = ", ".join(f"{t:.2f}" for t in state["key_times"])
+        self.readout.value = (f"<div style='font-size:12px'>Playing {where}: "
+                              f"{len(state['key_times'])} keys at t = {times} s, "
+                              f"{len(state['times'])} frames; every control point moves on its "
+                              "own Catmull-Rom track.</div>")
+
+
+def show_keyed_lattice(**options) -> KeyedLatticeView:
+    """One call: a :class:`KeyedLatticeView` (see its parameters)."""
+    return KeyedLatticeView(**options)

@@ -11,16 +11,18 @@ import numpy as np
 import pytest
 
 from sandbox.deformation import (
+    KeyedLattice,
     Lattice,
     cylinder_mesh,
     enclosing_lattice,
     lattice_edges,
+    squash_lean_pose,
     travelling_bulge,
     uv_sphere,
 )
 from sandbox.keyframing import Track
 from widgets.base.flipbook import PARKED, flipbook_duration
-from widgets.lattice_views import BulgeToolView, LatticeLab
+from widgets.lattice_views import BulgeToolView, KeyedLatticeView, LatticeLab
 
 F32 = 2e-6  # float32 buffers of coordinates below about 2
 
@@ -89,11 +91,90 @@ def test_selecting_another_point_keeps_the_first_and_shows_its_own_offset(lab):
 
 def test_a_click_on_a_sphere_selects_its_point(lab):
     target = np.ravel_multi_index((2, 1, 0), (3, 3, 3))
-    lab.picker.object = lab.point_meshes[target]
+    press(lab, target, lab.point_meshes[target].position)
     assert lab.selected == (2, 1, 0) and lab.point_menu.value == target
-    lab.picker.object = lab.object_mesh  # not a control point: nothing changes
+    assert not lab.drag_plane.visible  # "turn the view" mode: no drag
+    lab.press_picker.object = lab.object_mesh  # not a control point: nothing changes
     assert lab.selected == (2, 1, 0)
-    assert lab.picker in lab.viewer.renderer.controls
+    for picker in (lab.press_picker, lab.drag_picker, lab.release_picker):
+        assert picker in lab.viewer.renderer.controls
+
+
+def press(lab, n, world_point):
+    """What the browser's press picker reports: the sphere hit and the point hit (world)."""
+    lab.press_picker.point = tuple(world_point)
+    lab.press_picker.object = lab.point_meshes[n]
+    lab.press_picker.point = tuple(np.asarray(world_point, dtype=float) + 1e-9)
+
+
+def move_over_plane(lab, world_point):
+    lab.drag_picker.object = lab.drag_plane
+    lab.drag_picker.distance = 1.0
+    lab.drag_picker.point = tuple(world_point)
+
+
+def camera_plane(lab):
+    """Two unit vectors spanning the plane facing the camera (the drag plane's)."""
+    eye = np.asarray(lab.viewer.camera.position, dtype=float)
+    look = np.asarray(lab.viewer.controls.target, dtype=float)
+    normal = (eye - look) / np.linalg.norm(eye - look)
+    right = np.cross([0.0, 1.0, 0.0], normal)
+    right /= np.linalg.norm(right)
+    return normal, right, np.cross(normal, right)
+
+
+def test_dragging_a_point_slides_it_in_the_plane_facing_the_camera(lab):
+    lab.mode.value = "drag"
+    assert lab.viewer.controls.enabled is False  # the camera stays still while dragging
+    n = np.ravel_multi_index((2, 2, 2), (3, 3, 3))
+    centre = lab.lattice.grid[2, 2, 2] + lab._lift
+    grab = 0.01 * np.array([1.0, -1.0, 0.5])  # pressed a little off the sphere's centre
+    press(lab, n, centre + grab)
+    assert lab.selected == (2, 2, 2) and lab.drag_plane.visible
+    normal, right, up = camera_plane(lab)
+    grab -= np.dot(grab, normal) * normal  # the sphere's surface seen on the plane
+    np.testing.assert_allclose(lab.drag_plane.position, lab.lattice.grid[2, 2, 2], atol=1e-12)
+    # the plane's local +z (its normal) faces the camera
+    x, y, z, w = lab.drag_plane.quaternion
+    plane_z = [2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)]
+    np.testing.assert_allclose(plane_z, normal, atol=1e-9)
+    # the mouse moves by 0.2 right and 0.1 up in that plane (a hit of the drag picker)
+    step = 0.2 * right + 0.1 * up
+    move_over_plane(lab, centre + grab + step)
+    np.testing.assert_allclose(lab.offset, step, atol=lab.offset_sliders[0].step)
+    expected = lab.lattice.grid.copy()
+    expected[2, 2, 2] += lab.offset
+    np.testing.assert_allclose(buffer(lab.object_mesh), core_deform(lab, expected), atol=F32)
+    np.testing.assert_allclose(lab.point_meshes[n].position, expected[2, 2, 2], atol=1e-12)
+    # a stale hit, off the plane (reported before the plane reached the browser): ignored
+    before = lab.offset.copy()
+    move_over_plane(lab, centre + grab + step + 0.3 * normal)
+    np.testing.assert_allclose(lab.offset, before)
+    # the release ends the drag: later moves do nothing
+    lab.release_picker.point = (0.0, 0.0, 0.0)
+    assert not lab.drag_plane.visible
+    move_over_plane(lab, centre + 0.4 * right)
+    np.testing.assert_allclose(lab.offset, before)
+    # a second release at the same place still ends the next drag
+    press(lab, n, lab.point_meshes[n].position + lab._lift)
+    assert lab.drag_plane.visible
+    lab.release_picker.point = (0.0, 0.0, 0.0)
+    assert not lab.drag_plane.visible
+
+
+def test_a_drag_past_the_slider_range_is_clamped(lab):
+    lab.mode.value = "drag"
+    n = np.ravel_multi_index((0, 0, 0), (3, 3, 3))
+    centre = lab.lattice.grid[0, 0, 0] + lab._lift
+    press(lab, n, centre)
+    _normal, right, _up = camera_plane(lab)
+    move_over_plane(lab, centre + 100.0 * right)
+    assert lab.message.text == ""
+    for s, v in zip(lab.offset_sliders, lab.offset, strict=True):
+        assert s.min <= v <= s.max
+    assert np.isfinite(buffer(lab.object_mesh)).all()
+    lab.mode.value = "orbit"  # back to turning the view: the drag ends
+    assert lab.viewer.controls.enabled is True and not lab.drag_plane.visible
 
 
 def test_an_affine_lattice_moves_the_object_by_the_same_map(lab):
@@ -182,7 +263,10 @@ def test_extreme_slider_values_never_raise(lab):
 def test_css_classes_for_the_browser(lab):
     assert "anima-lattice" in lab._dom_classes
     for widget, css in [(lab.point_menu, "anima-lattice-point"),
+                        (lab.mode, "anima-lattice-mode"),
                         (lab.reset_button, "anima-lattice-reset"),
+                        (lab.key_button, "anima-lattice-key"),
+                        (lab.clear_keys_button, "anima-lattice-clear-keys"),
                         (lab.readout, "anima-lattice-readout"),
                         *zip(lab.offset_sliders, ("anima-lattice-dx", "anima-lattice-dy",
                                                   "anima-lattice-dz"), strict=True)]:
@@ -279,3 +363,87 @@ def test_bulge_css_classes(bulge):
     assert "anima-bulge-player" in bulge.player.widget._dom_classes
     assert "anima-bulge-amount" in bulge.amount_slider._dom_classes
     assert "anima-bulge-length" in bulge.length_slider._dom_classes
+
+
+# -- the keyed lattice -----------------------------------------------------------------------
+
+
+def test_the_example_keys_rest_squash_stretch_rest_and_every_frame_is_the_core_deformation():
+    view = KeyedLatticeView()
+    s = view.state
+    grid = view.lattice.grid
+    np.testing.assert_allclose(s["key_times"], [0.0, 0.4, 0.8, 1.4])
+    keyed = KeyedLattice(view.lattice, s["key_times"],
+                         [grid, squash_lean_pose(view.lattice, squash=0.35),
+                          squash_lean_pose(view.lattice, squash=-0.28, lean=0.4), grid])
+    np.testing.assert_allclose(s["control_points"], keyed.control_points_at(s["times"]),
+                               atol=1e-12)
+    lift = view._lift
+    for k in (0, 12, 24, len(s["times"]) - 1):
+        expected = core_deform(view, s["control_points"][k])
+        np.testing.assert_allclose(s["vertices"][k], expected, atol=1e-12)
+        np.testing.assert_allclose(buffer(view.object_book.frames[k]), expected + lift,
+                                   atol=F32)
+        rows = s["control_points"][k].reshape(-1, 3) + lift
+        np.testing.assert_allclose(buffer(view.lattice_book.frames[k]),
+                                   rows[lattice_edges(view.lattice.shape)].reshape(-1, 3),
+                                   atol=F32)
+    # at the squash key the object is 35 % lower; first and last frames are at rest
+    at_squash = int(np.argmin(np.abs(s["times"] - 0.4)))
+    height = np.ptp(view.solid.vertices[:, 1])
+    assert np.ptp(s["vertices"][at_squash][:, 1]) == pytest.approx(0.65 * height, rel=1e-9)
+    np.testing.assert_allclose(s["vertices"][0], view.solid.vertices, atol=1e-12)
+    assert view.player.duration == pytest.approx(s["duration"])
+    tracks = {t.name for t in view.player.tracks}
+    assert "keyed-lattice-object-0.position" in tracks
+    assert "keyed-lattice-edges-0.position" in tracks
+
+
+def test_the_lab_poses_play_one_key_per_spacing_and_a_slider_goes_back_to_the_example():
+    lab = LatticeLab()
+    view = KeyedLatticeView(lab, key_spacing=0.5)
+    view.play_lab_poses()  # no keys yet: a message, the example kept
+    assert "0 keyed poses" in view.message.text and view.state["source"] == "example"
+    lab.key_pose()
+    lab.move(dy=0.3)
+    lab.key_pose()
+    lab.select((0, 0, 0))
+    lab.move(dx=-0.2)
+    lab.key_pose()
+    assert "3 poses keyed" in lab.readout.value
+    view.play_lab_poses()
+    s = view.state
+    assert view.message.text == "" and s["source"] == "lab"
+    np.testing.assert_allclose(s["key_times"], [0.0, 0.5, 1.0])
+    for t, pose in zip(s["key_times"], lab.keyed_poses, strict=True):
+        k = int(np.argmin(np.abs(s["times"] - t)))
+        assert s["times"][k] == pytest.approx(t)
+        np.testing.assert_allclose(s["control_points"][k], pose, atol=1e-12)
+        np.testing.assert_allclose(s["vertices"][k], core_deform(lab, pose), atol=1e-12)
+    view.squash_slider.value = 0.5
+    assert view.state["source"] == "example"
+    lab.clear_keys()
+    assert lab.keyed_poses == [] and "0 poses keyed" in lab.readout.value
+
+
+@pytest.mark.parametrize("kwargs, word", [
+    ({"lab": "lab"}, "lab"), ({"squash": 0.9}, "squash"), ({"lean": 2.0}, "lean"),
+    ({"key_spacing": 0.0}, "key_spacing"), ({"shape": (3, 9, 3)}, "shape"), ({"fps": 0}, "fps"),
+])
+def test_keyed_lattice_bad_arguments_raise(kwargs, word):
+    with pytest.raises(ValueError, match=word):
+        KeyedLatticeView(**kwargs)
+
+
+def test_keyed_lattice_extreme_sliders_never_raise():
+    view = KeyedLatticeView()
+    for squash, lean in [(0.6, 1.0), (0.6, -1.0), (0.0, 0.0), (0.0, 1.0)]:
+        view.squash_slider.value, view.lean_slider.value = squash, lean
+        assert view.message.text == ""
+        assert np.isfinite(view.state["vertices"]).all()
+    assert "anima-keyed-lattice" in view._dom_classes
+    for widget, css in [(view.squash_slider, "anima-keyed-lattice-squash"),
+                        (view.lean_slider, "anima-keyed-lattice-lean"),
+                        (view.lab_button, "anima-keyed-lattice-lab"),
+                        (view.readout, "anima-keyed-lattice-readout")]:
+        assert css in widget._dom_classes
