@@ -1,6 +1,6 @@
 """From a TCB slider change to the new curve and 3D scene on screen, in a real browser.
 
-Usage: python benchmarks/bench_slider_latency.py [--case tcb|lattice] [--changes 30]
+Usage: python benchmarks/bench_slider_latency.py [--case tcb|lattice|drag] [--changes 30]
 [--plot latency.png]
 
 Starts JupyterLab on a free loopback port (from a temporary copy of chapters/), opens
@@ -18,6 +18,12 @@ copy one cell that shows a lattice lab round a sphere of 20,000 vertices (a
 key on that lab's dy slider: each change deforms all the vertices in the kernel and sends
 them to the browser. Its latency is the time from the key press to the first WebGL draw on
 that lab's own canvas (the chapter's other 3D views are not counted).
+
+``--case drag`` uses the same lab, switches it to "drag points", presses the selected
+(red) control point and moves the mouse ``--changes`` times by a few pixels, one move at a
+time: each move is reported by the lab's picker, moves the point in the kernel and deforms
+the 20,000 vertices. Its latency is the time from the mouse move to the first WebGL draw on
+that lab's canvas after it.
 """
 
 from __future__ import annotations
@@ -50,8 +56,9 @@ TARGET = "anima-latency-target"  # class the benchmark puts on the lab it measur
 
 PROBE = """
 (() => {
-  window.__anima = {keys: [], figure: [], scene: [], target: []};
+  window.__anima = {keys: [], moves: [], figure: [], scene: [], target: []};
   document.addEventListener('keydown', () => window.__anima.keys.push(performance.now()), true);
+  document.addEventListener('mousemove', () => window.__anima.moves.push(performance.now()), true);
   const draw2d = CanvasRenderingContext2D.prototype.drawImage;
   CanvasRenderingContext2D.prototype.drawImage = function (source, ...rest) {
     if (source instanceof HTMLImageElement || source instanceof ImageBitmap) {
@@ -96,7 +103,9 @@ CASES = {
             ".anima-tcb-slider .noUi-handle", ["figure", "scene"]),
     "lattice": ("05_deformations", LATTICE_MARKER, ".anima-lattice",
                 ".anima-lattice-dy .noUi-handle", ["target"]),
+    "drag": ("05_deformations", LATTICE_MARKER, ".anima-lattice", "", ["target"]),
 }
+SELECTED_RED = (0xE0, 0x31, 0x31)  # the lattice lab's selected point (widgets.base.style.RED)
 
 
 def append_cell(notebook: Path, source: str) -> None:
@@ -115,7 +124,7 @@ def measure(changes: int, case: str = "tcb") -> np.ndarray:
     notebook, marker, lab_class, handle_css, names = CASES[case]
     tmp = Path(tempfile.mkdtemp(prefix="anima-bench-"))
     root = harness.copy_chapters(tmp / "chapters")
-    if case == "lattice":
+    if case != "tcb":
         append_cell(root / f"{notebook}.ipynb", LATTICE_CELL)
     server = harness.start_jupyter_lab(root, tmp / "state")
     rows = []
@@ -131,6 +140,10 @@ def measure(changes: int, case: str = "tcb") -> np.ndarray:
             else:
                 lab = page.locator(f"{harness.VISIBLE_PANEL} {lab_class}").last
                 lab.evaluate(f"el => el.classList.add('{TARGET}')")
+                if case == "drag":
+                    rows = _drag(page, lab, changes, names)
+                    browser.close()
+                    return np.array(rows, dtype=float)
                 handle = lab.locator(handle_css).first
             handle.scroll_into_view_if_needed()
             page.wait_for_timeout(1500)
@@ -148,6 +161,36 @@ def measure(changes: int, case: str = "tcb") -> np.ndarray:
     return np.array(rows, dtype=float)
 
 
+def _drag(page, lab, changes: int, names: list[str]) -> list[list[float]]:
+    """Press the lab's selected point in "drag points" mode and time ``changes`` mouse moves
+    (ms from each move to the first draw of the lab's scene after it)."""
+    scene = lab.locator(".jupyter-threejs canvas").first
+    scene.scroll_into_view_if_needed()
+    lab.locator(".anima-lattice-mode button", has_text="drag points").click()
+    page.wait_for_timeout(1500)
+    picture = harness.image_of(scene)
+    found = harness.color_centroid(picture, SELECTED_RED, rows=slice(0, picture.shape[0] // 2),
+                                   tolerance=45)
+    if found is None:
+        raise RuntimeError("the selected control point (red) is not in the lab's view")
+    box = scene.bounding_box()
+    x = box["x"] + found[0] * box["width"] / picture.shape[1]
+    y = box["y"] + found[1] * box["height"] / picture.shape[0]
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.wait_for_timeout(1000)  # the drag plane reaches the browser
+    rows = []
+    for i in range(changes):
+        y += -4 if (i // 10) % 2 == 0 else 4  # up ten moves, down ten: stay in the view
+        page.mouse.move(x, y)
+        t0 = page.evaluate("window.__anima.moves[window.__anima.moves.length - 1]")
+        first = page.evaluate(FIRST_AFTER, [t0, 3000, names])
+        rows.append([np.nan if v is None else v for v in first])
+        page.wait_for_timeout(500)
+    page.mouse.up()
+    return rows
+
+
 def stats(label: str, col: np.ndarray) -> tuple[str, float, float, float, float]:
     """A table row: median, p95, min and max of the latencies that arrived (ms)."""
     col = col[~np.isnan(col)]
@@ -161,7 +204,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--case", choices=sorted(CASES), default="tcb",
                         help="tcb: chapter 02's key editor (default); lattice: chapter 05's "
-                             f"lattice lab on a {(RINGS - 1) * SEGMENTS + 2:,}-vertex sphere")
+                             f"lattice lab on a {(RINGS - 1) * SEGMENTS + 2:,}-vertex sphere, "
+                             "its dy slider; drag: that lab's point dragged with the mouse")
     parser.add_argument("--changes", type=int, default=30)
     parser.add_argument("--plot", help="write the latency distribution to this PNG")
     args = parser.parse_args(argv)
@@ -187,7 +231,9 @@ def main(argv=None):
         vertices = (RINGS - 1) * SEGMENTS + 2
         series = [("3D scene", lat[:, 0])]
         rows = [stats(f"lattice scene, {vertices:,} vertices (pythreejs)", lat[:, 0])]
-        print(f"lattice dy slider change -> redraw of the lab's scene, {args.changes} changes "
+        what = ("lattice dy slider change" if args.case == "lattice" else
+                "mouse move dragging a lattice point")
+        print(f"{what} -> redraw of the lab's scene, {args.changes} changes "
               f"({missing} without a redraw within 3 s)\n")
         print(markdown_table(headers, rows))
         median = rows[0][1]
@@ -208,7 +254,8 @@ def main(argv=None):
         ax.axvline(100, color="0.5", ls="--", lw=1)
         ax.set_xlabel("latency (ms)")
         ax.set_ylabel("fraction of changes")
-        ax.set_title("Slider change to pixels on screen")
+        ax.set_title("Slider change to pixels on screen" if args.case != "drag" else
+                     "Mouse move to pixels on screen")
         ax.legend()
         ax.grid(True, alpha=0.3)
         fig.tight_layout()

@@ -1,4 +1,4 @@
-"""The two browser benchmarks (and the lattice case of the latency one) run from a clean
+"""The two browser benchmarks (and the lattice-drag case of the latency one) run from a clean
 clone: a few slider changes and a short frame count each, printing their tables and drawing
 their figures (no rate is asserted)."""
 
@@ -27,12 +27,15 @@ def test_browser_benchmark_prints_its_table_and_draws_its_figure(name, browser, 
     assert plot.stat().st_size > 5000, f"{name} drew no figure"
 
 
-def test_lattice_latency_case_prints_its_table_and_target(browser, tmp_path):
+def test_lattice_drag_case_prints_its_table_and_target(browser, tmp_path):
+    """The drag case shares the lattice case's lab and cell; it adds the press and the
+    mouse moves (the slider path is the TCB case's)."""
     plot = tmp_path / "figure.png"
     out = run_benchmark("bench_slider_latency.py",
-                        ["--case", "lattice", "--changes", "3", "--plot", str(plot)], tmp_path,
+                        ["--case", "drag", "--changes", "3", "--plot", str(plot)], tmp_path,
                         timeout=600)
+    assert "mouse move dragging a lattice point" in out, out
     assert "| lattice scene, 20,000 vertices (pythreejs) |" in out, out
-    assert "(3 without a redraw within 3 s)" not in out, f"the lab's scene never redrew:\n{out}"
+    assert "(0 without a redraw within 3 s)" in out, f"the lab's scene did not follow:\n{out}"
     assert "target: interactive = median under 100 ms" in out, out
-    assert plot.stat().st_size > 5000, "the lattice case drew no figure"
+    assert plot.stat().st_size > 5000, "the drag case drew no figure"
