@@ -24,6 +24,7 @@ Taught in: chapters/09_motion_capture.ipynb
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -31,7 +32,15 @@ import numpy.typing as npt
 
 from ..checks import as_finite_array, check_positive
 from ..kinematics import Skeleton
-from ..rotations import quat_from_matrix, quat_multiply, quat_normalize, quat_rotate
+from ..rotations import (
+    euler_from_quat,
+    quat_conjugate,
+    quat_from_matrix,
+    quat_multiply,
+    quat_normalize,
+    quat_rotate,
+    unwrap_euler,
+)
 
 __all__ = ["MAX_CLIP_FRAMES", "MotionClip"]
 
@@ -267,6 +276,101 @@ class MotionClip:
             roots = as_finite_array("root_positions", root_positions)
         q = quat_from_matrix(skeleton.local_rotations(theta, checked=True))
         return cls(skeleton.names, skeleton.parents, skeleton.offsets, roots, q, frame_time)
+
+    def to_poses(
+        self, skeleton: Skeleton, swing_tol: float = 1e-6
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Chapter 06 poses of this clip: the inverse of :meth:`from_poses`.
+
+        Each joint's turn is its local rotation relative to the skeleton's rest rotation,
+        :math:`t_j = \\text{rest}_j^{-1} q_j`. A ball joint's three parameters are the
+        intrinsic XYZ Euler angles of that turn (:func:`sandbox.rotations.euler_from_quat`),
+        made continuous over the frames (:func:`sandbox.rotations.unwrap_euler`). A revolute
+        joint's parameter is the signed angle of the turn's twist about its axis
+        :math:`\\mathbf{a}`, :math:`2\\,\\mathrm{atan2}(\\mathbf{v}\\cdot\\mathbf{a}, s)` for
+        :math:`t = (s, \\mathbf{v})`, also unwrapped; the rest of the turn (its swing off the
+        axis, which a hinge cannot make) is dropped, with a warning giving its largest angle
+        when that exceeds ``swing_tol``. A fixed joint has no parameter.
+
+        Parameters
+        ----------
+        skeleton : Skeleton
+            A chapter 06 skeleton with the same joint names and the same tree (each joint
+            with the same parent); its order may differ from the clip's.
+        swing_tol : float
+            Largest swing (radians) a revolute joint may drop without a warning.
+
+        Returns
+        -------
+        poses : ndarray, shape (F, skeleton.n_dof)
+            Radians; not clamped to the skeleton's limits.
+        root_positions : ndarray, shape (F, 3)
+            The clip's root travel (a copy).
+
+        Warns
+        -----
+        UserWarning
+            A revolute joint whose turns leave its axis by more than ``swing_tol``.
+        GimbalLockWarning
+            A ball joint at gimbal lock (middle Euler angle at ±90°).
+
+        Raises
+        ------
+        ValueError
+            Not a Skeleton, names or parents that differ from the clip's, a negative
+            ``swing_tol``.
+
+        Examples
+        --------
+        >>> from sandbox.kinematics import humanoid
+        >>> fig = humanoid()
+        >>> pose = fig.make_pose({"l_knee": 0.5, "r_hip": [-0.3, 0.1, 0.0]})
+        >>> poses, roots = MotionClip.from_poses(fig, [pose], 1 / 30).to_poses(fig)
+        >>> bool(np.allclose(poses[0], pose, atol=1e-12)), roots.tolist()
+        (True, [[0.0, 0.95, 0.0]])
+
+        Taught in: chapters/09_motion_capture.ipynb
+        """
+        if not isinstance(skeleton, Skeleton):
+            raise ValueError(f"`skeleton` must be a Skeleton; got {type(skeleton).__name__}")
+        swing_tol = check_positive("swing_tol", swing_tol, strict=False)
+        missing = sorted(set(skeleton.names) ^ set(self.names))
+        if missing:
+            raise ValueError(
+                f"`skeleton` must have the clip's joint names; these are in one but not the "
+                f"other: {', '.join(missing[:8])}" + (" ..." if len(missing) > 8 else "")
+            )
+        cols = np.array([self.names.index(n) for n in skeleton.names])
+        for j, col in enumerate(cols):
+            p, cp = int(skeleton.parents[j]), int(self.parents[col])
+            if (p < 0) != (cp < 0) or (p >= 0 and skeleton.names[p] != self.names[cp]):
+                mine = "none" if cp < 0 else repr(self.names[cp])
+                theirs = "none" if p < 0 else repr(skeleton.names[p])
+                raise ValueError(
+                    f"`skeleton` joint {skeleton.names[j]!r} has parent {theirs}; in the clip "
+                    f"its parent is {mine}"
+                )
+        turn = quat_multiply(quat_conjugate(skeleton.rest_rotations), self.rotations[:, cols])
+        poses = np.zeros((self.n_frames, skeleton.n_dof))
+        for j, kind in enumerate(skeleton.joint_types):
+            start = int(skeleton.dof_start[j])
+            if kind == "ball":
+                angles = euler_from_quat(turn[:, j], "XYZ")
+                poses[:, start : start + 3] = unwrap_euler(angles)
+            elif kind == "revolute":
+                s, v = turn[:, j, 0], turn[:, j, 1:]
+                along = v @ skeleton.axes[j]
+                angle = 2.0 * np.arctan2(along, s)
+                poses[:, start] = np.unwrap(np.pi - np.mod(np.pi - angle, 2.0 * np.pi))
+                swing = np.linalg.norm(v - along[:, None] * skeleton.axes[j], axis=-1)
+                largest = float(2.0 * np.arcsin(np.clip(swing, 0.0, 1.0)).max())
+                if largest > swing_tol:
+                    warnings.warn(
+                        f"revolute joint {skeleton.names[j]!r} turns off its axis by up to "
+                        f"{largest:.3g} rad; that swing was dropped",
+                        stacklevel=2,
+                    )
+        return poses, np.array(self.root_positions)
 
     def __repr__(self) -> str:
         return (

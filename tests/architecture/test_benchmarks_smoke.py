@@ -10,6 +10,7 @@ from benchmark_runs import BENCHMARKS, BROWSER_BENCHMARKS, run_benchmark
 SMALL_RUNS = {
     "bench_arclength.py": ["--samples", "3000", "--newton-samples", "2000"],
     "bench_boids.py": ["--sizes", "200", "400", "--brute-limit", "400"],
+    "bench_bvh.py": ["--frames", "1000", "--loop-frames", "20"],
     "bench_face.py": [],
     "bench_ffd.py": ["--vertices", "2000", "--loop-vertices", "100"],
     "bench_ik.py": ["--targets", "5", "--joints", "5"],
@@ -20,6 +21,7 @@ SMALL_RUNS = {
     "bench_quaternion.py": ["--n", "3000", "--loop-n", "1000", "--call-n", "300", "--repeat", "1"],
     "bench_skinning.py": ["--vertices", "2000"],
     "bench_surface_distance.py": ["--vertices", "3000", "--naive-limit", "1000"],
+    "bench_triangulate.py": ["--points", "5000", "--loop-points", "300"],
 }
 
 
