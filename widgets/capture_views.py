@@ -98,17 +98,17 @@ class CaptureStageLab(Lab):
         self.seed = check_int("seed", seed, low=0)
         centre = self.markers.reshape(-1, 3).mean(axis=0)
         self.viewer = Viewer3D(width=width, height=height, target=centre,
-                               camera_position=centre + np.array([6.5, 4.5, 7.5]),
+                               camera_position=centre + np.array([3.6, 2.6, 4.6]),
                                grid_size=12.0, axes_size=0.4)
         self.drawing = SkeletonDrawing(self.viewer, self.performance.skeleton, "performer",
                                        joint_radius=0.03, bone_radius=0.015)
         M = self.markers.shape[1]
         self.true_points = self.viewer.add(p3.Points(
             points_geometry(self.markers[first]),
-            p3.PointsMaterial(color=GRAY, size=0.05), name="markers-true"))
+            p3.PointsMaterial(color=GRAY, size=0.06), name="markers-true"))
         self.seen_points = self.viewer.add(p3.Points(
             points_geometry(np.zeros((M, 3))),
-            p3.PointsMaterial(color=RED, size=0.07), name="markers-seen"))
+            p3.PointsMaterial(color=RED, size=0.09), name="markers-seen"))
         self.frusta = self.viewer.add(p3.LineSegments(
             points_geometry(np.zeros((2, 3))), p3.LineBasicMaterial(color=STEEL_BLUE),
             name="camera-frusta"))

@@ -16,6 +16,7 @@ Taught in: chapters/09_motion_capture.ipynb
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -23,6 +24,7 @@ import ipywidgets as ipw
 import numpy as np
 
 from sandbox.checks import check_in_range, check_positive
+from sandbox.kinematics import Skeleton
 from sandbox.mocap import MotionClip
 
 from .base.lab import ClipView
@@ -35,6 +37,18 @@ __all__ = ["CLIP_COLOURS", "ClipsView", "show_clips"]
 #: Bone colours of the clips, in order.
 CLIP_COLOURS = (DARK_GRAY, STEEL_BLUE, BRICK, CHARCOAL_GRAY)
 _FIGURE_HEIGHT = 1.7  # metres: a clip whose unit is unknown is scaled to this height
+_TRACK_SYNTAX = re.compile(r"[\[\]\.:/]")  # characters a three.js track name cannot hold
+
+
+def _drawable(clip: MotionClip) -> Skeleton:
+    """The clip's skeleton with names a keyframe track can address (a Mixamo rig's
+    ``mixamorig:Hips`` becomes ``mixamorig_Hips``)."""
+    rest = clip.skeleton()
+    names = [_TRACK_SYNTAX.sub("_", name) for name in rest.names]
+    if len(set(names)) != len(names):
+        names = [f"{k}_{name}" for k, name in enumerate(names)]
+    parents = [None if p < 0 else int(p) for p in rest.parents]
+    return Skeleton(names, parents, rest.offsets, joint_types="ball")
 
 
 def _named_clips(clips: Any) -> list[tuple[str, MotionClip]]:
@@ -73,11 +87,14 @@ class ClipsView(ClipView):
         figure at the first frame is about 1.7 m tall if it is much taller or smaller (a
         file in centimetres), else 1.
     spacing : float, optional
-        Distance between two clips along x (m); default 1.2 times the widest figure.
+        Distance between two clips along x (m); default 1.3 times the widest figure, at
+        least 1 m.
     fps : float
         Frames per second of the tracks (5 to 60).
     autoplay : bool
     width, height : int
+    css_class : str
+        One more CSS class (beside ``anima-clips``), for a page to tell two views apart.
 
     Attributes
     ----------
@@ -95,15 +112,15 @@ class ClipsView(ClipView):
     """
 
     def __init__(self, clips: Any, scale: float | None = None, spacing: float | None = None,
-                 fps: float = 30.0,
-                 autoplay: bool = False, width: int = 720, height: int = 400) -> None:
+                 fps: float = 30.0, autoplay: bool = False, width: int = 720,
+                 height: int = 400, css_class: str = "") -> None:
         super().__init__()
         self.clips = _named_clips(clips)
         self.fps = check_in_range("fps", fps, 5.0, 60.0).item()
         self._scale = None if scale is None else check_positive("scale", scale)
         self._placed = self._scene_positions()  # scaled, not yet spread along x
         figure_width = max(float(np.ptp(P[0][:, [0, 2]], axis=0).max()) for P in self._placed)
-        self._spacing = (1.2 * max(figure_width, 0.5) if spacing is None
+        self._spacing = (max(1.3 * figure_width, 1.0) if spacing is None
                          else check_positive("spacing", spacing))
         self._placed = self._scene_positions()
         low = np.min([P.reshape(-1, 3).min(axis=0) for P in self._placed], axis=0)
@@ -115,19 +132,22 @@ class ClipsView(ClipView):
                                grid_size=max(4.0, round(2 * size)), axes_size=0.3)
         self.drawings = []
         for k, (label, clip) in enumerate(self.clips):
-            drawing = SkeletonDrawing(self.viewer, clip.skeleton(), f"clip{k}",
+            drawing = SkeletonDrawing(self.viewer, _drawable(clip), f"clip{k}",
                                       joint_radius=0.025, bone_radius=0.013,
                                       colour=CLIP_COLOURS[k])
             drawing.set_positions(self._placed[k][0])
             self.drawings.append(drawing)
             top = self._placed[k][0]
+            lift = 0.2 + 0.18 * (k % 2)  # every other label higher: long labels do not overlap
             self.viewer.add(label_sprite(f"clip{k}-label", label,
-                                         (float(top[:, 0].mean()), float(high[1]) + 0.25,
-                                          float(top[:, 2].mean())), height=0.12))
+                                         (float(top[:, 0].mean()), float(high[1]) + lift,
+                                          float(top[:, 2].mean())), height=0.11))
         self.readout = ipw.HTML()
         self.readout.add_class("anima-clips-readout")
         self._start_clip(self.viewer, [], autoplay=autoplay, below=[self.readout],
                          css_class="anima-clips")
+        if css_class:
+            self.add_class(css_class)
 
     def _unit(self, clip: MotionClip) -> float:
         """Scene metres per unit of ``clip``."""

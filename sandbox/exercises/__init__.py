@@ -35,6 +35,12 @@ from .lsystem import (
     check_rewrite,
     check_turtle_end,
 )
+from .mocap import (
+    check_crossfade,
+    check_foot_contacts,
+    check_joint_centre,
+    check_triangulation,
+)
 from .motion import (
     check_chord_table,
     check_u_of_s,
@@ -57,9 +63,12 @@ __all__ = [
     "check_cell_rule",
     "check_chord_table",
     "check_composition_order",
+    "check_crossfade",
     "check_fk_two_link",
+    "check_foot_contacts",
     "check_hermite_segment",
     "check_jacobian_column",
+    "check_joint_centre",
     "check_neighbour_counts",
     "check_quat_multiply",
     "check_rewrite",
@@ -68,6 +77,7 @@ __all__ = [
     "check_smoothstep",
     "check_squash_scales",
     "check_tcb_tangents",
+    "check_triangulation",
     "check_turtle_end",
     "check_twist",
     "check_u_of_s",

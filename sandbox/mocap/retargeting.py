@@ -27,6 +27,15 @@ and the less of the original survives: :func:`retarget_errors` measures the cons
 before and after enforcement as the legs grow or shrink, the section's point that large
 changes break the motion.
 
+Copying rotations needs two skeletons with the same rest pose. A real capture has its own
+joint names, its own rest pose (often a T-pose, where the humanoid's arms hang down) and its
+own units (centimetres): :func:`retarget_positions` retargets by positions instead. The
+capture's world joint positions are scaled to the character's size by the ratio of leg
+lengths (hip to knee to ankle, at the first frame), the ground put under the capture's lowest
+ankle, and the character's joint angles fitted to them frame by frame by chapter 06's inverse
+kinematics (:func:`sandbox.mocap.fit_poses`). Where the proportions differ (a shorter torso,
+a longer thigh) the fit cannot meet every joint; its residuals say by how much.
+
 Conventions: y up, the skeletons' length unit, radians; a skeleton's rest pose is its all-zero
 pose; joints matched by name.
 
@@ -42,6 +51,7 @@ Taught in: chapters/09_motion_capture.ipynb
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -49,17 +59,23 @@ import numpy.typing as npt
 
 from ..checks import as_finite_array, check_flag, check_positive
 from ..kinematics import Goal, Skeleton, check_skeleton, humanoid, joint_positions, solve
+from .bvh import BVH
 from .clip import MotionClip
 from .footskate import foot_contacts
+from .joint_centres import fit_poses
 
 __all__ = [
     "MAX_IK_FRAMES",
+    "MIXAMO_TO_HUMANOID",
+    "MOCAPBANK_TO_HUMANOID",
     "ConstraintErrors",
+    "PositionRetarget",
     "RetargetSweep",
     "Retargeted",
     "leg_length",
     "retarget",
     "retarget_errors",
+    "retarget_positions",
     "scaled_humanoid",
 ]
 
@@ -509,3 +525,283 @@ def retarget_errors(clip: MotionClip, scales: npt.ArrayLike, **options: Any) -> 
 
     correction = np.array([r.correction.max() for r in runs])
     return RetargetSweep(values, worst("before"), worst("after"), correction)
+
+
+MOCAPBANK_TO_HUMANOID: Mapping[str, str] = MappingProxyType(
+    {
+        "Hips": "pelvis",
+        "Chest": "spine",
+        "Chest2": "chest",
+        "Neck": "neck",
+        "Head": "head",
+        "LeftShoulder": "l_shoulder",
+        "LeftElbow": "l_elbow",
+        "LeftWrist": "l_wrist",
+        "RightShoulder": "r_shoulder",
+        "RightElbow": "r_elbow",
+        "RightWrist": "r_wrist",
+        "LeftHip": "l_hip",
+        "LeftKnee": "l_knee",
+        "LeftAnkle": "l_ankle",
+        "RightHip": "r_hip",
+        "RightKnee": "r_knee",
+        "RightAnkle": "r_ankle",
+    }
+)
+"""Joints of the 18-joint capture ``mocapbank.bvh`` -> joints of chapter 06's humanoid.
+
+{capture joint: humanoid joint}, read-only. A BVH joint sits where its bone starts, so a
+name is matched by where the joint is at frame 0, not by its label alone: ``Chest`` (10 cm
+above the hips) is the humanoid's ``spine``; ``Chest2``, the parent of the neck and collars,
+its ``chest``; ``Neck`` starts at shoulder height, as the humanoid's ``neck`` does; the
+capture's ``LeftShoulder`` is the shoulder ball joint (its ``LeftCollar``, a clavicle that
+starts at the neck, has no humanoid counterpart and is left out).
+"""
+
+MIXAMO_TO_HUMANOID: Mapping[str, str] = MappingProxyType(
+    {
+        "mixamorig:Hips": "pelvis",
+        "mixamorig:Spine": "spine",
+        "mixamorig:Spine2": "chest",
+        "mixamorig:Neck": "neck",
+        "mixamorig:Head": "head",
+        "mixamorig:HeadTop_End": "head_end",
+        "mixamorig:LeftArm": "l_shoulder",
+        "mixamorig:LeftForeArm": "l_elbow",
+        "mixamorig:LeftHand": "l_wrist",
+        "mixamorig:RightArm": "r_shoulder",
+        "mixamorig:RightForeArm": "r_elbow",
+        "mixamorig:RightHand": "r_wrist",
+        "mixamorig:LeftUpLeg": "l_hip",
+        "mixamorig:LeftLeg": "l_knee",
+        "mixamorig:LeftFoot": "l_ankle",
+        "mixamorig:LeftToeBase": "l_toe",
+        "mixamorig:RightUpLeg": "r_hip",
+        "mixamorig:RightLeg": "r_knee",
+        "mixamorig:RightFoot": "r_ankle",
+        "mixamorig:RightToeBase": "r_toe",
+    }
+)
+"""Joints of the Mixamo rig (``freebvh.bvh``) -> joints of chapter 06's humanoid.
+
+{capture joint: humanoid joint}, read-only; the fingers and eyes are left out. Mixamo names
+its bones, not its joints: ``LeftShoulder`` is the clavicle (it starts beside the neck, left
+out), ``LeftArm`` the upper arm, so the shoulder joint; ``LeftForeArm`` starts at the elbow,
+``LeftHand`` at the wrist, ``LeftUpLeg`` at the hip, ``LeftLeg`` at the knee, ``LeftFoot`` at
+the ankle. ``Spine2``, the parent of the neck and clavicles, is the humanoid's ``chest``
+(``Spine1`` between them is left out).
+"""
+
+_LEG_CHAINS = (("l_hip", "l_knee", "l_ankle"), ("r_hip", "r_knee", "r_ankle"))
+
+
+class PositionRetarget(NamedTuple):
+    """What :func:`retarget_positions` made.
+
+    Attributes
+    ----------
+    clip : MotionClip
+        The motion on the character (its skeleton's names, offsets and rest rotations).
+    poses : ndarray, shape (F, n_dof)
+        The fitted poses (radians), within the character's joint limits.
+    root_positions : ndarray, shape (F, 3)
+        World position of the character's root per frame (the scaled capture root).
+    scale : float
+        Character units per capture unit: the ratio of the two leg lengths.
+    residuals : ndarray, shape (F,)
+        Largest distance between a fitted joint and its target per frame (character units):
+        what inverse kinematics could not meet, mostly where the proportions differ.
+    source_positions : ndarray, shape (F, K, 3)
+        The targets: the capture's mapped joints scaled and put on the ground, in the order
+        of ``mapping``; the root's is placed among the hips as the character's root is
+        (:func:`retarget_positions`).
+    """
+
+    clip: MotionClip
+    poses: np.ndarray
+    root_positions: np.ndarray
+    scale: float
+    residuals: np.ndarray
+    source_positions: np.ndarray
+
+
+def _position_mapping(
+    clip: MotionClip, skeleton: Skeleton, mapping: Mapping[str, str]
+) -> tuple[list[int], list[str]]:
+    """Clip joint indices and skeleton joint names of ``mapping``, checked."""
+    if not isinstance(mapping, Mapping) or not mapping:
+        raise ValueError(
+            "`mapping` must be a non-empty dict {capture joint: character joint}; "
+            f"got {mapping!r:.200}"
+        )
+    for source, name in mapping.items():
+        if source not in clip.names:
+            raise ValueError(
+                f"`mapping` names {source!r}, not a joint of the clip; its joints: "
+                f"{', '.join(clip.names[:12])}"
+            )
+        skeleton.index(name, f"mapping[{source!r}]")
+    names = [str(n) for n in mapping.values()]
+    if len(set(names)) != len(names):
+        twice = sorted({n for n in names if names.count(n) > 1})
+        raise ValueError(f"`mapping` must not send two joints to one; {twice} repeat")
+    missing = [n for chain in _LEG_CHAINS for n in chain if n not in names]
+    root = skeleton.names[skeleton.root]
+    if root not in names:
+        missing.insert(0, root)
+    if missing:
+        raise ValueError(
+            f"`mapping` must give the character's root and legs a capture joint (they place "
+            f"the root and measure the scale); missing: {', '.join(missing)}"
+        )
+    return [clip.index(s) for s in mapping], names
+
+
+def _hip_frames(points: np.ndarray, hips: tuple[int, int], spine: int) -> np.ndarray:
+    """Midpoints and frames of the hips, (..., 4, 3): the midpoint of the two hips, then
+    the unit axes x (right hip to left hip), y (towards the spine, square to x), z = x × y."""
+    left, right = points[..., hips[0], :], points[..., hips[1], :]
+    mid = 0.5 * (left + right)
+    x = left - right
+    x /= np.linalg.norm(x, axis=-1, keepdims=True)
+    up = points[..., spine, :] - mid
+    y = up - (up * x).sum(axis=-1, keepdims=True) * x
+    y /= np.linalg.norm(y, axis=-1, keepdims=True)
+    return np.stack([mid, x, y, np.cross(x, y)], axis=-2)
+
+
+def _chain_length(points: np.ndarray) -> float:
+    """Length of the polyline through points (n, 3)."""
+    return float(np.linalg.norm(np.diff(points, axis=0), axis=-1).sum())
+
+
+def retarget_positions(
+    clip: MotionClip | BVH,
+    mapping: Mapping[str, str],
+    skeleton: Skeleton | None = None,
+    frames: slice | None = None,
+) -> PositionRetarget:
+    """Play a capture with other joint names, rest pose and units on a character, by
+    fitting the character's joints to the capture's scaled joint positions.
+
+    With :math:`s = \\ell_\\text{character} / \\ell_\\text{capture}`, the ratio of the leg
+    lengths (hip to knee to ankle, the mean of both legs; the capture's at its first frame,
+    the character's at rest), every mapped capture joint :math:`p` becomes the target
+
+    .. math::
+
+        x' = s\\,x, \\qquad z' = s\\,z, \\qquad y' = s\\,(y - y_a) + h_a,
+
+    where :math:`y_a` is the height of the capture's lower ankle at its first frame and
+    :math:`h_a` the character's ankle height above the ground at rest: the root's travel is
+    scaled with the body, and the capture's ground goes under the character's feet. A
+    capture's root joint need not sit where the character's does among its hips (mocapbank's
+    ``Hips`` is level with its hip joints, the humanoid's pelvis 5 cm above them), so the
+    root's target is not the capture's root itself but the point that has the character's
+    rest place in the frame of the capture's hips: the midpoint of the two hips, x towards
+    the left hip, y towards the root's other mapped child (the spine), square to x. The
+    character's root is put on that target and its joint angles fitted to the others frame by
+    frame (:func:`sandbox.mocap.fit_poses`, chapter 06's damped least squares, each frame
+    started from the previous one). Positions, not rotations, are matched, so the two rest
+    poses may differ (a T-pose capture on a figure whose arms hang down).
+
+    Parameters
+    ----------
+    clip : MotionClip or BVH
+        The capture (a BVH is converted by :meth:`BVH.to_clip`).
+    mapping : dict {capture joint: character joint}
+        For example :data:`MOCAPBANK_TO_HUMANOID`; it must reach the character's root and
+        both legs (``l_hip``, ``l_knee``, ``l_ankle`` and the right ones).
+    skeleton : Skeleton, optional
+        The character, with chapter 06's humanoid leg names; default
+        :func:`sandbox.kinematics.humanoid`.
+    frames : slice, optional
+        The frames to fit (``slice(None, None, 2)``: every second one, half the time); the
+        scale and the ground are always measured at the clip's frame 0, so pieces of one
+        clip line up. Default: all.
+
+    Returns
+    -------
+    PositionRetarget
+        Its clip's frame time is the capture's times the slice's step.
+
+    Raises
+    ------
+    ValueError
+        Not a clip, BVH or Skeleton; a mapping that names an unknown joint, sends two
+        joints to one, misses the root or a leg joint, or has hips that coincide; ``frames``
+        not a slice, selecting nothing or stepping backwards; as
+        :func:`sandbox.mocap.fit_poses` (more than its frame limit).
+
+    Examples
+    --------
+    A capture in centimetres of the humanoid at rest, its names prefixed:
+
+    >>> from sandbox.kinematics import humanoid
+    >>> fig = humanoid()
+    >>> cm = fig.with_offsets(100 * np.asarray(fig.offsets))
+    >>> still = MotionClip.from_poses(cm, np.zeros((2, cm.n_dof)), 1 / 30)
+    >>> still = MotionClip(["cap_" + n for n in still.names], still.parents, still.offsets,
+    ...                    still.root_positions, still.rotations, still.frame_time)
+    >>> out = retarget_positions(still, {"cap_" + n: n for n in fig.names})
+    >>> round(out.scale, 6), out.root_positions[0].round(6).tolist()
+    (0.01, [0.0, 0.95, 0.0])
+
+    Taught in: chapters/09_motion_capture.ipynb
+    """
+    if isinstance(clip, BVH):
+        clip = clip.to_clip()
+    if not isinstance(clip, MotionClip):
+        raise ValueError(f"`clip` must be a MotionClip or a BVH; got {type(clip).__name__}")
+    target = humanoid() if skeleton is None else check_skeleton("skeleton", skeleton)
+    sources, names = _position_mapping(clip, target, mapping)
+    if frames is None:
+        frames = slice(None)
+    if not isinstance(frames, slice):
+        raise ValueError(f"`frames` must be a slice, such as slice(0, 100, 2); got {frames!r}")
+    picked = range(clip.n_frames)[frames]
+    if len(picked) == 0 or picked.step < 0:
+        raise ValueError(
+            f"`frames` must select at least one of the {clip.n_frames} frames, forwards; "
+            f"got {frames!r}"
+        )
+
+    world = clip.world_positions()
+    first = world[0]
+    legs = [[sources[names.index(n)] for n in chain] for chain in _LEG_CHAINS]
+    rest = joint_positions(target, target.rest_pose())
+    ours = [[target.index(n) for n in chain] for chain in _LEG_CHAINS]
+    scale = float(
+        np.mean([_chain_length(rest[c]) for c in ours])
+        / np.mean([_chain_length(first[c]) for c in legs])
+    )
+    ankles = [chain[-1] for chain in legs]
+    ankle_height = float(_rest_heights(target)[[c[-1] for c in ours]].mean())
+    goals = scale * world[np.asarray(picked)][:, sources]
+    goals[..., 1] += ankle_height - scale * float(first[ankles, 1].min())
+
+    # the root's target: at the character's place relative to the capture's hips and
+    # spine (a capture's root joint need not sit where the character's does among its hips)
+    spines = [
+        names.index(n)
+        for j, n in enumerate(target.names)
+        if target.parents[j] == target.root and n in names and n not in ("l_hip", "r_hip")
+    ]
+    if spines:
+        hips = (names.index("l_hip"), names.index("r_hip"))
+        at_rest = _hip_frames(rest[[target.index(n) for n in names]], hips, spines[0])
+        place = at_rest[1:] @ (rest[target.root] - at_rest[0])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            moving = _hip_frames(goals, hips, spines[0])
+        if not np.isfinite(moving).all():
+            raise ValueError(
+                "`mapping`: the capture's joints mapped to l_hip and r_hip coincide, or line "
+                "up with the spine, at some frame: no frame of the hips to place the root in"
+            )
+        k_root = names.index(target.names[target.root])
+        goals[:, k_root] = moving[:, 0] + np.einsum("fij,i->fj", moving[:, 1:], place)
+
+    fit = fit_poses(target, goals, names)
+    frame_time = clip.frame_time * picked.step
+    moved = MotionClip.from_poses(target, fit.poses, frame_time, fit.root_positions)
+    return PositionRetarget(moved, fit.poses, fit.root_positions, scale, fit.residuals, goals)

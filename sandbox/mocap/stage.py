@@ -38,6 +38,7 @@ __all__ = [
     "capture",
     "error_by_cameras",
     "frustum",
+    "identity_kept",
     "stage_cameras",
 ]
 
@@ -219,3 +220,25 @@ def frustum(camera: Camera, depth: float = 0.6) -> np.ndarray:
     rays = pixels @ np.linalg.inv(camera.K).T  # camera coordinates, z = 1
     corners = (d * rays - camera.t) @ camera.R  # X = R^T (X_cam - t)
     return np.vstack([camera.center, corners])
+
+
+def identity_kept(labels: npt.ArrayLike, source: npt.ArrayLike | None = None) -> float:
+    """Share of (frame, track) pairs that still hold the marker they started with.
+
+    ``labels`` (F, M) is :attr:`~sandbox.mocap.OpticalReadings.labels`, the true marker in
+    each reported slot. Without ``source`` the tracks are the reported slots; with the
+    ``source`` (F, M) of :func:`~sandbox.mocap.relabel` (the slot each track took, -1 where
+    it had none) they are the relabelled tracks, and a frame without a point counts as kept.
+    """
+    slots = np.asarray(labels)
+    if slots.ndim != 2 or not np.issubdtype(slots.dtype, np.integer):
+        raise ValueError(
+            f"`labels` must be integers of shape (F, M); got {slots.dtype} {slots.shape}"
+        )
+    if source is None:
+        return float((slots == slots[0]).mean())
+    took = np.asarray(source)
+    if took.shape != slots.shape or not np.issubdtype(took.dtype, np.integer):
+        raise ValueError(f"`source` must be integers of shape {slots.shape}; got {took.shape}")
+    held = np.take_along_axis(slots, np.maximum(took, 0), axis=1)
+    return float(((held == held[0]) | (took < 0)).mean())

@@ -61,6 +61,16 @@ def test_bad_arguments_name_the_parameter(clip, kwargs, word):
 
 
 def test_css_classes(clip):
-    view = ClipsView(clip)
-    assert "anima-clips" in view._dom_classes
+    view = ClipsView(clip, css_class="anima-clips-walk")
+    assert "anima-clips" in view._dom_classes and "anima-clips-walk" in view._dom_classes
     assert "anima-clips-readout" in view.readout._dom_classes
+
+
+def test_a_rig_whose_names_hold_track_syntax_is_drawn_under_safe_names(clip):
+    rig = MotionClip([f"rig:{name}" for name in clip.names], clip.parents, clip.offsets,
+                     clip.root_positions, clip.rotations, clip.frame_time)
+    view = ClipsView(rig)
+    names = {t.name for t in view.player.tracks}
+    assert "clip0-rig_l_knee.position" in names
+    np.testing.assert_allclose(view.state["positions"][0], ClipsView(clip).state["positions"][0],
+                               atol=1e-12)

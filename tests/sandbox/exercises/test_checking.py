@@ -28,11 +28,11 @@ def wrong(*args):
 
 
 def test_the_table_holds_every_checker_with_cases():
-    # all 22 checkers but smoothstep (``samples``, tested below), the cell rule (which
+    # all 26 checkers but smoothstep (``samples``, tested below), the cell rule (which
     # always runs its 18 cases) and the composition-order question (a letter, no cases)
     others = {"check_smoothstep", "check_cell_rule", "check_composition_order"}
     assert sorted(set(exercises.__all__) - others - {"CheckResult"}) == CHECKERS_WITH_CASES
-    assert len(CHECKERS_WITH_CASES) == 19
+    assert len(CHECKERS_WITH_CASES) == 23
 
 
 @pytest.mark.parametrize("name", CHECKERS_WITH_CASES)

@@ -208,3 +208,142 @@ def test_too_many_frames_to_enforce_are_refused(clip, monkeypatch):
     with pytest.raises(ValueError, match="MAX_IK_FRAMES"):
         retarget(clip, humanoid())
     assert retarget(clip, humanoid(), enforce=False).clip.n_frames == clip.n_frames
+
+
+# --- retargeting real captures by positions -------------------------------------------------
+# Measured on the two files (every 3rd frame of mocapbank.bvh, all of freebvh.bvh): the
+# largest IK miss is 0.164 m and 0.075 m, the mean distance of a mapped joint to its target
+# 0.052 m and 0.025 m, against 0.24 m and 0.19 m for the humanoid standing at rest on the
+# same root. The misses are the proportions: mocapbank's torso is 12 cm shorter than the
+# humanoid's once the legs are scaled to match, and its thigh is 1.26 times its shin (the
+# humanoid's 1.02). The bounds below leave about 20 % over those figures.
+
+from itertools import pairwise  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from sandbox.mocap import (  # noqa: E402
+    MIXAMO_TO_HUMANOID,
+    MOCAPBANK_TO_HUMANOID,
+    read_bvh,
+    retarget_positions,
+)
+
+BVH_DIR = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "bvh"
+LEGS = (("l_hip", "l_knee", "l_ankle"), ("r_hip", "r_knee", "r_ankle"))
+# file, mapping, frames fitted, largest miss, mean miss, ankle-height miss on the ground
+CAPTURES = {
+    "mocapbank": ("mocapbank.bvh", MOCAPBANK_TO_HUMANOID, slice(None, None, 3), 0.2, 0.065, 0.055),
+    "freebvh": ("freebvh.bvh", MIXAMO_TO_HUMANOID, None, 0.09, 0.03, 0.01),
+}
+
+
+def real_bvh(name):
+    path = BVH_DIR / name
+    if not path.is_file():
+        pytest.fail(f"the real capture {name} is missing: expected at {path.resolve()} (the "
+                    "shared data folder beside the repository)")
+    return read_bvh(path)
+
+
+@pytest.fixture(scope="module", params=sorted(CAPTURES))
+def real(request):
+    file, mapping, frames, *bounds = CAPTURES[request.param]
+    bvh = real_bvh(file)
+    return bvh, mapping, frames, bounds, retarget_positions(bvh, mapping, frames=frames)
+
+
+def test_the_mappings_name_joints_of_both_skeletons():
+    fig = humanoid()
+    for file, mapping, *_ in CAPTURES.values():
+        bvh = real_bvh(file)
+        assert set(mapping) <= set(bvh.joints), set(mapping) - set(bvh.joints)
+        assert set(mapping.values()) <= set(fig.names)
+        assert len(set(mapping.values())) == len(mapping)
+        assert not any("Hand" in k and k.endswith(("1", "2", "3", "4")) for k in mapping)
+    with pytest.raises(TypeError):
+        MOCAPBANK_TO_HUMANOID["Hips"] = "spine"  # read-only
+
+
+def test_scale_and_ground_follow_the_first_frame(real):
+    bvh, mapping, frames, _, out = real
+    world = bvh.world_positions()  # the file's reader, not the clip's
+    names = list(mapping.values())
+    source = {v: k for k, v in mapping.items()}
+    legs = [sum(np.linalg.norm(world[0, bvh.index(source[a])] - world[0, bvh.index(source[b])])
+                for a, b in pairwise(chain)) for chain in LEGS]
+    assert out.scale == pytest.approx(0.85 / np.mean(legs), rel=1e-12)  # humanoid: 0.43 + 0.42
+    picked = np.arange(bvh.n_frames)[frames if frames else slice(None)]
+    k = [names.index(n) for n in ("l_ankle", "r_ankle")]
+    assert out.source_positions[0, k, 1].min() == pytest.approx(0.05, abs=1e-12)
+    j = [bvh.index(source[n]) for n in ("l_ankle", "r_ankle")]
+    np.testing.assert_allclose(out.source_positions[:, k], out.scale * world[picked][:, j]
+                               + [0, 0.05 - out.scale * world[0, j, 1].min(), 0], atol=1e-9)
+    assert out.clip.n_frames == len(picked) == out.residuals.shape[0]
+    assert out.clip.frame_time == pytest.approx(bvh.frame_time * (frames.step if frames else 1))
+
+
+def test_the_fit_follows_the_scaled_capture(real):
+    _, mapping, _, (worst, mean, _), out = real
+    fig = humanoid()
+    joints = [fig.index(n) for n in mapping.values()]
+    fitted = out.clip.world_positions()[:, joints]
+    miss = np.linalg.norm(fitted - out.source_positions, axis=-1)
+    np.testing.assert_allclose(miss.max(axis=1), out.residuals, atol=1e-9)
+    assert out.residuals.max() < worst and miss.mean() < mean
+    # the humanoid at rest on the same root, for scale: the fit is far closer
+    rest = joint_positions(fig, np.zeros(fig.n_dof))[joints]
+    standing = rest - rest[0] + out.root_positions[:, None]
+    assert miss.mean() < 0.3 * np.linalg.norm(standing - out.source_positions, axis=-1).mean()
+    assert np.all((out.poses >= fig.lower) & (out.poses <= fig.upper))
+
+
+def test_the_feet_stay_on_the_ground_where_the_capture_s_do(real):
+    _, mapping, _, (*_, ankle_miss), out = real
+    names = list(mapping.values())
+    k = [names.index(n) for n in ("l_ankle", "r_ankle")]
+    fig = humanoid()
+    ankles = out.clip.world_positions()[:, [fig.index("l_ankle"), fig.index("r_ankle")], 1]
+    target = out.source_positions[:, k, 1]
+    down = target < 0.05 + 0.02  # the capture's ankle within 2 cm of its standing height
+    assert down.mean() > 0.5  # both captures stand or walk: most of the time a foot is down
+    assert np.abs(ankles - target)[down].max() < ankle_miss
+    assert ankles[down].min() > 0.0  # not through the floor
+
+
+def test_the_humanoid_retargeted_onto_itself_is_recovered():
+    clip = walk(n_steps=2, frame_time=1 / 30).clip()
+    fig = humanoid()
+    out = retarget_positions(clip, {n: n for n in fig.names})
+    assert out.scale == pytest.approx(1.0, rel=1e-12)
+    np.testing.assert_allclose(out.clip.world_positions(), clip.world_positions(), atol=1e-4)
+    np.testing.assert_allclose(out.root_positions, clip.root_positions, atol=1e-12)
+    assert out.residuals.max() < 1e-4
+
+
+@pytest.mark.parametrize("change, word", [
+    ({"clip": "mocapbank"}, "`clip`"),
+    ({"skeleton": "humanoid"}, "skeleton"),
+    ({"mapping": [("pelvis", "pelvis")]}, "mapping"),
+    ({"mapping": {}}, "mapping"),
+    ({"mapping": {"tail": "pelvis"}}, "mapping"),
+    ({"mapping": {"pelvis": "tail"}}, r"mapping\['pelvis'\]"),
+    ({"mapping": {"pelvis": "pelvis", "l_hip": "pelvis"}}, "repeat"),
+    ({"mapping": {"pelvis": "pelvis", "l_hip": "l_hip"}}, "missing: l_knee"),
+    ({"frames": [0, 1]}, "frames"),
+    ({"frames": slice(5, 5)}, "frames"),
+    ({"frames": slice(None, None, -1)}, "frames"),
+])
+def test_retarget_positions_bad_input_names_the_parameter(clip, change, word):
+    args = {"clip": clip.frames(0, 3), "mapping": {n: n for n in clip.names}}
+    args.update(change)
+    with pytest.raises(ValueError, match=word):
+        retarget_positions(**args)
+
+
+def test_hips_that_coincide_cannot_place_the_root():
+    # mocapbank's two collars start at one point: as hips they give the pelvis no frame
+    bvh = real_bvh("mocapbank.bvh")
+    mapping = {k: v for k, v in MOCAPBANK_TO_HUMANOID.items() if v not in ("l_hip", "r_hip")}
+    mapping.update(LeftCollar="l_hip", RightCollar="r_hip")
+    with pytest.raises(ValueError, match="coincide"):
+        retarget_positions(bvh, mapping, frames=slice(0, 2))

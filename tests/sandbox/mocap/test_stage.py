@@ -11,6 +11,10 @@ from sandbox.mocap import (
     capture,
     error_by_cameras,
     frustum,
+    identity_kept,
+    optical_readings,
+    relabel,
+    triangulate,
     skin_markers,
     stage_cameras,
     walk,
@@ -87,3 +91,24 @@ def test_cameras_are_nested_and_frusta_project_onto_the_image_corners():
 def test_bad_input_names_the_parameter(take, call, word):
     with pytest.raises(ValueError, match=word):
         call(take[1])
+
+
+def test_identity_kept_counts_the_slots_and_the_tracks_that_keep_their_marker():
+    labels = np.array([[0, 1, 2], [0, 1, 2], [1, 0, 2], [1, 0, 2]])  # 0 and 1 swap at frame 2
+    assert identity_kept(labels) == pytest.approx(8 / 12)
+    undone = np.array([[0, 1, 2], [0, 1, 2], [1, 0, 2], [1, 0, -1]])  # a tracker's slots
+    assert identity_kept(labels, undone) == 1.0
+    assert identity_kept(labels, np.zeros((4, 3), dtype=int)) == 0.5  # all on slot 0
+    with pytest.raises(ValueError, match="source"):
+        identity_kept(labels, np.zeros((2, 3), dtype=int))
+
+
+def test_relabelling_undoes_the_optical_models_swaps(take):
+    performance, _ = take
+    markers, _ = skin_markers(performance)
+    cams = stage_cameras(6, markers.reshape(-1, 3).mean(axis=0))
+    seen = optical_readings(cams, markers, 0.3, 0, swap_distance=0.06)
+    assert len(seen.swaps) > 0 and identity_kept(seen.labels) < 0.99
+    found = triangulate(cams, seen.pixels, seen.visible)
+    tracks = relabel(found.points, found.valid, max_jump=0.04)
+    assert identity_kept(seen.labels, tracks.source) == 1.0
