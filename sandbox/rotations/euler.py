@@ -32,7 +32,7 @@ import numpy.typing as npt
 
 from ..checks import as_finite_array, check_flag
 from .conversions import quat_from_matrix
-from .quaternion import check_quat, quat_from_axis_angle, quat_multiply
+from .quaternion import check_quat, quat_multiply
 
 __all__ = [
     "EULER_ORDERS",
@@ -238,7 +238,14 @@ def quat_from_euler(
     """
     axes = _check_order(order)
     theta = _check_angles(angles, degrees)
-    quats = [quat_from_axis_angle(_AXES[axes[k]], theta[..., k]) for k in range(3)]
+    half = 0.5 * theta
+    cos, sin = np.cos(half), np.sin(half)
+    quats = []
+    for k in range(3):  # q_A(theta) = [cos(theta/2); sin(theta/2) e_A], built directly
+        q = np.zeros((*theta.shape[:-1], 4))
+        q[..., 0] = cos[..., k]
+        q[..., 1 + axes[k]] = sin[..., k]
+        quats.append(q)
     if not check_flag("intrinsic", intrinsic):
         quats = quats[::-1]
     return quat_multiply(quat_multiply(quats[0], quats[1]), quats[2])
