@@ -39,6 +39,7 @@ from sandbox.mocap import (
     error_by_cameras,
     fill_gaps,
     filter_effect,
+    foot_speed,
     frustum,
     joint_centres_from_pairs,
     joint_centres_from_single,
@@ -348,7 +349,7 @@ def foot_skate_figure(
         (("before", perf, cleanup.before[foot]), ("after", fixed, cleanup.after[foot]))
     ):
         p = motion.joint_positions([foot])[:, 0]
-        speed = np.hypot(np.gradient(p[:, 0], dt), np.gradient(p[:, 2], dt))
+        speed = foot_speed(p, dt, horizontal=True)
         top, bottom = grid[:, column]
         top.plot(t, p[:, 1], color=BLUE, lw=1.4)
         bottom.plot(t, speed, color=BRICK, lw=1.4)

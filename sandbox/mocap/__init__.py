@@ -32,6 +32,7 @@ from .footskate import (
     contact_intervals,
     foot_contacts,
     foot_skate,
+    foot_speed,
 )
 from .joint_centres import (
     PoseFit,
@@ -128,6 +129,7 @@ __all__ = [
     "fit_poses",
     "foot_contacts",
     "foot_skate",
+    "foot_speed",
     "FootSkate",
     "frustum",
     "heading",

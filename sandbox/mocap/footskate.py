@@ -34,7 +34,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from ..checks import check_choice, check_int, check_positive
+from ..checks import check_choice, check_flag, check_int, check_positive
 from ..kinematics import Goal, Skeleton, check_skeleton, forward_kinematics_vectorized, solve
 from ..rotations import quat_from_matrix
 from ..vectors import bounded_real, check_frames, row_norms
@@ -48,6 +48,7 @@ __all__ = [
     "contact_intervals",
     "foot_contacts",
     "foot_skate",
+    "foot_speed",
 ]
 
 MAX_CLEAN_FRAMES = 20_000
@@ -192,8 +193,23 @@ def foot_contacts(
     ground = bounded_real("ground", ground)
     if p.shape[0] < 2:
         return np.asarray(p[:, 1] - ground <= height_tol)
-    speed = row_norms(np.gradient(p, frame_time, axis=0))
+    speed = foot_speed(p, frame_time, horizontal=False)
     return np.asarray((p[:, 1] - ground <= height_tol) & (speed <= speed_tol))
+
+
+def foot_speed(positions: npt.ArrayLike, frame_time: float, horizontal: bool = False) -> np.ndarray:
+    """A foot's speed at every frame (m/s), shape (F,), by central differences in time
+    (one-sided at the ends); with ``horizontal`` only over the ground (x, z), the speed of
+    a slide.
+
+    Taught in: chapters/09_motion_capture.ipynb
+    """
+    p = _check_positions(positions)
+    dt = check_positive("frame_time", frame_time)
+    velocity = np.gradient(p, dt, axis=0) if p.shape[0] > 1 else np.zeros_like(p)
+    if check_flag("horizontal", horizontal):
+        velocity = velocity[:, [0, 2]]
+    return row_norms(velocity)
 
 
 def foot_skate(positions: npt.ArrayLike, contacts: npt.ArrayLike, frame_time: float) -> FootSkate:

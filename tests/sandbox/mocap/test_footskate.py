@@ -14,6 +14,7 @@ from sandbox.mocap import (
     contact_intervals,
     foot_contacts,
     foot_skate,
+    foot_speed,
     walk,
 )
 from sandbox.mocap import footskate as footskate_module
@@ -177,3 +178,13 @@ def test_bad_input_names_the_parameter(walks, monkeypatch):
     monkeypatch.setattr(footskate_module, "MAX_CLEAN_FRAMES", 4)
     with pytest.raises(ValueError, match="MAX_CLEAN_FRAMES"):
         clean_foot_skate(sk, poses, roots)
+
+
+def test_foot_speed_is_the_closed_form_on_a_straight_slide():
+    t = np.arange(30) / 60
+    moving = np.c_[0.3 * t, 0.1 + 0.2 * t, -0.4 * t]  # constant velocity (0.3, 0.2, -0.4) m/s
+    np.testing.assert_allclose(foot_speed(moving, 1 / 60), np.sqrt(0.29), atol=1e-12)
+    np.testing.assert_allclose(foot_speed(moving, 1 / 60, horizontal=True), 0.5, atol=1e-12)
+    assert foot_speed(moving[:1], 1 / 60).tolist() == [0.0]
+    with pytest.raises(ValueError, match="frame_time"):
+        foot_speed(moving, 0.0)
