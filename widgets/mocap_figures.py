@@ -420,12 +420,12 @@ def pose_distance_figure(
     fig = StaticFigure(figsize=figsize, dpi=100)
     ax = fig.subplots()
     image = ax.imshow(D, origin="lower", aspect="auto", cmap="viridis")
-    fig.colorbar(image, ax=ax, label="pose distance (m)")
+    fig.colorbar(image, ax=ax, label="pose distance (the clips' length unit)")
     n = check_int("blend_frames", blend_frames, low=1)
     ax.plot([cut.frame_b, cut.frame_b + n - 1], [cut.frame_a, cut.frame_a + n - 1], "-",
             color=VERMILION, lw=2.0)
     ax.plot(cut.frame_b, cut.frame_a, "o", mfc="none", mec=VERMILION, ms=9, mew=2,
-            label=f"cut: a {cut.frame_a} -> b {cut.frame_b}, mean {cut.distance:.3f} m")
+            label=f"cut: a {cut.frame_a} -> b {cut.frame_b}, mean {cut.distance:.3g}")
     ax.set(xlabel="frame of clip b", ylabel="frame of clip a")
     ax.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
