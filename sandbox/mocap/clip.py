@@ -34,11 +34,10 @@ from ..checks import as_finite_array, check_positive
 from ..kinematics import Skeleton
 from ..rotations import (
     euler_from_quat,
+    matrix_from_quat,
     quat_conjugate,
     quat_from_matrix,
     quat_multiply,
-    quat_normalize,
-    quat_rotate,
     unwrap_euler,
 )
 
@@ -192,24 +191,29 @@ class MotionClip:
 
     # -- forward kinematics ------------------------------------------------------------------
     def world_rotations(self) -> np.ndarray:
-        """World orientation of every joint at every frame, shape (F, J, 4)."""
-        return self._world()[0]
+        """World orientation of every joint at every frame, shape (F, J, 4) (s >= 0)."""
+        return quat_from_matrix(self._world()[0])
 
     def world_positions(self) -> np.ndarray:
         """World position of every joint at every frame, shape (F, J, 3)."""
         return self._world()[1]
 
     def _world(self) -> tuple[np.ndarray, np.ndarray]:
+        """World rotation matrices (F, J, 3, 3) and positions (F, J, 3): the local rotations
+        turned into matrices once, then one batched matrix product per joint (cheaper than
+        quaternion products, each of which checks its operands)."""
         F, J = self.n_frames, self.n_joints
-        Rw = np.empty((F, J, 4))
-        xw = np.empty((F, J, 3))
-        Rw[:, 0] = self.rotations[:, 0]
-        xw[:, 0] = self.root_positions
+        # joint-major (J, F, ...) so that every joint's frames are one contiguous block
+        local = np.ascontiguousarray(matrix_from_quat(self.rotations).transpose(1, 0, 2, 3))
+        Rw = np.empty((J, F, 3, 3))
+        xw = np.empty((J, F, 3))
+        Rw[0] = local[0]
+        xw[0] = self.root_positions
         for j in range(1, J):  # parents come first
             p = self.parents[j]
-            xw[:, j] = xw[:, p] + quat_rotate(Rw[:, p], self.offsets[j])
-            Rw[:, j] = quat_multiply(Rw[:, p], self.rotations[:, j])
-        return quat_normalize(Rw), xw
+            np.add(xw[p], Rw[p] @ self.offsets[j], out=xw[j])
+            np.matmul(Rw[p], local[j], out=Rw[j])
+        return Rw.transpose(1, 0, 2, 3), xw.transpose(1, 0, 2)
 
     # -- new clips from this one ------------------------------------------------------------
     def frames(self, start: int = 0, stop: int | None = None, step: int = 1) -> MotionClip:

@@ -32,7 +32,7 @@ import numpy.typing as npt
 
 from ..checks import as_finite_array, check_flag
 from .conversions import quat_from_matrix
-from .quaternion import check_quat, quat_multiply
+from .quaternion import check_quat
 
 __all__ = [
     "EULER_ORDERS",
@@ -240,15 +240,32 @@ def quat_from_euler(
     theta = _check_angles(angles, degrees)
     half = 0.5 * theta
     cos, sin = np.cos(half), np.sin(half)
-    quats = []
-    for k in range(3):  # q_A(theta) = [cos(theta/2); sin(theta/2) e_A], built directly
-        q = np.zeros((*theta.shape[:-1], 4))
-        q[..., 0] = cos[..., k]
-        q[..., 1 + axes[k]] = sin[..., k]
-        quats.append(q)
+    turns = [(axes[k], cos[..., k], sin[..., k]) for k in range(3)]
     if not check_flag("intrinsic", intrinsic):
-        quats = quats[::-1]
-    return quat_multiply(quat_multiply(quats[0], quats[1]), quats[2])
+        turns = turns[::-1]
+    # q_A q_B q_C, each factor [cos(theta/2); sin(theta/2) e_A] multiplied in as it is: the
+    # elementary factors need a fraction of a general Hamilton product's work
+    axis, c, s = turns[0]
+    q = np.zeros((*theta.shape[:-1], 4))
+    q[..., 0] = c
+    q[..., 1 + axis] = s
+    for axis, c, s in turns[1:]:
+        q = _times_elementary(q, axis, c, s)
+    return q
+
+
+def _times_elementary(q: np.ndarray, axis: int, c: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """The Hamilton product q [c; s e_a] of quaternions q (..., 4) and an elementary turn
+    about coordinate axis a: [q0 c - s v_a;  c v + q0 s e_a + s (v x e_a)], written out per
+    component (b and d are the axes after a in cyclic order)."""
+    b, d = (axis + 1) % 3, (axis + 2) % 3
+    out = np.empty_like(q)
+    out[..., 0] = q[..., 0] * c - q[..., 1 + axis] * s
+    out[..., 1 + axis] = q[..., 1 + axis] * c + q[..., 0] * s
+    # v x e_a has component b = v_d and component d = -v_b (e_b x e_a = -e_d, e_d x e_a = e_b)
+    out[..., 1 + b] = q[..., 1 + b] * c + q[..., 1 + d] * s
+    out[..., 1 + d] = q[..., 1 + d] * c - q[..., 1 + b] * s
+    return out
 
 
 def _euler_from_unit_quat(
