@@ -1,6 +1,7 @@
 """The motion capture checkers accept correct answers (written as a student would), explain
 the usual wrong ones, and turn a broken answer into a failing verdict."""
 
+import checker_contract as contract
 import numpy as np
 import pytest
 
@@ -305,40 +306,25 @@ def test_a_broken_answer_gets_a_failing_verdict(checker, right, broken, words):
 @pytest.mark.parametrize("checker, right", FUNCTION_CHECKERS[:2] + FUNCTION_CHECKERS[3:])
 @pytest.mark.parametrize("bad", [np.nan, np.inf])
 def test_nan_or_infinity_is_named(checker, right, bad):
-    with np.errstate(invalid="ignore"):
-        result = checker(lambda *a: np.asarray(right(*a), dtype=float) * bad)
-    assert not result.passed and "NaN or infinity" in result.message, result.message
+    contract.assert_nan_or_infinity_is_named(checker, right, bad)
 
 
 @pytest.mark.parametrize("checker, right", FUNCTION_CHECKERS)
 def test_the_shape_message_says_what_to_return(checker, right):
-    message = checker(lambda *a: np.zeros(5)).message
-    assert "your function must return" in message and "got shape (5,)" in message
+    contract.assert_the_shape_message_says_what_to_return(checker)
 
 
 @pytest.mark.parametrize("checker, right", FUNCTION_CHECKERS)
 @pytest.mark.parametrize("fn", [3.0, None, "my_function"])
 def test_something_that_is_not_a_function_is_refused_by_name(checker, right, fn):
-    with pytest.raises(TypeError, match="`fn` must be your function"):
-        checker(fn)
+    contract.assert_a_non_function_is_refused_by_name(checker, fn)
 
 
 @pytest.mark.parametrize("checker, right", FUNCTION_CHECKERS)
 def test_the_case_count_and_seed_are_checked(checker, right):
-    with pytest.raises(ValueError, match="`cases` must be an integer >= 1"):
-        checker(right, cases=0)
-    with pytest.raises(ValueError, match="`seed`"):
-        checker(right, seed=-1)
-    assert checker(right, cases=1, seed=np.random.default_rng(4)).passed
+    contract.assert_the_case_count_and_seed_are_checked(checker, right)
 
 
 @pytest.mark.parametrize("checker, right", FUNCTION_CHECKERS)
 def test_the_checkers_do_not_write_into_their_inputs(checker, right):
-    """A student's function that writes into its arguments still passes: each call gets copies."""
-    def scribbles(*args):
-        out = np.array(right(*args), copy=True)
-        for a in args:
-            if isinstance(a, np.ndarray):
-                a[...] = 0.0
-        return out
-    assert checker(scribbles).passed
+    contract.assert_inputs_written_into_do_not_matter(checker, right)
