@@ -74,6 +74,7 @@ from ..particles.colliders import PlaneCollider, SphereCollider
 from ..stepping import run_recorded
 from ..vectors import bounded_array, bounded_positive, check_points, check_vec3
 from .colliders import CollisionTests, check_colliders, collision_tests
+from .integrators import UnstableStepError
 
 __all__ = [
     "CLOTH_METHODS",
@@ -110,8 +111,10 @@ _UP = np.array([0.0, 1.0, 0.0])
 _BLOW_UP = 10.0
 
 
-class ClothInstabilityError(RuntimeError):
-    """A cloth step blew up (a non-finite state or a runaway energy)."""
+class ClothInstabilityError(UnstableStepError):
+    """A cloth step blew up (a non-finite state or a runaway energy): the integrators' error,
+    so that one ``except UnstableStepError`` catches both; ``limit`` is the safe step of
+    semi-implicit Euler (None for the implicit step)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -662,7 +665,11 @@ class Cloth:
             else "take a smaller dt"
         )
         raise ClothInstabilityError(
-            f"the cloth blew up at step {step} (dt = {h:g}, method {method!r}): {reason}; {hint}"
+            f"the cloth blew up at step {step} (dt = {h:g}, method {method!r}): {reason}; {hint}",
+            step=step,
+            t=self.t + (h if step > self.steps else 0.0),  # the time the failed step reached
+            dt=h,
+            limit=self.max_stable_dt if method == "semi-implicit" else None,
         )
 
     def run(

@@ -13,6 +13,7 @@ from sandbox.particles import PlaneCollider, SphereCollider
 from sandbox.physics import cloth as cloth_module
 from sandbox.physics import colliders as colliders_module
 from sandbox.physics.cloth import Cloth, ClothInstabilityError
+from sandbox.physics.integrators import UnstableStepError
 from sandbox.physics.colliders import close_pairs, collision_tests
 
 
@@ -269,6 +270,11 @@ def test_semi_implicit_blows_up_past_the_limit_where_implicit_stays_bounded():
         cloth.run(2.0, dt)
     message = str(caught.value)
     assert re.search(r"at step \d+ ", message), message
+    error = caught.value
+    assert isinstance(error, UnstableStepError)  # one except catches the integrators' too
+    assert f"at step {error.step} " in message and error.dt == dt
+    assert error.limit == pytest.approx(cloth.max_stable_dt)
+    assert error.t == pytest.approx(error.step * dt)  # the time the failed step reached
     assert "smaller dt" in message and "method='implicit'" in message
     assert np.isfinite(cloth.positions).all() or "not finite" in message
     stable = hanging(damping=0.0)
